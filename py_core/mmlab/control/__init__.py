@@ -1,0 +1,1 @@
+"""Control laws: so far Kanayama kinematic backstepping (:mod:`mmlab.control.backstepping`)."""

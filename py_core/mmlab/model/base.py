@@ -1,0 +1,127 @@
+"""Kinematics of the tracked base, modelled as a differential drive.
+
+The tracks are treated as rigid wheels of radius ``wheel_radius`` whose
+contact lines are ``track_width`` apart (thesis section 4.2; the digest
+``seed_thesis_model.md`` section 3.2).  The pose is ``q = [x, y, theta]``:
+(x, y) the midpoint of the track axle in the world frame (m), theta the
+heading, counter-clockwise from the world x axis (rad).  The body velocity is
+``nu = [v, omega]``: forward speed (m/s) and yaw rate (rad/s).  Track rates are
+``[right, left]`` sprocket angular rates (rad/s).
+
+Every function accepts leading batch dimensions: a pose of shape (..., 3)
+gives results of shape (..., ...).
+
+Corrections to the printed thesis (digest section 7): eq. 4.6 rotates
+[v, omega] as if it were a planar velocity, and eqs. 4.7/4.13/4.15 use the
+symbol b both as the full and the half track width.  Here ``track_width`` is
+always the full distance between the track centre lines (0.3 m, Table 8.1).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._arrays import as_float_array, check_positive, stack_last
+
+
+def pose_rate(pose, body_velocity):
+    """Pose rate of the base, eq. 4.6 corrected (digest 3.2).
+
+    ``xdot = v cos(theta)``, ``ydot = v sin(theta)``, ``thetadot = omega``,
+    i.e. ``qdot = S(q) nu``.
+
+    pose: (..., 3) [m, m, rad]; body_velocity: (..., 2) [m/s, rad/s].
+    Returns (..., 3) [m/s, m/s, rad/s].
+    """
+    pose = as_float_array(pose, "pose", (3,))
+    body_velocity = as_float_array(body_velocity, "body_velocity", (2,))
+    theta = pose[..., 2]
+    v = body_velocity[..., 0]
+    omega = body_velocity[..., 1]
+    return stack_last(v * np.cos(theta), v * np.sin(theta), omega)
+
+
+def track_rate_matrix(wheel_radius, track_width):
+    """The 2x2 map from track rates to body velocity, eq. 4.8 corrected.
+
+    ``[v, omega] = [[r/2, r/2], [r/W, -r/W]] @ [rate_right, rate_left]``
+    with r the wheel radius (m) and W the full track width (m); a faster right
+    track turns the base counter-clockwise (omega > 0).
+    """
+    r = check_positive(wheel_radius, "wheel_radius")
+    w = check_positive(track_width, "track_width")
+    return np.array([[r / 2.0, r / 2.0], [r / w, -r / w]])
+
+
+def body_velocity_from_track_rates(track_rates, wheel_radius, track_width):
+    """Body velocity [v, omega] from track rates [right, left], eqs. 4.5 and 4.8.
+
+    track_rates: (..., 2) [rad/s].  Returns (..., 2) [m/s, rad/s].
+    ``v = r (rate_right + rate_left) / 2``, ``omega = r (rate_right - rate_left) / W``.
+    """
+    track_rates = as_float_array(track_rates, "track_rates", (2,))
+    return track_rates @ track_rate_matrix(wheel_radius, track_width).T
+
+
+def track_rates_from_body_velocity(body_velocity, wheel_radius, track_width):
+    """Track rates [right, left] for a body velocity [v, omega], eq. 4.15 corrected.
+
+    ``rate_right = (v + (W/2) omega) / r``, ``rate_left = (v - (W/2) omega) / r``,
+    W the full track width.  body_velocity: (..., 2) [m/s, rad/s]; returns
+    (..., 2) [rad/s].  This is the exact inverse of
+    :func:`body_velocity_from_track_rates`.
+    """
+    body_velocity = as_float_array(body_velocity, "body_velocity", (2,))
+    r = check_positive(wheel_radius, "wheel_radius")
+    w = check_positive(track_width, "track_width")
+    v = body_velocity[..., 0]
+    omega = body_velocity[..., 1]
+    return stack_last((v + 0.5 * w * omega) / r, (v - 0.5 * w * omega) / r)
+
+
+def constraint_matrix(pose):
+    """The nonholonomic (no lateral slip) constraint A(q), eq. 4.12.
+
+    ``A(q) qdot = -sin(theta) xdot + cos(theta) ydot = 0``: the axle midpoint
+    never moves sideways.  The thesis prints the same row with the opposite
+    overall sign (``xdot sin - ydot cos = 0``); the constraint is identical.
+    pose: (..., 3).  Returns (..., 1, 3).
+    """
+    pose = as_float_array(pose, "pose", (3,))
+    theta = pose[..., 2]
+    zero = np.zeros_like(theta)
+    return np.stack((-np.sin(theta), np.cos(theta), zero), axis=-1)[..., np.newaxis, :]
+
+
+def nullspace(pose):
+    """A basis S(q) of the null space of A(q), so that ``qdot = S(q) nu``.
+
+    ``S(q) = [[cos(theta), 0], [sin(theta), 0], [0, 1]]`` with nu = [v, omega]
+    (digest 3.2 and section 8 with zero reference-point offset); ``A S = 0``.
+    pose: (..., 3).  Returns (..., 3, 2).
+    """
+    pose = as_float_array(pose, "pose", (3,))
+    theta = pose[..., 2]
+    zero = np.zeros_like(theta)
+    one = np.ones_like(theta)
+    rows = (
+        np.stack((np.cos(theta), zero), axis=-1),
+        np.stack((np.sin(theta), zero), axis=-1),
+        np.stack((zero, one), axis=-1),
+    )
+    return np.stack(rows, axis=-2)
+
+
+def compose_pose(pose, offset):
+    """The pose reached by moving ``offset`` = [along, lateral, heading] in the frame of ``pose``.
+
+    ``along`` (m) is forward along the heading, ``lateral`` (m) to the left,
+    ``heading`` (rad) is added to theta.  Used to place a start pose relative
+    to a reference pose.  pose, offset: (..., 3).  Returns (..., 3).
+    """
+    pose = as_float_array(pose, "pose", (3,))
+    offset = as_float_array(offset, "offset", (3,))
+    theta = pose[..., 2]
+    c, s = np.cos(theta), np.sin(theta)
+    x = pose[..., 0] + c * offset[..., 0] - s * offset[..., 1]
+    y = pose[..., 1] + s * offset[..., 0] + c * offset[..., 1]
+    return stack_last(x, y, theta + offset[..., 2])

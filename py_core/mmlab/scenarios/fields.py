@@ -1,0 +1,292 @@
+"""Field types of the scenario schema, their validation and their JSON Schema.
+
+A scenario file is a tree of sections.  Its leaves are
+
+* quantities: a number with a unit and an allowed range.  In a file every
+  quantity carries its provenance (DESIGN.md principle 5)::
+
+      K1: {value: 2.0, source: assumed, why: "critically damped choice, digest 5.4"}
+      wheel_radius: {value: 0.06, source: thesis, ref: "Table 8.1"}
+
+  ``source`` is ``thesis`` or ``paper`` (then ``ref`` says where: table,
+  equation, section) or ``assumed`` (then ``why`` gives a one-line reason);
+  ``note`` is optional free text.
+* choices: one string out of a fixed list (``type: circle``);
+* texts: free strings (titles, descriptions).
+
+Unknown fields are errors, so a typo is never silently ignored.
+"""
+from __future__ import annotations
+
+import math
+
+SOURCES = ("thesis", "paper", "assumed")
+PROVENANCE_KEYS = ("value", "source", "ref", "why", "note")
+
+
+class Problem(object):
+    """One thing wrong with a scenario: where (dotted field path), the value found, and what is allowed."""
+
+    def __init__(self, path, value, message, missing=False):
+        self.path = path
+        self.value = value
+        self.message = message
+        self.missing = missing
+
+    def format(self, filename=None):
+        """``file: field.path: value: what is allowed``; a missing field shows ``(missing)``.
+
+        A problem with the file as a whole (unreadable, not YAML) has no
+        path and shows ``file: message``.
+        """
+        parts = [filename] if filename else []
+        if self.path:
+            parts.append(self.path)
+            parts.append("(missing)" if self.missing else _show(self.value))
+        parts.append(self.message)
+        return ": ".join(parts)
+
+    def as_dict(self):
+        return {"path": self.path, "value": None if self.missing else _jsonable(self.value),
+                "message": self.message}
+
+    def __repr__(self):
+        return "Problem({})".format(self.format())
+
+
+def _show(value):
+    text = repr(value) if not isinstance(value, str) else '"{}"'.format(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _jsonable(value):
+    if isinstance(value, (str, int, float, bool)) or value is None:
+        return value
+    return repr(value)
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+class Quantity(object):
+    """A physical number: unit, allowed range, and a label for controls."""
+
+    def __init__(self, unit, doc, minimum=None, maximum=None, exclusive_minimum=False,
+                 exclusive_maximum=False, label=None, step=None):
+        self.unit = unit
+        self.doc = doc
+        self.minimum = minimum
+        self.maximum = maximum
+        self.exclusive_minimum = exclusive_minimum
+        self.exclusive_maximum = exclusive_maximum
+        self.label = label
+        self.step = step
+
+    def range_text(self):
+        """The allowed range in words, e.g. ``> 0 and <= 20 1/s``."""
+        parts = []
+        if self.minimum is not None:
+            parts.append("{} {}".format(">" if self.exclusive_minimum else ">=", _num(self.minimum)))
+        if self.maximum is not None:
+            parts.append("{} {}".format("<" if self.exclusive_maximum else "<=", _num(self.maximum)))
+        text = " and ".join(parts) if parts else "any finite number"
+        return "{} {}".format(text, self.unit).strip()
+
+    def check_number(self, number):
+        """None when ``number`` is allowed, otherwise what is allowed."""
+        if not _is_number(number) or not math.isfinite(number):
+            return "must be a finite number {}".format(self.range_text())
+        low_bad = self.minimum is not None and (
+            number <= self.minimum if self.exclusive_minimum else number < self.minimum)
+        high_bad = self.maximum is not None and (
+            number >= self.maximum if self.exclusive_maximum else number > self.maximum)
+        if low_bad or high_bad:
+            return "must be {}".format(self.range_text())
+        return None
+
+    def validate(self, data, path, out):
+        if _is_number(data):
+            out.problems.append(Problem(path, data, (
+                "a bare number; write {{value: {}, source: thesis|paper|assumed, ref or why: ...}} "
+                "so the number carries its provenance").format(_num(data))))
+            return None
+        if not isinstance(data, dict):
+            out.problems.append(Problem(path, data, "expected {value, source, ref|why} with a number "
+                                        + self.range_text()))
+            return None
+        ok = True
+        for key in data:
+            if key not in PROVENANCE_KEYS:
+                out.problems.append(Problem("{}.{}".format(path, key), data[key],
+                                            "unknown field; allowed: " + ", ".join(PROVENANCE_KEYS)))
+                ok = False
+        if "value" not in data:
+            out.problems.append(Problem(path + ".value", None, "a number " + self.range_text(),
+                                        missing=True))
+            ok = False
+        else:
+            complaint = self.check_number(data["value"])
+            if complaint:
+                out.problems.append(Problem(path, data["value"], complaint))
+                ok = False
+        source = data.get("source")
+        if source not in SOURCES:
+            if "source" in data:
+                out.problems.append(Problem(path + ".source", source, "must be one of: " + ", ".join(SOURCES)))
+            else:
+                out.problems.append(Problem(path + ".source", None, "one of: " + ", ".join(SOURCES),
+                                            missing=True))
+            ok = False
+        elif source in ("thesis", "paper") and not _nonempty_text(data.get("ref")):
+            out.problems.append(Problem(path + ".ref", data.get("ref"),
+                                        "a value from the {} needs 'ref': where it is stated "
+                                        "(table, equation or section)".format(source),
+                                        missing="ref" not in data))
+            ok = False
+        elif source == "assumed" and not _nonempty_text(data.get("why")):
+            out.problems.append(Problem(path + ".why", data.get("why"),
+                                        "an assumed value needs 'why': a one-line reason",
+                                        missing="why" not in data))
+            ok = False
+        for key in ("ref", "why", "note"):
+            if key in data and not isinstance(data[key], str):
+                out.problems.append(Problem("{}.{}".format(path, key), data[key], "must be text"))
+                ok = False
+        if not ok:
+            return None
+        out.provenance[path] = {k: data[k] for k in ("source", "ref", "why", "note") if k in data}
+        return float(data["value"])
+
+    def json_schema(self):
+        value = {"type": "number"}
+        if self.minimum is not None:
+            value["exclusiveMinimum" if self.exclusive_minimum else "minimum"] = self.minimum
+        if self.maximum is not None:
+            value["exclusiveMaximum" if self.exclusive_maximum else "maximum"] = self.maximum
+        return {
+            "description": self.doc,
+            "x-unit": self.unit,
+            "x-label": self.label,
+            "type": "object",
+            "properties": {
+                "value": value,
+                "source": {"enum": list(SOURCES)},
+                "ref": {"type": "string", "minLength": 1},
+                "why": {"type": "string", "minLength": 1},
+                "note": {"type": "string"},
+            },
+            "required": ["value", "source"],
+            "additionalProperties": False,
+            "allOf": [
+                {"if": {"properties": {"source": {"const": "assumed"}}}, "then": {"required": ["why"]}},
+                {"if": {"properties": {"source": {"enum": ["thesis", "paper"]}}}, "then": {"required": ["ref"]}},
+            ],
+        }
+
+    def control_spec(self):
+        """What a page control needs: unit, range, label, doc and step."""
+        return {"unit": self.unit, "label": self.label, "doc": self.doc,
+                "minimum": self.minimum, "maximum": self.maximum,
+                "exclusive_minimum": self.exclusive_minimum, "exclusive_maximum": self.exclusive_maximum,
+                "step": self.step}
+
+
+def _nonempty_text(value):
+    return isinstance(value, str) and value.strip() != ""
+
+
+def _num(x):
+    return "{:g}".format(x)
+
+
+class Choice(object):
+    """One string out of ``options``."""
+
+    def __init__(self, options, doc):
+        self.options = tuple(options)
+        self.doc = doc
+
+    def validate(self, data, path, out):
+        if data not in self.options:
+            out.problems.append(Problem(path, data, "must be one of: " + ", ".join(self.options)))
+            return None
+        return data
+
+    def json_schema(self):
+        return {"description": self.doc, "enum": list(self.options)}
+
+
+class Text(object):
+    """Free text."""
+
+    def __init__(self, doc):
+        self.doc = doc
+
+    def validate(self, data, path, out):
+        if not isinstance(data, str):
+            out.problems.append(Problem(path, data, "must be text"))
+            return None
+        return data
+
+    def json_schema(self):
+        return {"description": self.doc, "type": "string"}
+
+
+class Section(object):
+    """A mapping of named fields; ``optional`` names may be left out."""
+
+    def __init__(self, fields, doc, optional=()):
+        self.fields = fields
+        self.doc = doc
+        self.optional = frozenset(optional)
+
+    def validate(self, data, path, out):
+        if not isinstance(data, dict):
+            out.problems.append(Problem(path, data, "expected a section with fields: " + ", ".join(self.fields)))
+            return None
+        values = {}
+        for key in data:
+            if key not in self.fields:
+                out.problems.append(Problem(_join(path, key), data[key],
+                                            "unknown field; allowed here: " + ", ".join(self.fields)))
+        for name, field in self.fields.items():
+            sub = _join(path, name)
+            if name not in data:
+                if name not in self.optional:
+                    out.problems.append(Problem(sub, None, _describe(field), missing=True))
+                continue
+            values[name] = field.validate(data[name], sub, out)
+        return values
+
+    def json_schema(self):
+        return {
+            "description": self.doc,
+            "type": "object",
+            "properties": {name: field.json_schema() for name, field in self.fields.items()},
+            "required": [name for name in self.fields if name not in self.optional],
+            "additionalProperties": False,
+        }
+
+    def find(self, path):
+        """The field at dotted ``path`` below this section, or None."""
+        node = self
+        for part in path.split("."):
+            if not isinstance(node, Section) or part not in node.fields:
+                return None
+            node = node.fields[part]
+        return node
+
+
+def _join(path, key):
+    return "{}.{}".format(path, key) if path else str(key)
+
+
+def _describe(field):
+    if isinstance(field, Quantity):
+        return "a number " + field.range_text() + " with its provenance"
+    if isinstance(field, Choice):
+        return "one of: " + ", ".join(field.options)
+    if isinstance(field, Section):
+        return "a section with fields: " + ", ".join(field.fields)
+    return "text"

@@ -1,0 +1,1 @@
+"""Simulation: fixed-step integrators, reference trajectories and closed-loop runners."""

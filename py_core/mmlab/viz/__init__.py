@@ -1,0 +1,1 @@
+"""Views: backend-neutral scenes, the meshcat exporter and the page widget payload."""
