@@ -22,10 +22,8 @@ from ..model._arrays import as_float_array, stack_last
 
 
 def wrap_angle(angle):
-    """Angle(s) wrapped to (-pi, pi] [rad]."""
-    angle = np.asarray(angle, dtype=float)
-    wrapped = np.arctan2(np.sin(angle), np.cos(angle))
-    return np.where(wrapped == -np.pi, np.pi, wrapped)
+    """Angle(s) wrapped to [-pi, pi] [rad] (both ends possible; the value is exact to rounding)."""
+    return np.arctan2(np.sin(angle), np.cos(angle))
 
 
 def tracking_error(pose, reference_pose):
@@ -36,8 +34,12 @@ def tracking_error(pose, reference_pose):
     ``e3 = theta_r - theta`` wrapped to (-pi, pi] (rad).
     pose, reference_pose: (..., 3).  Returns (..., 3).
     """
-    pose = as_float_array(pose, "pose", (3,))
-    reference_pose = as_float_array(reference_pose, "reference_pose", (3,))
+    return tracking_error_unchecked(as_float_array(pose, "pose", (3,)),
+                                    as_float_array(reference_pose, "reference_pose", (3,)))
+
+
+def tracking_error_unchecked(pose, reference_pose):
+    """:func:`tracking_error` without argument checks, for simulation inner loops (float arrays only)."""
     dx = reference_pose[..., 0] - pose[..., 0]
     dy = reference_pose[..., 1] - pose[..., 1]
     c, s = np.cos(pose[..., 2]), np.sin(pose[..., 2])
@@ -53,9 +55,14 @@ def kanayama_command(error, reference_velocity, gains):
     gains: (K1 [1/s], K2 [1/m^2], K3 [1/m]), each > 0.
     Returns (..., 2) [m/s, rad/s].
     """
-    error = as_float_array(error, "error", (3,))
-    reference_velocity = as_float_array(reference_velocity, "reference_velocity", (2,))
-    k1, k2, k3 = (float(k) for k in gains)
+    return kanayama_command_unchecked(as_float_array(error, "error", (3,)),
+                                      as_float_array(reference_velocity, "reference_velocity", (2,)),
+                                      tuple(float(k) for k in gains))
+
+
+def kanayama_command_unchecked(error, reference_velocity, gains):
+    """:func:`kanayama_command` without argument checks, for simulation inner loops (float arrays only)."""
+    k1, k2, k3 = gains
     e1, e2, e3 = error[..., 0], error[..., 1], error[..., 2]
     v_r, omega_r = reference_velocity[..., 0], reference_velocity[..., 1]
     v_c = v_r * np.cos(e3) + k1 * e1

@@ -32,12 +32,15 @@ def pose_rate(pose, body_velocity):
     pose: (..., 3) [m, m, rad]; body_velocity: (..., 2) [m/s, rad/s].
     Returns (..., 3) [m/s, m/s, rad/s].
     """
-    pose = as_float_array(pose, "pose", (3,))
-    body_velocity = as_float_array(body_velocity, "body_velocity", (2,))
+    return pose_rate_unchecked(as_float_array(pose, "pose", (3,)),
+                               as_float_array(body_velocity, "body_velocity", (2,)))
+
+
+def pose_rate_unchecked(pose, body_velocity):
+    """:func:`pose_rate` without argument checks, for simulation inner loops (float arrays only)."""
     theta = pose[..., 2]
     v = body_velocity[..., 0]
-    omega = body_velocity[..., 1]
-    return stack_last(v * np.cos(theta), v * np.sin(theta), omega)
+    return stack_last(v * np.cos(theta), v * np.sin(theta), body_velocity[..., 1])
 
 
 def track_rate_matrix(wheel_radius, track_width):

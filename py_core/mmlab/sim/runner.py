@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-from ..control.backstepping import kanayama_command, tracking_error
-from ..model.base import compose_pose, pose_rate, track_rates_from_body_velocity
+from ..control.backstepping import kanayama_command_unchecked, tracking_error_unchecked
+from ..model.base import compose_pose, pose_rate_unchecked, track_rates_from_body_velocity
 from . import reference as references
 from .integrate import rk4_step
 from .trace import Trace
@@ -41,7 +41,7 @@ def run_base_kinematic(scenario):
     t = np.arange(steps + 1) * dt
     ref = _base_reference(values["reference"], t)
     gains_spec = values["controller"]["gains"]
-    gains = (gains_spec["K1"], gains_spec["K2"], gains_spec["K3"])
+    gains = (float(gains_spec["K1"]), float(gains_spec["K2"]), float(gains_spec["K3"]))
     offset = values["initial_offset"]
     pose = compose_pose(ref.pose[0], [offset["along"], offset["lateral"], offset["heading"]])
     bound = sim["error_bound"]
@@ -55,17 +55,17 @@ def run_base_kinematic(scenario):
         if not np.all(np.isfinite(pose)):
             reason = "the pose became non-finite"
         else:
-            error = tracking_error(pose, ref.pose[k])
+            error = tracking_error_unchecked(pose, ref.pose[k])
             if math.hypot(error[0], error[1]) > bound:
                 reason = "the position error {:.3g} m exceeded the bound of {:g} m".format(
                     math.hypot(error[0], error[1]), bound)
         if reason:
             last = k - 1
             break
-        command = kanayama_command(error, ref.velocity[k], gains)
+        command = kanayama_command_unchecked(error, ref.velocity[k], gains)
         poses[k], errors[k], commands[k] = pose, error, command
         if k < steps:
-            pose = rk4_step(lambda _t, q: pose_rate(q, command), t[k], pose, dt)
+            pose = rk4_step(lambda _t, q: pose_rate_unchecked(q, command), t[k], pose, dt)
 
     n = last + 1
     robot = values["robot"]

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import platform
 import sys
+import time
 import traceback
 
 import numpy as np
@@ -47,9 +48,12 @@ def runtime_info():
 
 def widget_payload(scenario, controls=()):
     """Run ``scenario`` and return everything its widget shows (a JSON-ready dict)."""
+    started = time.perf_counter()
     trace = run(scenario)
+    simulated = time.perf_counter()
     series, units = trace.flat_columns(SERIES_DECIMALS)
     scene = base_tracking_scene(scenario.values["robot"], trace)
+    packed = time.perf_counter()
     return {
         "scenario": {"title": scenario.values["title"], "kind": scenario.kind, "source": scenario.source,
                      "overrides": scenario.overrides,
@@ -61,6 +65,7 @@ def widget_payload(scenario, controls=()):
         "status": trace.status,
         "meshcat": scene_to_meshcat(scene),
         "runtime": runtime_info(),
+        "timing": {"simulate_s": simulated - started, "pack_s": packed - simulated},
     }
 
 

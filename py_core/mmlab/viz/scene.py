@@ -119,5 +119,5 @@ def base_tracking_scene(robot, trace, max_frames=MAX_FRAMES):
     centre = 0.5 * (low + high)
     span = max(float(np.max(high - low)), 1.0)
     camera = {"target": [float(centre[0]), float(centre[1]), 0.0],
-              "position": [float(centre[0]) - 0.9 * span, float(centre[1]) - 0.9 * span, 0.8 * span]}
+              "position": [float(centre[0]) - 0.45 * span, float(centre[1]) - 0.75 * span, 0.75 * span]}
     return {"objects": objects, "frames": frames, "camera": camera}

@@ -1,0 +1,59 @@
+// Page timings in headless Chromium with the bundled runtime, median of N page loads:
+//   navigation -> baked view shown, navigation -> Python runtime ready,
+//   control change -> redrawn live result (and the worker's share of it).
+//
+//   node bench/page_timing.mjs [--runs 5]      (after npm run build)
+
+import { launchBrowser, newPage, startSite, CHAPTER, WIDGET_STEP, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
+
+const runsArg = process.argv.indexOf("--runs");
+const RUNS = runsArg >= 0 ? Number(process.argv[runsArg + 1]) : 5;
+
+const median = (values) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+};
+
+const site = await startSite();
+const browser = await launchBrowser();
+const samples = { baked: [], ready: [], change: [], worker: [], simulate: [] };
+try {
+  for (let i = 0; i < RUNS; i++) {
+    const page = await newPage(browser);
+    await page.goto(`${site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
+    await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+    const marks = await page.evaluate(() => Object.fromEntries(
+      ["mmlab:baked-shown", "mmlab:runtime-ready"].map((name) => [name, performance.getEntriesByName(name)[0]?.startTime])));
+    samples.baked.push(marks["mmlab:baked-shown"]);
+    samples.ready.push(marks["mmlab:runtime-ready"]);
+    const change = await page.evaluate(() => new Promise((resolve) => {
+      const box = document.querySelector(".control[data-path='controller.gains.K1'] .number");
+      const seen = performance.getEntriesByName("mmlab:live-shown").length;
+      const started = performance.now();
+      box.value = String(1.5 + Math.random());
+      box.dispatchEvent(new Event("change"));
+      const poll = () => {
+        const entries = performance.getEntriesByName("mmlab:live-shown");
+        if (entries.length > seen) {
+          // one more frame so the redraw is on screen
+          requestAnimationFrame(() => resolve({ total: performance.now() - started, status: document.querySelector(".widget-status").textContent }));
+        } else setTimeout(poll, 5);
+      };
+      poll();
+    }));
+    samples.change.push(change.total);
+    const worker = /in (\d+\.\d+) s/.exec(change.status);
+    if (worker) samples.worker.push(Number(worker[1]) * 1000);
+    await page.context().close();
+    process.stdout.write(`run ${i + 1}/${RUNS}: baked ${marks["mmlab:baked-shown"].toFixed(0)} ms, ready ${marks["mmlab:runtime-ready"].toFixed(0)} ms, change ${change.total.toFixed(0)} ms\n`);
+  }
+} finally {
+  await browser.close();
+  await site.close();
+}
+console.log(`\nheadless Chromium, bundled Pyodide 0.17.1, ${CHAPTER}, median of ${RUNS}:`);
+console.log(`  navigation -> baked view shown       ${median(samples.baked).toFixed(0)} ms`);
+console.log(`  navigation -> Python runtime ready   ${median(samples.ready).toFixed(0)} ms`);
+console.log(`  control change -> redrawn result     ${median(samples.change).toFixed(0)} ms` +
+  (samples.worker.length ? `  (of which the worker's run: ${median(samples.worker).toFixed(0)} ms)` : ""));

@@ -1,0 +1,181 @@
+// The site builder: chapters (pages/*.md) into static HTML with relative URLs, each
+// widget's default scenario baked under CPython, and the runtime assets copied in.
+//
+//   node lab/build/build.mjs [--out build] [--runtime auto|cdn|bundled] [--python PATH]
+//
+// The output works from any static host (no server logic, no absolute URLs).
+
+import { spawnSync } from "node:child_process";
+import { createHash } from "node:crypto";
+import fs from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+import { createRenderer, PageError, renderInline, renderStep, splitFrontMatter, splitSteps } from "./markdown.mjs";
+import { chapterPage, indexPage } from "./templates.mjs";
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
+export const RUNTIMES = ["auto", "cdn", "bundled"];
+export const PYODIDE_BUNDLED = "0.17.1";
+export const PYODIDE_CDN = "0.29.5";
+export const CDN_URL = `https://cdn.jsdelivr.net/pyodide/v${PYODIDE_CDN}/full/`;
+// The files of the offline distribution the lab uses: the runtime and NumPy, nothing else.
+const PYODIDE_FILES = ["pyodide.js", "pyodide.asm.js", "pyodide.asm.wasm", "pyodide.asm.data", "packages.json", "numpy.js", "numpy.data"];
+const BROWSER_DIRS = ["page.js", "chapter", "runtime", "views", "widgets"];
+
+function parseArgs(argv) {
+  const options = { out: "build", runtime: "auto", python: path.join(ROOT, ".venv", "bin", "python") };
+  for (let i = 0; i < argv.length; i++) {
+    const [key, inline] = argv[i].split("=", 2);
+    const value = inline !== undefined ? inline : argv[++i];
+    if (key === "--out") options.out = value;
+    else if (key === "--runtime") options.runtime = value;
+    else if (key === "--python") options.python = value;
+    else throw new Error(`unknown option ${argv[i]}; allowed: --out DIR, --runtime ${RUNTIMES.join("|")}, --python PATH`);
+    if (value === undefined) throw new Error(`${key} needs a value`);
+  }
+  if (!RUNTIMES.includes(options.runtime)) {
+    throw new Error(`--runtime ${options.runtime}: allowed: ${RUNTIMES.join(", ")}`);
+  }
+  options.out = path.resolve(ROOT, options.out);
+  return options;
+}
+
+function copy(from, to) {
+  fs.mkdirSync(path.dirname(to), { recursive: true });
+  fs.cpSync(from, to, { recursive: true });
+}
+
+function need(file, hint) {
+  if (!fs.existsSync(file)) throw new Error(`missing ${path.relative(ROOT, file)}: ${hint}`);
+  return file;
+}
+
+function python(options, args, what) {
+  const result = spawnSync(options.python, ["-m", "mmlab", ...args], { cwd: ROOT, encoding: "utf8" });
+  if (result.error) throw new Error(`${what}: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
+  if (result.stderr.trim()) process.stderr.write(result.stderr);
+  if (result.status !== 0) throw new Error(`${what}: mmlab ${args[0]} failed (exit ${result.status})`);
+  return result.stdout;
+}
+
+function hashOf(...buffers) {
+  const hash = createHash("sha256");
+  for (const b of buffers) hash.update(b);
+  return hash.digest("hex").slice(0, 12);
+}
+
+function copyAssets(out) {
+  const assets = path.join(out, "assets");
+  for (const entry of BROWSER_DIRS) copy(path.join(ROOT, "lab", entry), path.join(assets, "lab", entry));
+  copy(path.join(ROOT, "static"), path.join(assets, "static"));
+  const uplot = path.join(ROOT, "node_modules", "uplot", "dist");
+  copy(need(path.join(uplot, "uPlot.esm.js"), "run npm install"), path.join(assets, "vendor", "uplot", "uPlot.esm.js"));
+  copy(path.join(uplot, "uPlot.min.css"), path.join(assets, "vendor", "uplot", "uPlot.min.css"));
+  const katex = path.join(ROOT, "node_modules", "katex", "dist");
+  copy(need(path.join(katex, "katex.min.css"), "run npm install"), path.join(assets, "vendor", "katex", "katex.min.css"));
+  copy(path.join(katex, "fonts"), path.join(assets, "vendor", "katex", "fonts"));
+  const meshcat = need(path.join(ROOT, "vendor", "meshcat", "main.min.js"), "run npm start or npm run build (setup downloads the meshcat viewer)");
+  copy(meshcat, path.join(assets, "vendor", "meshcat", "main.min.js"));
+  const pyodide = path.join(ROOT, "node_modules", "@pyodide", "pyodide", "dist");
+  for (const file of PYODIDE_FILES) {
+    copy(need(path.join(pyodide, file), "run npm install (@pyodide/pyodide)"), path.join(out, "pyodide", PYODIDE_BUNDLED, file));
+  }
+}
+
+function packCore(options, out) {
+  const zip = path.join(out, "py", "mmlab.zip");
+  fs.mkdirSync(path.dirname(zip), { recursive: true });
+  const result = spawnSync(options.python, [path.join(ROOT, "lab", "build", "pack_core.py"), path.join(ROOT, "py_core", "mmlab"), zip],
+    { encoding: "utf8" });
+  if (result.status !== 0) throw new Error(`packing py_core for the browser failed: ${result.stderr}`);
+  return `py/mmlab.zip?v=${hashOf(fs.readFileSync(zip))}`;
+}
+
+function bakeWidget(options, out, page, widget) {
+  const where = `${page.file}:${widget.line}: widget "${widget.id}"`;
+  const scenario = path.join("scenarios", widget.scenario);
+  if (!fs.existsSync(path.join(ROOT, scenario))) throw new Error(`${where}: no scenario file ${scenario}`);
+  const name = `${page.slug}--${widget.id}.json`;
+  const args = ["bake", scenario, "--out", path.join(out, "data", name)];
+  for (const control of widget.controls || []) args.push("--control", control);
+  python(options, args, where);
+  return `data/${name}`;
+}
+
+function readChapters(md) {
+  const dir = path.join(ROOT, "pages");
+  const files = fs.readdirSync(dir).filter((f) => f.endsWith(".md")).sort();
+  const chapters = files.map((name) => {
+    const file = path.join("pages", name);
+    const source = fs.readFileSync(path.join(ROOT, file), "utf8");
+    const { front, body, bodyLine } = splitFrontMatter(source, file);
+    const slug = front.slug || name.replace(/^\d+[-_]/, "").replace(/\.md$/, "");
+    const steps = splitSteps(body, bodyLine, file);
+    return { file, front, slug, steps, version: hashOf(source), titleHtml: renderInline(md, front.title, file, 1),
+      summaryHtml: front.summary ? renderInline(md, front.summary, file, 1) : "" };
+  });
+  chapters.sort((a, b) => a.front.order - b.front.order);
+  const slugs = new Set();
+  for (const c of chapters) {
+    if (slugs.has(c.slug)) throw new PageError(c.file, 1, `two chapters share the slug "${c.slug}"`);
+    slugs.add(c.slug);
+  }
+  return chapters;
+}
+
+export function build(argv = []) {
+  const options = parseArgs(argv);
+  const started = Date.now();
+  const log = (text) => console.log(`build: ${text}`);
+  fs.rmSync(options.out, { recursive: true, force: true });
+  fs.mkdirSync(path.join(options.out, "data"), { recursive: true });
+  log(`site into ${path.relative(ROOT, options.out) || "."} (runtime ${options.runtime})`);
+  copyAssets(options.out);
+  log(`assets copied (meshcat viewer, uPlot, KaTeX, Pyodide ${PYODIDE_BUNDLED} subset)`);
+  const coreURL = packCore(options, options.out);
+  python(options, ["schema", "--out", path.join(options.out, "data", "scenario.schema.json")], "scenario schema");
+  const config = {
+    runtime: options.runtime, cdnURL: CDN_URL, bundledURL: `pyodide/${PYODIDE_BUNDLED}/`, coreURL,
+    workerURL: "assets/lab/runtime/py_worker.js", runTimeLimitMs: 20000,
+    pyodide: { bundled: PYODIDE_BUNDLED, cdn: PYODIDE_CDN },
+  };
+  const md = createRenderer();
+  const chapters = readChapters(md);
+  chapters.forEach((chapter, index) => {
+    const widgets = [];
+    chapter.htmlSteps = chapter.steps.map((step) => ({ ...step, html: renderStep(md, step, chapter.file, widgets),
+      titleHtml: renderInline(md, step.title, chapter.file, step.line) }));
+    const ids = new Set();
+    for (const widget of widgets) {
+      if (ids.has(widget.id)) throw new PageError(chapter.file, widget.line, `two widgets share the id "${widget.id}"`);
+      ids.add(widget.id);
+      const t0 = Date.now();
+      widget.payload = bakeWidget(options, options.out, chapter, widget);
+      log(`baked ${chapter.file} widget "${widget.id}" from scenarios/${widget.scenario} (${Date.now() - t0} ms)`);
+    }
+    for (const step of chapter.htmlSteps) {
+      step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
+        const w = widgets[Number(k)];
+        return `<div class="widget" data-widget="${w.type}" data-payload="${w.payload}" id="widget-${w.id}">` +
+          `<p class="widget-loading">Loading the baked run of <code>scenarios/${w.scenario}</code>…</p></div>` +
+          (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
+      });
+    }
+    chapter.hasWidgets = widgets.length > 0;
+    const html = chapterPage({ chapter, index, chapters, config });
+    fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), html);
+  });
+  fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config }));
+  log(`${chapters.length} chapter(s) and the index written in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  return { options, chapters };
+}
+
+if (process.argv[1] && path.resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
+  try {
+    build(process.argv.slice(2));
+  } catch (error) {
+    console.error(`build failed: ${error.message}`);
+    process.exit(error instanceof PageError ? 2 : 1);
+  }
+}

@@ -1,0 +1,187 @@
+// Chapter sources into HTML: front matter, steps, KaTeX math rendered at build time,
+// and widget directives.
+//
+// A chapter file is Markdown with YAML front matter (title, order, summary).  Each
+// level-2 heading starts a step.  Math is $...$ (inline) and $$...$$ (display), never
+// inside code.  A fenced block with the info string `widget` declares a widget:
+//
+//   ```widget
+//   type: base-tracking
+//   id: circle
+//   scenario: base_circle.yaml
+//   controls: [controller.gains.K1, reference.radius]
+//   ```
+
+import katex from "katex";
+import * as yaml from "js-yaml";
+import MarkdownIt from "markdown-it";
+
+export class PageError extends Error {
+  constructor(file, line, message) {
+    super(`${file}${line ? `:${line}` : ""}: ${message}`);
+  }
+}
+
+const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", controls: "array", caption: "string" };
+const FRONT_KEYS = { title: "string", order: "number", summary: "string", slug: "string" };
+
+function checkKeys(object, allowed, where, file, line) {
+  if (!object || typeof object !== "object" || Array.isArray(object)) {
+    throw new PageError(file, line, `${where} must be a mapping with: ${Object.keys(allowed).join(", ")}`);
+  }
+  for (const [key, value] of Object.entries(object)) {
+    if (!(key in allowed)) throw new PageError(file, line, `${where}: unknown field "${key}"; allowed: ${Object.keys(allowed).join(", ")}`);
+    const kind = Array.isArray(value) ? "array" : typeof value;
+    if (kind !== allowed[key]) throw new PageError(file, line, `${where}: "${key}" must be a ${allowed[key]}, got ${JSON.stringify(value)}`);
+  }
+}
+
+export function slugify(text) {
+  return text.toLowerCase().replace(/<[^>]+>/g, "").replace(/\$[^$]*\$/g, "").replace(/[^a-z0-9]+/g, "-")
+    .replace(/^-+|-+$/g, "") || "step";
+}
+
+export function splitFrontMatter(source, file) {
+  const match = /^---\n([\s\S]*?)\n---\n/.exec(source);
+  if (!match) throw new PageError(file, 1, "a chapter starts with YAML front matter between --- lines (title, order, summary)");
+  let front;
+  try {
+    front = yaml.load(match[1]);
+  } catch (error) {
+    throw new PageError(file, 1, `front matter is not valid YAML: ${error.message}`);
+  }
+  checkKeys(front, FRONT_KEYS, "front matter", file, 1);
+  for (const key of ["title", "order"]) if (!(key in front)) throw new PageError(file, 1, `front matter needs "${key}"`);
+  const bodyStart = match[0].split("\n").length - 1;
+  return { front, body: source.slice(match[0].length), bodyLine: bodyStart + 1 };
+}
+
+/** Split a chapter body into steps at level-2 headings (outside code fences). */
+export function splitSteps(body, firstLine, file) {
+  const lines = body.split("\n");
+  const steps = [];
+  let fence = false;
+  let intro = [];
+  let current = null;
+  lines.forEach((line, i) => {
+    if (/^\s*(```|~~~)/.test(line)) fence = !fence;
+    const heading = !fence && /^## (.+)$/.exec(line);
+    if (heading) {
+      current = { title: heading[1].trim(), lines: [], line: firstLine + i };
+      steps.push(current);
+    } else if (current) {
+      current.lines.push(line);
+    } else {
+      intro.push(line);
+    }
+  });
+  if (fence) throw new PageError(file, null, "a code fence is never closed");
+  if (!steps.length) throw new PageError(file, firstLine, "a chapter needs at least one step (a '## ' heading)");
+  if (intro.join("").trim()) throw new PageError(file, firstLine, "text before the first '## ' step heading; put it in a step");
+  const ids = new Set();
+  return steps.map((step, index) => {
+    let id = slugify(step.title);
+    while (ids.has(id)) id += "-2";
+    ids.add(id);
+    return { ...step, id, number: index + 1, markdown: step.lines.join("\n"), bodyLine: step.line + 1 };
+  });
+}
+
+function renderMath(tex, display, file, line) {
+  try {
+    return katex.renderToString(tex, { displayMode: display, throwOnError: true, strict: "error", output: "htmlAndMathml" });
+  } catch (error) {
+    throw new PageError(file, line, `math does not render: ${error.message}`);
+  }
+}
+
+/**
+ * Replace $$...$$ and $...$ outside code with placeholders; returns the text and the rendered math.
+ * A literal dollar is written \$.
+ */
+export function extractMath(markdown, file, firstLine) {
+  const math = [];
+  let out = "";
+  let i = 0;
+  let fence = null;
+  const lineAt = (index) => firstLine + markdown.slice(0, index).split("\n").length - 1;
+  while (i < markdown.length) {
+    const atLineStart = i === 0 || markdown[i - 1] === "\n";
+    if (atLineStart) {
+      const fenceMatch = /^[ \t]*(```|~~~)/.exec(markdown.slice(i, i + 10));
+      if (fenceMatch) {
+        const end = markdown.indexOf("\n", i);
+        const lineText = markdown.slice(i, end < 0 ? markdown.length : end + 1);
+        fence = fence ? null : fenceMatch[1];
+        out += lineText;
+        i += lineText.length;
+        continue;
+      }
+    }
+    if (fence) {
+      out += markdown[i++];
+      continue;
+    }
+    const ch = markdown[i];
+    if (ch === "\\" && markdown[i + 1] === "$") {
+      out += "\\$";
+      i += 2;
+    } else if (ch === "`") {
+      const run = /^`+/.exec(markdown.slice(i))[0];
+      const end = markdown.indexOf(run, i + run.length);
+      const stop = end < 0 ? i + run.length : end + run.length;
+      out += markdown.slice(i, stop);
+      i = stop;
+    } else if (ch === "$") {
+      const display = markdown[i + 1] === "$";
+      const open = display ? 2 : 1;
+      const close = markdown.indexOf(display ? "$$" : "$", i + open);
+      if (close < 0) throw new PageError(file, lineAt(i), `unclosed ${display ? "$$" : "$"} math`);
+      const tex = markdown.slice(i + open, close);
+      if (!display && tex.includes("\n\n")) throw new PageError(file, lineAt(i), "inline $ math runs across a paragraph");
+      math.push(renderMath(tex.trim(), display, file, lineAt(i)));
+      out += display ? `\n\n@@MATH${math.length - 1}@@\n\n` : `@@MATH${math.length - 1}@@`;
+      i = close + open;
+    } else {
+      out += ch;
+      i += 1;
+    }
+  }
+  return { text: out, math };
+}
+
+export function createRenderer() {
+  const md = new MarkdownIt({ html: true, linkify: false, typographer: true });
+  const defaultFence = md.renderer.rules.fence;
+  md.renderer.rules.fence = (tokens, index, options, env, self) => {
+    const token = tokens[index];
+    if (token.info.trim() !== "widget") return defaultFence(tokens, index, options, env, self);
+    const line = env.firstLine + (token.map ? token.map[0] : 0);
+    let spec;
+    try {
+      spec = yaml.load(token.content);
+    } catch (error) {
+      throw new PageError(env.file, line, `widget block is not valid YAML: ${error.message}`);
+    }
+    checkKeys(spec, WIDGET_KEYS, "widget", env.file, line);
+    for (const key of ["type", "id", "scenario"]) if (!spec[key]) throw new PageError(env.file, line, `widget needs "${key}"`);
+    spec.line = line;
+    env.widgets.push(spec);
+    return `@@WIDGET${env.widgets.length - 1}@@`;
+  };
+  return md;
+}
+
+/** Render one step's Markdown; widgets found are appended to `widgets` and left as placeholders. */
+export function renderStep(md, step, file, widgets) {
+  const { text, math } = extractMath(step.markdown, file, step.bodyLine);
+  let html = md.render(text, { file, firstLine: step.bodyLine, widgets });
+  html = html.replace(/<p>@@MATH(\d+)@@<\/p>/g, (_, k) => `<div class="math-display">${math[Number(k)]}</div>`);
+  html = html.replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
+  return html;
+}
+
+export function renderInline(md, text, file, line) {
+  const { text: plain, math } = extractMath(text, file, line);
+  return md.renderInline(plain).replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
+}

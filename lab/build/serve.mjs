@@ -1,0 +1,87 @@
+// A static file server for the built site, for local use and the end-to-end tests.
+//
+//   node lab/build/serve.mjs [--dir build] [--host 127.0.0.1] [--port 8000]
+//
+// Any static host works for the site; this one only adds the right MIME types
+// (application/wasm for Pyodide) and refuses paths outside the site folder.
+
+import fs from "node:fs";
+import http from "node:http";
+import path from "node:path";
+
+const TYPES = {
+  ".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8", ".mjs": "text/javascript; charset=utf-8",
+  ".css": "text/css; charset=utf-8", ".json": "application/json; charset=utf-8", ".wasm": "application/wasm",
+  ".data": "application/octet-stream", ".zip": "application/zip", ".woff2": "font/woff2", ".woff": "font/woff",
+  ".ttf": "font/ttf", ".png": "image/png", ".svg": "image/svg+xml", ".txt": "text/plain; charset=utf-8",
+};
+
+export function createServer(dir) {
+  const root = path.resolve(dir);
+  return http.createServer((request, response) => {
+    let pathname;
+    try {
+      pathname = decodeURIComponent(new URL(request.url, "http://localhost").pathname);
+    } catch (error) {
+      response.writeHead(400).end("bad request");
+      return;
+    }
+    let file = path.join(root, pathname);
+    if (!file.startsWith(root)) {
+      response.writeHead(403).end("forbidden");
+      return;
+    }
+    if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, "index.html");
+    fs.stat(file, (error, stat) => {
+      if (error || !stat.isFile()) {
+        response.writeHead(404, { "Content-Type": "text/plain; charset=utf-8" }).end(`not found: ${pathname}`);
+        return;
+      }
+      response.writeHead(200, {
+        "Content-Type": TYPES[path.extname(file)] || "application/octet-stream",
+        "Content-Length": stat.size,
+        "Cache-Control": "no-cache",
+      });
+      if (request.method === "HEAD") response.end();
+      else fs.createReadStream(file).pipe(response);
+    });
+  });
+}
+
+export function listen(server, { host, port }) {
+  return new Promise((resolve, reject) => {
+    server.once("error", reject);
+    server.listen(port, host, () => resolve(server.address()));
+  });
+}
+
+function parseArgs(argv) {
+  const options = { dir: "build", host: "127.0.0.1", port: Number(process.env.PORT || 8000) };
+  for (let i = 0; i < argv.length; i++) {
+    const [key, inline] = argv[i].split("=", 2);
+    const value = inline !== undefined ? inline : argv[++i];
+    if (key === "--dir") options.dir = value;
+    else if (key === "--host") options.host = value;
+    else if (key === "--port") options.port = Number(value);
+    else throw new Error(`unknown option ${argv[i]}; allowed: --dir DIR, --host HOST, --port PORT`);
+  }
+  if (!Number.isInteger(options.port) || options.port < 0 || options.port > 65535) {
+    throw new Error(`--port must be an integer 0-65535, got ${options.port}`);
+  }
+  return options;
+}
+
+if (import.meta.url === `file://${process.argv[1]}`) {
+  const options = parseArgs(process.argv.slice(2));
+  if (!fs.existsSync(path.join(options.dir, "index.html"))) {
+    console.error(`serve: ${options.dir}/index.html not found; build the site first (npm run build)`);
+    process.exit(1);
+  }
+  listen(createServer(options.dir), options).then((address) => {
+    console.log(`Mobile Manipulator Lab is served at http://${address.address}:${address.port}/  (Ctrl+C stops)`);
+  }).catch((error) => {
+    console.error(`serve: cannot listen on ${options.host}:${options.port}: ${error.message}` +
+      (error.code === "EADDRINUSE" ? " (the port is in use; pick another with --port N or PORT=N)" : ""));
+    process.exit(1);
+  });
+}

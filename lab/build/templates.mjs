@@ -1,0 +1,95 @@
+// HTML templates of the site: the index and a chapter page.  Every URL is relative.
+
+function escapeHtml(text) {
+  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+}
+
+function head({ title, config, withWidgets }) {
+  return `<!doctype html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>${escapeHtml(title)} · Mobile Manipulator Lab</title>
+<link rel="stylesheet" href="assets/vendor/katex/katex.min.css">
+<link rel="stylesheet" href="assets/vendor/uplot/uPlot.min.css">
+<link rel="stylesheet" href="assets/static/lab.css">
+<link rel="icon" href="assets/static/favicon.svg" type="image/svg+xml">
+<script type="application/json" id="mmlab-config">${JSON.stringify(config)}</script>
+${withWidgets ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script type="module" src="assets/lab/page.js"></script>
+</head>`;
+}
+
+function siteHeader(withWidgets) {
+  return `<header class="site">
+  <a class="home" href="index.html">Mobile Manipulator Lab</a>
+  ${withWidgets ? '<span id="runtime-status" class="runtime-status" data-state="idle" aria-live="polite"></span>' : ""}
+</header>`;
+}
+
+export function chapterPage({ chapter, index, chapters, config }) {
+  const steps = chapter.htmlSteps;
+  const previous = chapters[index - 1];
+  const next = chapters[index + 1];
+  const stepList = steps.map((s) => `<li><a href="#${s.id}" data-step="${s.number}">${s.titleHtml}</a></li>`).join("\n      ");
+  const sections = steps.map((s, i) => `
+    <section class="step" id="${s.id}" data-step="${s.number}" aria-labelledby="${s.id}-title">
+      <h2 id="${s.id}-title"><a class="anchor" href="#${s.id}" title="Link to this step">${s.number}.</a> ${s.titleHtml}</h2>
+      ${s.html}
+      <nav class="step-nav">
+        ${i > 0 ? `<a class="prev" href="#${steps[i - 1].id}" rel="prev">← ${steps[i - 1].number}. ${steps[i - 1].titleHtml}</a>` : "<span></span>"}
+        ${i < steps.length - 1 ? `<a class="next" href="#${steps[i + 1].id}" rel="next">${steps[i + 1].number}. ${steps[i + 1].titleHtml} →</a>` : (next ? `<a class="next" href="${next.slug}.html">Next chapter: ${next.titleHtml} →</a>` : "<span></span>")}
+      </nav>
+    </section>`).join("\n");
+  return `${head({ title: chapter.front.title, config, withWidgets: chapter.hasWidgets })}
+<body>
+${siteHeader(chapter.hasWidgets)}
+<main>
+  <article class="chapter" data-chapter="${chapter.slug}" data-version="${chapter.version}">
+    <p class="chapter-number">Chapter ${index + 1}</p>
+    <h1>${chapter.titleHtml}</h1>
+    <div class="step-progress" aria-live="polite">
+      Step <span class="current">1</span> of <span class="total">${steps.length}</span>
+      <progress max="${steps.length}" value="1" aria-label="position in the chapter"></progress>
+      <label class="show-all-label"><input type="checkbox" class="show-all"> show all steps</label>
+    </div>
+    <nav class="step-list" aria-label="Steps of this chapter">
+      <ol>
+      ${stepList}
+      </ol>
+    </nav>
+    ${sections}
+  </article>
+</main>
+<footer class="site">
+  ${previous ? `<a href="${previous.slug}.html">← ${previous.titleHtml}</a>` : ""}
+  <a href="index.html">All chapters</a>
+  ${next ? `<a href="${next.slug}.html">${next.titleHtml} →</a>` : ""}
+</footer>
+</body>
+</html>
+`;
+}
+
+export function indexPage({ chapters, config }) {
+  const items = chapters.map((c, i) => `
+    <li>
+      <a href="${c.slug}.html"><span class="chapter-number">Chapter ${i + 1}</span> ${c.titleHtml}</a>
+      ${c.summaryHtml ? `<p>${c.summaryHtml}</p>` : ""}
+      <p class="meta">${c.steps.length} steps</p>
+    </li>`).join("\n");
+  return `${head({ title: "Chapters", config, withWidgets: false })}
+<body>
+${siteHeader(false)}
+<main class="index">
+  <h1>Mobile Manipulator Lab</h1>
+  <p class="lead">How tracked mobile manipulators are modelled and controlled, with live simulations that run in your browser.
+  Every number in a simulation says where it comes from: the thesis (Mustafa 2016), a paper, or an assumption and its reason.</p>
+  <ol class="chapters">
+    ${items}
+  </ol>
+</main>
+</body>
+</html>
+`;
+}

@@ -1,0 +1,78 @@
+// Step-by-step reading of a chapter: one step shown at a time, previous/next, a progress
+// marker, deep links (#<step-id>, or #step-<n>), and the steps visited so far remembered
+// per chapter and content version.  Without JavaScript every step shows, in order.
+
+export class ChapterSteps {
+  constructor(article) {
+    this.article = article;
+    this.steps = [...article.querySelectorAll("section.step")];
+    this.links = [...article.querySelectorAll(".step-list a")];
+    this.counter = article.querySelector(".step-progress .current");
+    this.bar = article.querySelector(".step-progress progress");
+    this.showAll = article.querySelector(".show-all");
+    this.storageKey = `mmlab:visited:${article.dataset.chapter}:${article.dataset.version}`;
+    this.visited = new Set(this.load());
+    article.classList.add("stepwise");
+    window.addEventListener("hashchange", () => this.go(this.fromHash()));
+    document.addEventListener("keydown", (event) => this.onKey(event));
+    if (this.showAll) {
+      this.showAll.addEventListener("change", () => {
+        article.classList.toggle("stepwise", !this.showAll.checked);
+        this.announce();
+      });
+    }
+    this.go(this.fromHash(), { scroll: false });
+  }
+
+  load() {
+    try {
+      return JSON.parse(localStorage.getItem(this.storageKey) || "[]");
+    } catch (error) {
+      return [];
+    }
+  }
+
+  save() {
+    try {
+      localStorage.setItem(this.storageKey, JSON.stringify([...this.visited]));
+    } catch (error) {
+      // storage may be full or disabled; progress marks are a convenience
+    }
+  }
+
+  fromHash() {
+    const hash = decodeURIComponent(location.hash.slice(1));
+    const byNumber = /^step-(\d+)$/.exec(hash);
+    if (byNumber) return Math.min(Math.max(Number(byNumber[1]) - 1, 0), this.steps.length - 1);
+    const index = this.steps.findIndex((s) => s.id === hash || s.querySelector(`[id="${CSS.escape(hash)}"]`));
+    return index >= 0 ? index : 0;
+  }
+
+  go(index, { scroll = true } = {}) {
+    this.index = index;
+    this.steps.forEach((step, i) => step.classList.toggle("current", i === index));
+    this.links.forEach((link, i) => {
+      link.classList.toggle("current", i === index);
+      link.toggleAttribute("aria-current", i === index);
+    });
+    this.visited.add(this.steps[index].id);
+    this.save();
+    this.links.forEach((link, i) => link.classList.toggle("visited", this.visited.has(this.steps[i].id)));
+    this.announce();
+    this.steps[index].dispatchEvent(new CustomEvent("step-shown", { bubbles: true }));
+    if (scroll && this.article.classList.contains("stepwise")) this.article.scrollIntoView({ block: "start" });
+  }
+
+  announce() {
+    if (this.counter) this.counter.textContent = String(this.index + 1);
+    if (this.bar) this.bar.value = this.index + 1;
+  }
+
+  onKey(event) {
+    const target = event.target;
+    if (target && (target.isContentEditable || /^(INPUT|SELECT|TEXTAREA|BUTTON)$/.test(target.tagName))) return;
+    if (event.altKey || event.ctrlKey || event.metaKey) return;
+    if (event.key === "ArrowRight" && this.index < this.steps.length - 1) location.hash = this.steps[this.index + 1].id;
+    if (event.key === "ArrowLeft" && this.index > 0) location.hash = this.steps[this.index - 1].id;
+  }
+}

@@ -1,0 +1,46 @@
+// Entry point of every page: step navigation, the Python runtime, and the widgets.
+
+import { ChapterSteps } from "./chapter/steps.js";
+import { chooseRuntime, PythonRuntime } from "./runtime/client.js";
+import { RuntimeStatus } from "./views/runtime_status.js";
+import { BaseTrackingWidget } from "./widgets/base_tracking.js";
+
+const WIDGETS = { "base-tracking": BaseTrackingWidget };
+
+const config = JSON.parse(document.getElementById("mmlab-config").textContent);
+const article = document.querySelector("article.chapter");
+if (article) new ChapterSteps(article);
+
+const hosts = [...document.querySelectorAll("[data-widget]")];
+if (hosts.length) {
+  const { runtime: chosen, notice } = chooseRuntime(config.runtime, location.search);
+  const runtime = new PythonRuntime({
+    runtime: chosen,
+    cdnURL: config.cdnURL,
+    bundledURL: config.bundledURL,
+    coreURL: config.coreURL,
+    workerURL: config.workerURL,
+    versions: config.pyodide,
+    runTimeLimitMs: config.runTimeLimitMs,
+  });
+  new RuntimeStatus(document.getElementById("runtime-status"), runtime, { notice });
+  window.mmlabRuntime = runtime; // for the console and end-to-end tests
+  const mounted = hosts.map(async (host) => {
+    const Widget = WIDGETS[host.dataset.widget];
+    try {
+      if (!Widget) throw new Error(`unknown widget "${host.dataset.widget}"`);
+      const widget = new Widget(host, { runtime });
+      await widget.mount();
+    } catch (error) {
+      host.dataset.state = "broken";
+      host.insertAdjacentHTML("beforeend", `<p class="widget-notice" role="alert">This widget could not be shown: ${error.message}</p>`);
+      console.warn(error);
+    }
+  });
+  runtime.addEventListener("state", (event) => {
+    if (event.detail.state === "ready") performance.mark("mmlab:runtime-ready");
+  });
+  Promise.all(mounted).then(() => runtime.start()).catch(() => {
+    // the status line says that no runtime loaded; the baked runs stay
+  });
+}

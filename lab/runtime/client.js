@@ -1,0 +1,189 @@
+// The page's handle on the Python worker: picks the runtime, loads it, runs requests.
+//
+// Runtimes (DESIGN.md, "In-browser runtime"):
+//   cdn      the pinned modern Pyodide from its official CDN
+//   bundled  the offline Pyodide 0.17.1 served with the site
+//   auto     cdn when its CDN answers within `probeTimeoutMs`, else bundled;
+//            a cdn runtime that then fails to load also falls back to bundled.
+// The build sets the default; `?runtime=auto|cdn|bundled` in the URL overrides it.
+//
+// Every run has a time limit; a run over it, or a cancel, terminates the worker
+// (Python cannot be interrupted otherwise without cross-origin isolation), and
+// the runtime restarts on the next run.
+//
+// Events (EventTarget): "progress" {detail: {stage}}, "state" {detail: {state, info, error}}.
+
+export const RUNTIMES = ["auto", "cdn", "bundled"];
+
+export class RuntimeError extends Error {
+  constructor(kind, message) {
+    super(message);
+    this.kind = kind;
+  }
+}
+
+export function chooseRuntime(buildDefault, search) {
+  const asked = new URLSearchParams(search).get("runtime");
+  if (asked === null) return { runtime: buildDefault, notice: null };
+  if (RUNTIMES.includes(asked)) return { runtime: asked, notice: null };
+  return {
+    runtime: buildDefault,
+    notice: `Unknown runtime "${asked}" in the URL; allowed: ${RUNTIMES.join(", ")}. Using "${buildDefault}".`,
+  };
+}
+
+export class PythonRuntime extends EventTarget {
+  constructor({ runtime, cdnURL, bundledURL, coreURL, workerURL, versions = {}, runTimeLimitMs = 20000, probeTimeoutMs = 3000 }) {
+    super();
+    this.versions = versions; // {bundled, cdn}: the distribution versions the build pinned
+    this.requested = runtime;
+    this.urls = { cdn: cdnURL, bundled: bundledURL, core: coreURL, worker: workerURL };
+    this.runTimeLimitMs = runTimeLimitMs;
+    this.probeTimeoutMs = probeTimeoutMs;
+    this.state = "idle"; // idle | loading | ready | failed
+    this.info = null;
+    this.error = null;
+    this.worker = null;
+    this.nextId = 1;
+    this.pending = new Map();
+    this.loading = null;
+  }
+
+  setState(state, extra = {}) {
+    this.state = state;
+    Object.assign(this, extra);
+    this.dispatchEvent(new CustomEvent("state", { detail: { state, info: this.info, error: this.error } }));
+  }
+
+  progress(stage) {
+    this.dispatchEvent(new CustomEvent("progress", { detail: { stage } }));
+  }
+
+  /** Load the runtime (once); resolves with its info, rejects with a RuntimeError. */
+  start() {
+    if (this.state === "ready") return Promise.resolve(this.info);
+    if (!this.loading) {
+      this.loading = this.load().finally(() => { this.loading = null; });
+    }
+    return this.loading;
+  }
+
+  async load() {
+    this.setState("loading", { error: null });
+    const failures = [];
+    for (const runtime of await this.candidates()) {
+      try {
+        const info = await this.boot(runtime);
+        info.distribution = this.versions[runtime];
+        this.setState("ready", { info });
+        return info;
+      } catch (error) {
+        failures.push(`${runtime}: ${error.message}`);
+        if (runtime === "cdn" && this.requested === "auto") {
+          this.progress(`The CDN runtime did not load (${error.message}); falling back to the bundled runtime`);
+        }
+      }
+    }
+    const error = new RuntimeError("load", `no Python runtime could be loaded (${failures.join("; ")})`);
+    this.setState("failed", { error });
+    throw error;
+  }
+
+  async candidates() {
+    if (this.requested === "cdn") return ["cdn"];
+    if (this.requested === "bundled") return ["bundled"];
+    this.progress("Checking whether the Pyodide CDN is reachable");
+    return (await this.cdnReachable()) ? ["cdn", "bundled"] : ["bundled"];
+  }
+
+  async cdnReachable() {
+    const controller = new AbortController();
+    const timer = setTimeout(() => controller.abort(), this.probeTimeoutMs);
+    try {
+      const reply = await fetch(this.urls.cdn + "pyodide.js", { method: "HEAD", cache: "no-store", signal: controller.signal });
+      return reply.ok;
+    } catch (error) {
+      return false;
+    } finally {
+      clearTimeout(timer);
+    }
+  }
+
+  boot(runtime) {
+    this.terminate();
+    const worker = new Worker(this.urls.worker);
+    this.worker = worker;
+    worker.onmessage = (event) => this.receive(event.data);
+    worker.onerror = (event) => {
+      event.preventDefault();
+      this.failAll(new RuntimeError("worker", event.message || "the worker failed"));
+    };
+    const indexURL = new URL(runtime === "cdn" ? this.urls.cdn : this.urls.bundled, document.baseURI).href;
+    const coreURL = new URL(this.urls.core, document.baseURI).href;
+    return this.send({ type: "init", runtime, indexURL, coreURL }, null);
+  }
+
+  receive(message) {
+    if (message.type === "progress") {
+      this.progress(message.stage);
+      return;
+    }
+    const waiting = this.pending.get(message.id);
+    if (!waiting) return;
+    this.pending.delete(message.id);
+    clearTimeout(waiting.timer);
+    if (message.type === "error") waiting.reject(new RuntimeError(message.error.kind, message.error.message));
+    else if (message.type === "ready") waiting.resolve(message.info);
+    else waiting.resolve({ response: JSON.parse(message.response), elapsedMs: message.elapsedMs });
+  }
+
+  send(message, timeLimitMs) {
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      const waiting = { resolve, reject, timer: null };
+      if (timeLimitMs) {
+        waiting.timer = setTimeout(() => {
+          this.pending.delete(id);
+          this.terminate();
+          this.setState("idle", { info: null });
+          reject(new RuntimeError("timeout", `went over the ${Number((timeLimitMs / 1000).toPrecision(3))} s time limit`));
+        }, timeLimitMs);
+      }
+      this.pending.set(id, waiting);
+      this.worker.postMessage({ ...message, id });
+    });
+  }
+
+  /**
+   * Run a request (see mmlab.viz.page.handle_request) within the time limit.
+   * Resolves with {response, elapsedMs}; rejects with RuntimeError (kind: load, timeout, cancelled, python...).
+   */
+  async run(request) {
+    await this.start();
+    return this.send({ type: "run", request: JSON.stringify(request) }, this.runTimeLimitMs);
+  }
+
+  /** Stop whatever runs now; the runtime reloads on the next run. */
+  cancel() {
+    const wasBusy = this.pending.size > 0;
+    this.failAll(new RuntimeError("cancelled", "cancelled"));
+    this.terminate();
+    if (this.state === "ready") this.setState("idle", { info: null });
+    return wasBusy;
+  }
+
+  failAll(error) {
+    for (const waiting of this.pending.values()) {
+      clearTimeout(waiting.timer);
+      waiting.reject(error);
+    }
+    this.pending.clear();
+  }
+
+  terminate() {
+    if (this.worker) {
+      this.worker.terminate();
+      this.worker = null;
+    }
+  }
+}

@@ -1,0 +1,90 @@
+// The Python worker: loads Pyodide and the mmlab core, then answers run requests.
+//
+// A classic (not module) worker, because both runtimes ship a classic
+// `pyodide.js` that loads its parts with importScripts: the bundled
+// Pyodide 0.17.1 and the pinned CDN Pyodide 0.29.x.
+//
+// Protocol (every message carries the request id it answers):
+//   main -> worker  {type: "init", id, runtime, indexURL, coreURL}
+//   worker -> main  {type: "progress", stage}            while loading
+//                   {type: "ready", id, info}            runtime, Python and NumPy versions
+//   main -> worker  {type: "run", id, request}           request: JSON text for mmlab.viz.page.handle_request
+//   worker -> main  {type: "result", id, response, elapsedMs}   response: JSON text
+//   worker -> main  {type: "error", id, error: {kind, message}}  anything that went wrong, as data
+// Time limits and cancelling are the main thread's: it terminates the worker.
+
+/* global importScripts, loadPyodide */
+"use strict";
+
+let pyodide = null;
+
+function post(message) {
+  self.postMessage(message);
+}
+
+function progress(stage) {
+  post({ type: "progress", stage });
+}
+
+function describe(error) {
+  if (error && error.message) return String(error.message);
+  return String(error);
+}
+
+async function init({ id, runtime, indexURL, coreURL }) {
+  if (pyodide) {
+    post({ type: "error", id, error: { kind: "state", message: "the runtime is already loaded" } });
+    return;
+  }
+  try {
+    progress(`Downloading the Python runtime (${runtime === "cdn" ? "Pyodide CDN" : "bundled Pyodide"})`);
+    importScripts(indexURL + "pyodide.js");
+    progress("Starting Python (compiling WebAssembly)");
+    pyodide = await loadPyodide({ indexURL });
+    progress("Loading NumPy");
+    await pyodide.loadPackage(["numpy"]);
+    progress("Loading the lab core (mmlab)");
+    const reply = await fetch(coreURL);
+    if (!reply.ok) throw new Error(`cannot fetch the lab core ${coreURL}: HTTP ${reply.status}`);
+    const bytes = new Uint8Array(await reply.arrayBuffer());
+    const fs = pyodide.FS || pyodide._module.FS; // 0.17 keeps FS on the module object
+    fs.writeFile("/tmp/mmlab.zip", bytes);
+    const infoJson = pyodide.runPython([
+      "import sys, json",
+      "sys.path.insert(0, '/tmp/mmlab.zip')",
+      "import mmlab, mmlab.viz.page",
+      "json.dumps(dict(mmlab.viz.page.runtime_info(), mmlab=mmlab.__version__))",
+    ].join("\n"));
+    const info = JSON.parse(infoJson);
+    info.runtime = runtime;
+    info.pyodide = pyodide.version;
+    post({ type: "ready", id, info });
+  } catch (error) {
+    post({ type: "error", id, error: { kind: "load", message: describe(error) } });
+  }
+}
+
+function run({ id, request }) {
+  if (!pyodide) {
+    post({ type: "error", id, error: { kind: "state", message: "the runtime is not loaded yet" } });
+    return;
+  }
+  const started = performance.now();
+  try {
+    self.mmlabRequest = request;
+    const response = pyodide.runPython(
+      "from js import mmlabRequest\nimport mmlab.viz.page\nmmlab.viz.page.handle_request(mmlabRequest)");
+    post({ type: "result", id, response, elapsedMs: performance.now() - started });
+  } catch (error) {
+    post({ type: "error", id, error: { kind: "python", message: describe(error) } });
+  } finally {
+    self.mmlabRequest = undefined;
+  }
+}
+
+self.onmessage = (event) => {
+  const message = event.data || {};
+  if (message.type === "init") init(message);
+  else if (message.type === "run") run(message);
+  else post({ type: "error", id: message.id, error: { kind: "protocol", message: `unknown message type ${message.type}` } });
+};

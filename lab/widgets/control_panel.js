@@ -1,0 +1,103 @@
+// Controls for scenario fields: number box and slider, unit, allowed range and provenance.
+// Units, ranges and labels come from the scenario schema; defaults and provenance from the
+// scenario file (both packed by mmlab.viz.page.control_specs).  A value outside the range
+// is refused here, with the allowed range shown, and never sent to Python.
+
+const short = (x) => String(Number(x.toPrecision(6)));
+
+export function unitText(unit) {
+  return unit.replace(/\^2/g, "²").replace(/\^3/g, "³");
+}
+
+function rangeText(spec) {
+  const parts = [];
+  if (spec.minimum !== null && spec.minimum !== undefined) parts.push(`${spec.exclusive_minimum ? ">" : "≥"} ${short(spec.minimum)}`);
+  if (spec.maximum !== null && spec.maximum !== undefined) parts.push(`${spec.exclusive_maximum ? "<" : "≤"} ${short(spec.maximum)}`);
+  return `${parts.join(" and ")} ${unitText(spec.unit)}`.trim();
+}
+
+export function checkValue(spec, value) {
+  if (!Number.isFinite(value)) return `not a number; allowed: ${rangeText(spec)}`;
+  const low = spec.minimum !== null && (spec.exclusive_minimum ? value <= spec.minimum : value < spec.minimum);
+  const high = spec.maximum !== null && (spec.exclusive_maximum ? value >= spec.maximum : value > spec.maximum);
+  return low || high ? `${value} is outside the allowed range: ${rangeText(spec)}` : null;
+}
+
+function provenanceText(p) {
+  if (!p) return "";
+  const detail = p.source === "assumed" ? p.why : p.ref;
+  return `${p.source}${detail ? ": " + detail : ""}${p.note ? " (" + p.note + ")" : ""}`;
+}
+
+function escapeHtml(text) {
+  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+}
+
+export class ControlPanel {
+  /** specs: control specs from the payload; onChange(overrides) gets {path: value} of every changed control. */
+  constructor(container, specs, { onChange }) {
+    this.specs = specs;
+    this.onChange = onChange;
+    this.values = Object.fromEntries(specs.map((s) => [s.path, s.value]));
+    this.root = document.createElement("div");
+    this.root.className = "controls";
+    container.appendChild(this.root);
+    this.rows = specs.map((spec) => this.addRow(spec));
+    const reset = document.createElement("button");
+    reset.type = "button";
+    reset.className = "reset-controls";
+    reset.textContent = "Reset to the scenario's values";
+    reset.addEventListener("click", () => this.reset());
+    this.root.appendChild(reset);
+  }
+
+  addRow(spec) {
+    const id = `ctl-${spec.path.replace(/\W/g, "-")}-${Math.random().toString(36).slice(2, 7)}`;
+    const step = spec.step || (spec.maximum - spec.minimum) / 100;
+    const sliderMin = spec.exclusive_minimum ? spec.minimum + step : spec.minimum;
+    const sliderMax = spec.exclusive_maximum ? spec.maximum - step : spec.maximum;
+    const row = document.createElement("div");
+    row.className = "control";
+    row.dataset.path = spec.path;
+    row.innerHTML = `
+      <label for="${id}" title="${escapeHtml(spec.doc)}">${escapeHtml(spec.label)}</label>
+      <input id="${id}" class="number" type="number" step="${step}" value="${spec.value}" aria-describedby="${id}-range">
+      <span class="unit">${escapeHtml(unitText(spec.unit))}</span>
+      <input class="slider" type="range" min="${sliderMin}" max="${sliderMax}" step="${step}" value="${spec.value}" aria-label="${escapeHtml(spec.label)} slider" tabindex="-1">
+      <span class="range" id="${id}-range">allowed ${escapeHtml(rangeText(spec))}</span>
+      <span class="provenance source-${escapeHtml(spec.provenance.source)}" title="${escapeHtml(provenanceText(spec.provenance))}">${escapeHtml(provenanceText(spec.provenance))}</span>
+      <span class="problem" role="alert" hidden></span>`;
+    this.root.appendChild(row);
+    const number = row.querySelector(".number");
+    const slider = row.querySelector(".slider");
+    const problem = row.querySelector(".problem");
+    const accept = (raw, from) => {
+      const value = Number(raw);
+      const complaint = raw === "" ? `empty; allowed: ${rangeText(spec)}` : checkValue(spec, value);
+      row.classList.toggle("refused", Boolean(complaint));
+      problem.hidden = !complaint;
+      problem.textContent = complaint ? `Refused: ${complaint}` : "";
+      if (complaint) return;
+      if (from !== number) number.value = String(value);
+      if (from !== slider) slider.value = String(value);
+      row.classList.toggle("changed", value !== spec.value);
+      if (this.values[spec.path] === value) return;
+      this.values[spec.path] = value;
+      this.onChange(this.overrides());
+    };
+    number.addEventListener("change", () => accept(number.value, number));
+    slider.addEventListener("input", () => accept(slider.value, slider));
+    return { spec, number, slider, accept };
+  }
+
+  /** The controls whose values differ from the scenario file's. */
+  overrides() {
+    const changed = {};
+    for (const spec of this.specs) if (this.values[spec.path] !== spec.value) changed[spec.path] = this.values[spec.path];
+    return changed;
+  }
+
+  reset() {
+    for (const row of this.rows) row.accept(String(row.spec.value), null);
+  }
+}

@@ -1,0 +1,18 @@
+// npm run bench: set up, build, then print the benchmark figures (see bench/).
+
+import { spawnSync } from "node:child_process";
+import path from "node:path";
+
+import { ROOT, setup, VENV_PYTHON, chromiumPath } from "./setup.mjs";
+
+setup({ withBrowser: true });
+const env = { ...process.env, CHROMIUM_PATH: chromiumPath() };
+const steps = [
+  [process.execPath, [path.join("lab", "build", "build.mjs")]],
+  [VENV_PYTHON, [path.join("bench", "cpython_default.py")]],
+  [process.execPath, [path.join("bench", "page_timing.mjs"), ...process.argv.slice(2)]],
+];
+for (const [command, args] of steps) {
+  const result = spawnSync(command, args, { cwd: ROOT, stdio: "inherit", env });
+  if (result.status !== 0) process.exit(result.status || 1);
+}

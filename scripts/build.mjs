@@ -1,0 +1,13 @@
+// npm run build: set up, then build the static site into build/.
+//   npm run build -- [--out DIR] [--runtime auto|cdn|bundled]
+
+import { setup } from "./setup.mjs";
+
+try {
+  setup();
+  const { build } = await import("../lab/build/build.mjs");
+  build(process.argv.slice(2));
+} catch (error) {
+  console.error(`npm run build failed: ${error.message}`);
+  process.exit(1);
+}

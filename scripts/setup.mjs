@@ -1,0 +1,155 @@
+// Sets up what the lab needs on a fresh clone; each step is skipped when already done.
+//
+//   node scripts/setup.mjs [--browser]
+//
+//   1. npm packages (npm ci), including the offline Pyodide 0.17.1;
+//   2. a Python virtual environment in .venv with py_core installed (editable, with test tools);
+//   3. the meshcat viewer (main.min.js from the meshcat wheel on PyPI, checked by sha256);
+//   4. with --browser: Chromium for the end-to-end tests (Debian package, when missing).
+//
+// Only Node's built-in modules are used here, because this runs before npm install.
+
+import { spawnSync } from "node:child_process";
+import { createHash } from "node:crypto";
+import fs from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
+export const VENV_PYTHON = path.join(ROOT, ".venv", "bin", "python");
+const MESHCAT = {
+  version: "0.3.2",
+  wheel: "meshcat-0.3.2-py3-none-any.whl",
+  sha256: "cba0465d0e29658c48bb65d27f5c8e04ff0a1ac8ce916d65621146c06258a1c7",
+  files: { "meshcat/viewer/dist/main.min.js": "main.min.js", "meshcat/viewer/LICENSE": "LICENSE" },
+};
+
+export class SetupError extends Error {}
+
+function say(text) {
+  console.log(`setup: ${text}`);
+}
+
+function run(command, args, { what, cwd = ROOT, quiet = false } = {}) {
+  const result = spawnSync(command, args, { cwd, stdio: quiet ? ["ignore", "pipe", "pipe"] : "inherit", encoding: "utf8" });
+  if (result.error) throw new SetupError(`${what}: cannot run ${command}: ${result.error.message}`);
+  if (result.status !== 0) {
+    const detail = quiet ? `\n${(result.stdout || "") + (result.stderr || "")}`.trimEnd() : "";
+    throw new SetupError(`${what}: ${command} ${args.join(" ")} failed with exit code ${result.status}${detail}`);
+  }
+  return result.stdout;
+}
+
+function sha256(file) {
+  return createHash("sha256").update(fs.readFileSync(file)).digest("hex");
+}
+
+function stampMatches(stampFile, value) {
+  return fs.existsSync(stampFile) && fs.readFileSync(stampFile, "utf8") === value;
+}
+
+function npmPackages() {
+  const lock = path.join(ROOT, "package-lock.json");
+  const stamp = path.join(ROOT, "node_modules", ".mmlab-setup");
+  const want = sha256(lock);
+  if (stampMatches(stamp, want)) return say("npm packages: up to date");
+  say("npm packages: installing (npm ci; the offline Pyodide is about 185 MB)");
+  run("npm", ["ci", "--no-audit", "--no-fund"], { what: "npm packages" });
+  fs.writeFileSync(stamp, want);
+}
+
+function findPython() {
+  const candidates = [process.env.PYTHON, "python3", "python"].filter(Boolean);
+  for (const candidate of candidates) {
+    const probe = spawnSync(candidate, ["-c", "import sys; print('%d.%d' % sys.version_info[:2])"], { encoding: "utf8" });
+    if (probe.status === 0) {
+      const [major, minor] = probe.stdout.trim().split(".").map(Number);
+      if (major === 3 && minor >= 8) return candidate;
+      say(`${candidate} is Python ${probe.stdout.trim()}; the lab needs 3.8 or newer`);
+    }
+  }
+  throw new SetupError("no Python 3.8+ found; install python3 (with venv) or set PYTHON=/path/to/python3");
+}
+
+function pythonEnvironment() {
+  const stamp = path.join(ROOT, ".venv", ".mmlab-setup");
+  const want = sha256(path.join(ROOT, "py_core", "pyproject.toml"));
+  if (fs.existsSync(VENV_PYTHON) && stampMatches(stamp, want)) return say("Python environment (.venv): up to date");
+  if (!fs.existsSync(VENV_PYTHON)) {
+    const python = findPython();
+    say(`Python environment: creating .venv with ${python}`);
+    run(python, ["-m", "venv", path.join(ROOT, ".venv")], { what: "Python environment" });
+  }
+  say("Python environment: installing py_core (editable) with its test tools");
+  run(VENV_PYTHON, ["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-e", `${path.join(ROOT, "py_core")}[test]`],
+    { what: "Python environment" });
+  fs.writeFileSync(stamp, want);
+}
+
+function meshcatViewer() {
+  const out = path.join(ROOT, "vendor", "meshcat");
+  const stamp = path.join(out, ".mmlab-setup");
+  if (stampMatches(stamp, MESHCAT.sha256) && fs.existsSync(path.join(out, "main.min.js"))) {
+    return say(`meshcat viewer ${MESHCAT.version}: up to date`);
+  }
+  const cache = path.join(ROOT, ".cache", "wheels");
+  const wheel = path.join(cache, MESHCAT.wheel);
+  if (!fs.existsSync(wheel) || sha256(wheel) !== MESHCAT.sha256) {
+    say(`meshcat viewer: downloading meshcat ${MESHCAT.version} from PyPI (the viewer ships inside the wheel)`);
+    fs.mkdirSync(cache, { recursive: true });
+    run(VENV_PYTHON, ["-m", "pip", "download", "--quiet", "--disable-pip-version-check", "--no-deps",
+      "--only-binary", ":all:", "--dest", cache, `meshcat==${MESHCAT.version}`], { what: "meshcat viewer" });
+  }
+  const actual = sha256(wheel);
+  if (actual !== MESHCAT.sha256) {
+    throw new SetupError(`meshcat viewer: ${MESHCAT.wheel} has sha256 ${actual}, expected ${MESHCAT.sha256}; delete ${wheel} and retry`);
+  }
+  fs.mkdirSync(out, { recursive: true });
+  const extract = [
+    "import json, sys, zipfile",
+    "wheel, out, files = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])",
+    "z = zipfile.ZipFile(wheel)",
+    "[open(out + '/' + name, 'wb').write(z.read(member)) for member, name in files.items()]",
+  ].join("\n");
+  run(VENV_PYTHON, ["-c", extract, wheel, out, JSON.stringify(MESHCAT.files)], { what: "meshcat viewer", quiet: true });
+  fs.writeFileSync(stamp, MESHCAT.sha256);
+  say(`meshcat viewer ${MESHCAT.version}: extracted to vendor/meshcat`);
+}
+
+export function chromiumPath() {
+  return process.env.CHROMIUM_PATH || "/usr/bin/chromium";
+}
+
+function browser() {
+  const executable = chromiumPath();
+  if (fs.existsSync(executable)) return say(`Chromium: ${executable}`);
+  const isRoot = typeof process.getuid === "function" && process.getuid() === 0;
+  const hasApt = spawnSync("apt-get", ["--version"], { stdio: "ignore" }).status === 0;
+  if (!isRoot || !hasApt) {
+    throw new SetupError(`Chromium not found at ${executable}: install it (Debian/Ubuntu: sudo apt-get install chromium) ` +
+      "or set CHROMIUM_PATH to a Chromium or Chrome executable");
+  }
+  say("Chromium: installing the Debian package for the end-to-end tests (apt-get)");
+  run("apt-get", ["update", "-q"], { what: "Chromium", quiet: true });
+  run("apt-get", ["install", "-y", "-q", "chromium"], { what: "Chromium", quiet: true });
+  if (!fs.existsSync(executable)) throw new SetupError(`Chromium: installed, but ${executable} does not exist`);
+  say(`Chromium: installed at ${executable}`);
+}
+
+export function setup({ withBrowser = false } = {}) {
+  const [major] = process.versions.node.split(".").map(Number);
+  if (major < 20) throw new SetupError(`Node.js ${process.versions.node} is too old; the lab needs Node 20 or newer`);
+  npmPackages();
+  pythonEnvironment();
+  meshcatViewer();
+  if (withBrowser) browser();
+}
+
+if (path.resolve(process.argv[1] || "") === fileURLToPath(import.meta.url)) {
+  try {
+    setup({ withBrowser: process.argv.includes("--browser") });
+  } catch (error) {
+    console.error(`setup failed: ${error.message}`);
+    process.exit(1);
+  }
+}

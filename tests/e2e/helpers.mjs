@@ -1,0 +1,85 @@
+// Shared pieces of the end-to-end tests: the built site on a local port, headless
+// Chromium, console-error collection, and a pixel check that a canvas is not blank.
+
+import { spawnSync } from "node:child_process";
+import fs from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+import { chromium } from "playwright-core";
+import { PNG } from "pngjs";
+
+import { createServer, listen } from "../../lab/build/serve.mjs";
+
+export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
+export const SITE = process.env.MMLAB_SITE || path.join(ROOT, "build");
+export const PYTHON = process.env.MMLAB_PYTHON || path.join(ROOT, ".venv", "bin", "python");
+export const CHROMIUM = process.env.CHROMIUM_PATH || "/usr/bin/chromium";
+export const CHAPTER = "base-kinematics.html";
+export const WIDGET_STEP = "try-it-the-base-on-a-circle";
+export const RUNTIME_TIMEOUT = 90000;
+
+export async function startSite() {
+  if (!fs.existsSync(path.join(SITE, "index.html"))) throw new Error(`no built site in ${SITE}; run npm test (it builds first)`);
+  const server = createServer(SITE);
+  const address = await listen(server, { host: "127.0.0.1", port: 0 });
+  return { server, url: `http://127.0.0.1:${address.port}/`, close: () => new Promise((done) => server.close(done)) };
+}
+
+export function launchBrowser() {
+  return chromium.launch({
+    executablePath: CHROMIUM,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
+      "--disable-sync", "--no-first-run", "--disable-quic"],
+  });
+}
+
+/** A new page that records console errors and uncaught exceptions in `page.problems`. */
+export async function newPage(browser) {
+  const context = await browser.newContext({ viewport: { width: 1300, height: 1000 } });
+  const page = await context.newPage();
+  page.problems = [];
+  page.on("console", (message) => {
+    if (message.type() === "error") page.problems.push(`console error: ${message.text()}`);
+  });
+  page.on("pageerror", (error) => page.problems.push(`page error: ${error.message}`));
+  return page;
+}
+
+/** Statistics of a screenshot of `locator`: distinct colours and the spread of grey levels. */
+export async function pixelStats(locator) {
+  const png = PNG.sync.read(await locator.screenshot());
+  const colours = new Set();
+  let sum = 0, sumSq = 0, n = 0;
+  for (let i = 0; i < png.data.length; i += 4 * 7) {
+    const r = png.data[i], g = png.data[i + 1], b = png.data[i + 2];
+    colours.add((r << 16) | (g << 8) | b);
+    const grey = 0.3 * r + 0.59 * g + 0.11 * b;
+    sum += grey; sumSq += grey * grey; n++;
+  }
+  const mean = sum / n;
+  return { colours: colours.size, spread: Math.sqrt(Math.max(sumSq / n - mean * mean, 0)) };
+}
+
+/** Metrics of a scenario computed by CPython: `python -m mmlab run ... --out`. */
+export function cpythonMetrics(scenario, overrides = {}) {
+  const out = path.join(fs.mkdtempSync(path.join(ROOT, ".cache", "e2e-")), "trace.json");
+  const args = ["-m", "mmlab", "run", path.join("scenarios", scenario), "--out", out];
+  for (const [key, value] of Object.entries(overrides)) args.push("--set", `${key}=${value}`);
+  const result = spawnSync(PYTHON, args, { cwd: ROOT, encoding: "utf8" });
+  if (result.status !== 0) throw new Error(`mmlab run failed: ${result.stderr}`);
+  const trace = JSON.parse(fs.readFileSync(out, "utf8"));
+  fs.rmSync(path.dirname(out), { recursive: true, force: true });
+  return trace.metrics;
+}
+
+/** Set a control's number box and commit it (as a student pressing Enter). */
+export async function setControl(page, fieldPath, value) {
+  const box = page.locator(`.control[data-path="${fieldPath}"] .number`);
+  await box.fill(String(value));
+  await box.press("Enter");
+}
+
+export function metricText(page, key) {
+  return page.locator(`[data-metric="${key}"] .value`).textContent();
+}

@@ -1,0 +1,48 @@
+// Unit tests of the browser modules that need no DOM: the frame-to-matrix conversion of the
+// 3D view, the control range check, and the runtime choice from the URL.
+
+import assert from "node:assert/strict";
+import { test } from "node:test";
+
+import { checkValue, unitText } from "../../lab/widgets/control_panel.js";
+import { chooseRuntime } from "../../lab/runtime/client.js";
+import { poseMatrix } from "../../lab/views/meshcat_view.js";
+
+function apply(matrix, [x, y, z]) {
+  // column-major 4x4 times [x, y, z, 1]
+  return [0, 1, 2].map((r) => matrix[r] * x + matrix[4 + r] * y + matrix[8 + r] * z + matrix[12 + r]);
+}
+
+test("poseMatrix turns [x, y, z, qw, qx, qy, qz] into a column-major rigid transform", () => {
+  const half = Math.PI / 4; // a yaw of 90 degrees
+  const m = poseMatrix([1, 2, 0.5, Math.cos(half), 0, 0, Math.sin(half)]);
+  const p = apply(m, [1, 0, 0]); // the body x axis points along world +y after a 90 degree yaw
+  [1, 3, 0.5].forEach((v, i) => assert.ok(Math.abs(p[i] - v) < 1e-12, `${p} vs [1, 3, 0.5]`));
+  assert.deepEqual(m.slice(12), [1, 2, 0.5, 1]);
+  // the rotation block is orthonormal
+  const r = (i, j) => m[4 * j + i];
+  for (let a = 0; a < 3; a++) {
+    for (let b = 0; b < 3; b++) {
+      const dot = r(0, a) * r(0, b) + r(1, a) * r(1, b) + r(2, a) * r(2, b);
+      assert.ok(Math.abs(dot - (a === b ? 1 : 0)) < 1e-12);
+    }
+  }
+});
+
+test("checkValue refuses values outside the schema range, honouring exclusive bounds", () => {
+  const spec = { minimum: 0, maximum: 20, exclusive_minimum: true, exclusive_maximum: false, unit: "1/s" };
+  assert.equal(checkValue(spec, 2), null);
+  assert.equal(checkValue(spec, 20), null);
+  assert.match(checkValue(spec, 0), /outside the allowed range: > 0 and ≤ 20 1\/s/);
+  assert.match(checkValue(spec, 20.5), /outside the allowed range/);
+  assert.match(checkValue(spec, Number.NaN), /not a number/);
+  assert.equal(unitText("1/m^2"), "1/m²");
+});
+
+test("the runtime comes from the URL when valid, else from the build", () => {
+  assert.deepEqual(chooseRuntime("auto", "?runtime=bundled"), { runtime: "bundled", notice: null });
+  assert.deepEqual(chooseRuntime("bundled", ""), { runtime: "bundled", notice: null });
+  const bad = chooseRuntime("auto", "?runtime=cnd");
+  assert.equal(bad.runtime, "auto");
+  assert.match(bad.notice, /Unknown runtime "cnd"/);
+});
