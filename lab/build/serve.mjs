@@ -16,7 +16,8 @@ const TYPES = {
   ".ttf": "font/ttf", ".png": "image/png", ".svg": "image/svg+xml", ".txt": "text/plain; charset=utf-8",
 };
 
-export function createServer(dir) {
+/** A server of the folder `dir`, mounted at the URL path `prefix` ("/" or "/course/lab/"). */
+export function createServer(dir, { prefix = "/" } = {}) {
   const root = path.resolve(dir);
   return http.createServer((request, response) => {
     let pathname;
@@ -26,7 +27,11 @@ export function createServer(dir) {
       response.writeHead(400).end("bad request");
       return;
     }
-    let file = path.join(root, pathname);
+    if (!pathname.startsWith(prefix)) {
+      response.writeHead(404, { "Content-Type": "text/plain; charset=utf-8" }).end(`not found: ${pathname} (the site is at ${prefix})`);
+      return;
+    }
+    let file = path.join(root, pathname.slice(prefix.length - 1));
     if (!file.startsWith(root)) {
       response.writeHead(403).end("forbidden");
       return;

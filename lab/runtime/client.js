@@ -33,13 +33,15 @@ export function chooseRuntime(buildDefault, search) {
 }
 
 export class PythonRuntime extends EventTarget {
-  constructor({ runtime, cdnURL, bundledURL, coreURL, workerURL, versions = {}, runTimeLimitMs = 20000, probeTimeoutMs = 3000 }) {
+  constructor({ runtime, cdnURL, bundledURL, coreURL, workerURL, versions = {}, runTimeLimitMs = 20000, probeTimeoutMs = 3000,
+    loadTimeLimitMs = 120000 }) {
     super();
     this.versions = versions; // {bundled, cdn}: the distribution versions the build pinned
     this.requested = runtime;
     this.urls = { cdn: cdnURL, bundled: bundledURL, core: coreURL, worker: workerURL };
     this.runTimeLimitMs = runTimeLimitMs;
     this.probeTimeoutMs = probeTimeoutMs;
+    this.loadTimeLimitMs = loadTimeLimitMs; // a runtime that has not loaded by then is given up (auto: the next one is tried)
     this.state = "idle"; // idle | loading | ready | failed
     this.info = null;
     this.error = null;
@@ -120,7 +122,7 @@ export class PythonRuntime extends EventTarget {
     };
     const indexURL = new URL(runtime === "cdn" ? this.urls.cdn : this.urls.bundled, document.baseURI).href;
     const coreURL = new URL(this.urls.core, document.baseURI).href;
-    return this.send({ type: "init", runtime, indexURL, coreURL }, null);
+    return this.send({ type: "init", runtime, indexURL, coreURL }, this.loadTimeLimitMs, "loading");
   }
 
   receive(message) {
@@ -137,18 +139,17 @@ export class PythonRuntime extends EventTarget {
     else waiting.resolve({ response: JSON.parse(message.response), elapsedMs: message.elapsedMs });
   }
 
-  send(message, timeLimitMs) {
+  send(message, timeLimitMs, what = "run") {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       const waiting = { resolve, reject, timer: null };
-      if (timeLimitMs) {
-        waiting.timer = setTimeout(() => {
-          this.pending.delete(id);
-          this.terminate();
-          this.setState("idle", { info: null });
-          reject(new RuntimeError("timeout", `went over the ${Number((timeLimitMs / 1000).toPrecision(3))} s time limit`));
-        }, timeLimitMs);
-      }
+      waiting.timer = setTimeout(() => {
+        this.pending.delete(id);
+        this.terminate();
+        if (what === "run") this.setState("idle", { info: null });
+        reject(new RuntimeError("timeout", `went over the ${Number((timeLimitMs / 1000).toPrecision(3))} s time limit` +
+          (what === "run" ? "" : " for loading")));
+      }, timeLimitMs);
       this.pending.set(id, waiting);
       this.worker.postMessage({ ...message, id });
     });

@@ -26,9 +26,13 @@ function progress(stage) {
   post({ type: "progress", stage });
 }
 
+// One line for the page: a Python traceback becomes its last line ("ModuleNotFoundError: ...").
 function describe(error) {
-  if (error && error.message) return String(error.message);
-  return String(error);
+  const text = String(error && error.message ? error.message : error);
+  if (!text.includes("Traceback")) return text;
+  const lines = text.trim().split("\n").map((line) => line.trim()).filter(Boolean);
+  const raised = lines.filter((line) => /^[A-Za-z_.]*(Error|Exception|Exit|Interrupt)\b/.test(line));
+  return (raised.length ? raised[raised.length - 1] : lines[lines.length - 1]);
 }
 
 async function init({ id, runtime, indexURL, coreURL }) {
@@ -43,6 +47,11 @@ async function init({ id, runtime, indexURL, coreURL }) {
     pyodide = await loadPyodide({ indexURL });
     progress("Loading NumPy");
     await pyodide.loadPackage(["numpy"]);
+    try {
+      pyodide.runPython("import numpy");
+    } catch (error) {
+      throw new Error(`NumPy did not load from ${indexURL} (${describe(error)})`);
+    }
     progress("Loading the lab core (mmlab)");
     const reply = await fetch(coreURL);
     if (!reply.ok) throw new Error(`cannot fetch the lab core ${coreURL}: HTTP ${reply.status}`);

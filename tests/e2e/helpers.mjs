@@ -19,11 +19,12 @@ export const CHAPTER = "base-kinematics.html";
 export const WIDGET_STEP = "try-it-the-base-on-a-circle";
 export const RUNTIME_TIMEOUT = 90000;
 
-export async function startSite() {
+/** The built site on a free local port, mounted at `prefix`; `url` ends with the prefix. */
+export async function startSite({ prefix = "/" } = {}) {
   if (!fs.existsSync(path.join(SITE, "index.html"))) throw new Error(`no built site in ${SITE}; run npm test (it builds first)`);
-  const server = createServer(SITE);
+  const server = createServer(SITE, { prefix });
   const address = await listen(server, { host: "127.0.0.1", port: 0 });
-  return { server, url: `http://127.0.0.1:${address.port}/`, close: () => new Promise((done) => server.close(done)) };
+  return { server, url: `http://127.0.0.1:${address.port}${prefix}`, close: () => new Promise((done) => server.close(done)) };
 }
 
 export function launchBrowser() {

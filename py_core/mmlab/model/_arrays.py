@@ -40,6 +40,11 @@ def check_positive(value, name):
 
 def stack_last(*components):
     """Stack broadcastable arrays along a new last axis: (...,) x k -> (..., k)."""
+    for component in components:
+        if getattr(component, "ndim", 0):
+            break
+    else:  # all scalars: the common case inside a closed-loop run, and the fastest to build
+        return np.array(components, dtype=float)
     shape = np.broadcast(*components).shape if len(components) > 1 else np.shape(components[0])
     out = np.empty(shape + (len(components),))
     for index, component in enumerate(components):
