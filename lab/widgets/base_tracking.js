@@ -63,15 +63,17 @@ export class BaseTrackingWidget {
       <p class="widget-status" role="status" aria-live="polite"></p>
       <p class="widget-notice" role="alert" hidden></p>
       <div class="widget-grid">
-        <figure class="view-3d"><div class="meshcat-host"></div>
-          <figcaption>3D view: the base (grey body, dark tracks, orange nose) and the reference robot (red outline) on the reference path (red); the base's path in teal.
-          <button type="button" class="reset-view">Reset view</button></figcaption></figure>
-        <figure class="plot-errors"></figure>
-        <figure class="plot-path"></figure>
-      </div>
-      <div class="widget-bottom">
-        <div class="controls-host"></div>
-        <dl class="metrics"></dl>
+        <div class="widget-main">
+          <figure class="view-3d"><div class="meshcat-host"></div>
+            <figcaption>3D view: the base (grey body, dark tracks, orange nose) and the reference robot (red outline) on the reference path (red); the base's path in teal.
+            <button type="button" class="reset-view">Reset view</button></figcaption></figure>
+          <div class="controls-host"></div>
+        </div>
+        <div class="widget-side">
+          <dl class="metrics"></dl>
+          <figure class="plot-errors"></figure>
+          <figure class="plot-path"></figure>
+        </div>
       </div>
       <div class="widget-actions"><button type="button" class="stop-run" hidden>Stop the run</button></div>`;
     this.status = this.root.querySelector(".widget-status");
