@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=scenario.schema.json
 # The tracked base following a circle under Kanayama backstepping (thesis eq. 7.7),
 # started off the path so that convergence is visible (digest gap G17).
 # Every number carries its provenance: thesis (with ref) or assumed (with why).

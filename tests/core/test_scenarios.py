@@ -171,3 +171,11 @@ def test_cli_bad_input_exits_2_without_traceback(args, needle):
     result = run_cli(*args)
     assert result.returncode == 2
     assert needle in result.stderr and "Traceback" not in result.stderr
+
+
+def test_committed_json_schema_is_current():
+    # editors validate scenario files against scenarios/scenario.schema.json (see the file's first line)
+    with open(SCENARIOS / "scenario.schema.json") as handle:
+        committed = json.load(handle)
+    assert committed == export_json_schema(), (
+        "scenarios/scenario.schema.json is stale: run .venv/bin/python -m mmlab schema --out scenarios/scenario.schema.json")
