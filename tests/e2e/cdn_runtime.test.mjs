@@ -7,26 +7,16 @@
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import path from "node:path";
-import { after, before, test } from "node:test";
+import { test } from "node:test";
 
-import { CHAPTER, launchBrowser, newPage, ROOT, RUNTIME_TIMEOUT, SITE, startSite, WIDGET_STEP } from "./helpers.mjs";
+import { CHAPTER, newPage, ROOT, RUNTIME_TIMEOUT, SITE, siteAndBrowser, WIDGET_STEP } from "./helpers.mjs";
 
 const config = JSON.parse(/<script type="application\/json" id="mmlab-config">(.*?)<\/script>/s
   .exec(fs.readFileSync(path.join(SITE, CHAPTER), "utf8"))[1]);
 const MIRROR = path.join(ROOT, "node_modules", "pyodide");
 const TYPES = { ".js": "text/javascript", ".wasm": "application/wasm", ".json": "application/json", ".zip": "application/zip" };
 
-let site, browser;
-
-before(async () => {
-  site = await startSite();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await site?.close();
-});
+const shared = siteAndBrowser();
 
 async function mirrorCdn(page) {
   const served = [];
@@ -48,9 +38,9 @@ test("the pinned CDN version is the npm mirror's version", () => {
 });
 
 test("runtime=cdn boots the modern Pyodide in the worker and reports what failed", async () => {
-  const page = await newPage(browser);
+  const page = await newPage(shared.browser);
   const served = await mirrorCdn(page);
-  await page.goto(`${site.url}${CHAPTER}?runtime=cdn#${WIDGET_STEP}`);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=cdn#${WIDGET_STEP}`);
   await page.waitForSelector("#runtime-status[data-state='failed']", { timeout: RUNTIME_TIMEOUT });
   assert.ok(served.includes("pyodide.js") && served.includes("pyodide.asm.wasm") && served.includes("python_stdlib.zip"),
     `files served: ${served}`);
@@ -63,9 +53,9 @@ test("runtime=cdn boots the modern Pyodide in the worker and reports what failed
 });
 
 test("auto falls back to the bundled runtime when the CDN runtime fails to load", async () => {
-  const page = await newPage(browser);
+  const page = await newPage(shared.browser);
   await mirrorCdn(page);
-  await page.goto(`${site.url}${CHAPTER}#${WIDGET_STEP}`);
+  await page.goto(`${shared.site.url}${CHAPTER}#${WIDGET_STEP}`);
   await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
   assert.equal(await page.locator("#runtime-status").getAttribute("data-runtime"), "bundled");
   await page.context().close();

@@ -4,26 +4,16 @@
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import path from "node:path";
-import { after, before, test } from "node:test";
+import { test } from "node:test";
 
-import { CHAPTER, launchBrowser, metricText, newPage, pixelStats, RUNTIME_TIMEOUT, setControl, SITE, startSite, WIDGET_STEP } from "./helpers.mjs";
+import { CHAPTER, metricText, newPage, openReadyChapter, pixelStats, RUNTIME_TIMEOUT, setControl, SITE, siteAndBrowser, WIDGET_STEP } from "./helpers.mjs";
 
-let site, browser;
+const shared = siteAndBrowser();
 const baked = JSON.parse(fs.readFileSync(path.join(SITE, "data", "base-kinematics--circle.json"), "utf8"));
 
-before(async () => {
-  site = await startSite();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await site?.close();
-});
-
 test("the index lists the chapters with links that work", async () => {
-  const page = await newPage(browser);
-  await page.goto(site.url);
+  const page = await newPage(shared.browser);
+  await page.goto(shared.site.url);
   const link = page.locator(`ol.chapters a[href="${CHAPTER}"]`);
   assert.match(await link.textContent(), /The tracked base: kinematics and the nonholonomic constraint/);
   await link.click();
@@ -33,8 +23,8 @@ test("the index lists the chapters with links that work", async () => {
 });
 
 test("a chapter reads step by step: deep links, previous/next, progress", async () => {
-  const page = await newPage(browser);
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled#the-nonholonomic-constraint`);
+  const page = await newPage(shared.browser);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#the-nonholonomic-constraint`);
   const current = page.locator("section.step.current");
   assert.equal(await current.getAttribute("id"), "the-nonholonomic-constraint");
   assert.equal(await page.locator("section.step:visible").count(), 1);
@@ -46,7 +36,7 @@ test("a chapter reads step by step: deep links, previous/next, progress", async 
   assert.equal(await page.locator(".step-progress .current").textContent(), "5");
   await page.locator("section.step.current .step-nav a.prev").click();
   await page.waitForFunction(() => location.hash === "#the-nonholonomic-constraint");
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled#step-2`);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#step-2`);
   assert.equal(await page.locator("section.step.current").getAttribute("id"), "track-rates-and-the-body-velocity");
   // visited steps are marked in the step list, and survive a reload
   await page.reload();
@@ -59,13 +49,13 @@ test("a chapter reads step by step: deep links, previous/next, progress", async 
 });
 
 test("the baked run shows before Python loads; a control change re-runs it live", async () => {
-  const page = await newPage(browser);
+  const page = await newPage(shared.browser);
   let release;
   const gate = new Promise((resolve) => { release = resolve; });
   // hold the runtime's WebAssembly until the baked view has been checked
   let held = 0;
   await page.context().route("**/pyodide/0.17.1/pyodide.asm.wasm", async (route) => { held++; await gate; await route.continue(); });
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
   const widget = page.locator(".widget[data-widget='base-tracking']");
   await widget.locator("[data-metric='tracking_error_final']").waitFor();
   assert.equal(await widget.getAttribute("data-origin"), "baked");
@@ -109,9 +99,7 @@ test("the baked run shows before Python loads; a control change re-runs it live"
 });
 
 test("out-of-range values are refused with the allowed range; divergence is reported", async () => {
-  const page = await newPage(browser);
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
-  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+  const page = await openReadyChapter(shared);
   const widget = page.locator(".widget");
   const k1 = widget.locator(".control[data-path='controller.gains.K1']");
   await setControl(page, "controller.gains.K1", 25);
@@ -134,9 +122,7 @@ test("out-of-range values are refused with the allowed range; divergence is repo
 });
 
 test("a stopped run keeps the last good result and the runtime comes back", async () => {
-  const page = await newPage(browser);
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
-  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+  const page = await openReadyChapter(shared);
   const widget = page.locator(".widget");
   const before = await metricText(page, "tracking_error_final");
   // a long, fine-stepped run (130000 steps) that a click stops long before it ends
@@ -160,9 +146,9 @@ test("a stopped run keeps the last good result and the runtime comes back", asyn
 });
 
 test("without any runtime the page keeps the baked run and says so", async () => {
-  const page = await newPage(browser);
+  const page = await newPage(shared.browser);
   await page.context().route("**/pyodide/0.17.1/pyodide.js", (route) => route.fulfill({ status: 404, body: "gone" }));
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
   await page.waitForSelector("#runtime-status[data-state='failed']", { timeout: RUNTIME_TIMEOUT });
   assert.match(await page.locator("#runtime-status").textContent(), /unavailable .* The page keeps showing the baked runs\./);
   assert.equal(await page.locator(".widget").getAttribute("data-origin"), "baked");
@@ -172,11 +158,11 @@ test("without any runtime the page keeps the baked run and says so", async () =>
 });
 
 test("auto falls back to the bundled runtime within seconds when the CDN is unreachable", async () => {
-  const page = await newPage(browser);
+  const page = await newPage(shared.browser);
   await page.context().route("https://cdn.jsdelivr.net/**", (route) => route.abort("internetdisconnected"));
   const started = Date.now();
   const bundledRequested = page.waitForRequest("**/pyodide/0.17.1/pyodide.js", { timeout: RUNTIME_TIMEOUT });
-  await page.goto(`${site.url}${CHAPTER}#${WIDGET_STEP}`);
+  await page.goto(`${shared.site.url}${CHAPTER}#${WIDGET_STEP}`);
   await bundledRequested;
   const fallbackMs = Date.now() - started;
   assert.ok(fallbackMs < 5000, `the bundled runtime was requested only after ${fallbackMs} ms`);
@@ -186,9 +172,9 @@ test("auto falls back to the bundled runtime within seconds when the CDN is unre
 });
 
 test("an unknown runtime in the URL is named, and the build's default is used", async () => {
-  const page = await newPage(browser);
+  const page = await newPage(shared.browser);
   await page.context().route("https://cdn.jsdelivr.net/**", (route) => route.abort("internetdisconnected"));
-  await page.goto(`${site.url}${CHAPTER}?runtime=fast#${WIDGET_STEP}`);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=fast#${WIDGET_STEP}`);
   assert.match(await page.locator("#runtime-status .notice").textContent(),
     /Unknown runtime "fast" in the URL; allowed: auto, cdn, bundled\. Using "auto"\./);
   await page.context().close();

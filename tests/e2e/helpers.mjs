@@ -6,6 +6,8 @@ import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
+import { after, before } from "node:test";
+
 import { chromium } from "playwright-core";
 import { PNG } from "pngjs";
 
@@ -83,4 +85,33 @@ export async function setControl(page, fieldPath, value) {
 
 export function metricText(page, key) {
   return page.locator(`[data-metric="${key}"] .value`).textContent();
+}
+
+/**
+ * Register before/after hooks that start the site and a browser; returns {site, browser}, filled
+ * once started.  A file's own before hook may await `shared.start()` (it starts them only once).
+ */
+export function siteAndBrowser(options) {
+  let starting = null;
+  const shared = {
+    start: () => (starting = starting || (async () => {
+      shared.site = await startSite(options);
+      shared.browser = await launchBrowser();
+    })()),
+  };
+  before(() => shared.start());
+  after(async () => {
+    await shared.browser?.close();
+    await shared.site?.close();
+  });
+  return shared;
+}
+
+/** A new page on the widget's step of the first chapter, once Python is ready (bundled runtime). */
+export async function openReadyChapter(shared) {
+  await shared.start();
+  const page = await newPage(shared.browser);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
+  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+  return page;
 }

@@ -4,24 +4,16 @@
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import path from "node:path";
-import { after, before, test } from "node:test";
+import { before, test } from "node:test";
 
-import { CHAPTER, cpythonMetrics, launchBrowser, newPage, RUNTIME_TIMEOUT, SITE, startSite } from "./helpers.mjs";
+import { cpythonMetrics, openReadyChapter, SITE, siteAndBrowser } from "./helpers.mjs";
 
-let site, browser, page;
+const shared = siteAndBrowser();
+let page;
 const baked = JSON.parse(fs.readFileSync(path.join(SITE, "data", "base-kinematics--circle.json"), "utf8"));
 
 before(async () => {
-  site = await startSite();
-  browser = await launchBrowser();
-  page = await newPage(browser);
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled`);
-  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
-});
-
-after(async () => {
-  await browser?.close();
-  await site?.close();
+  page = await openReadyChapter(shared);
 });
 
 function runInPage(overrides) {

@@ -3,30 +3,20 @@
 // shows its baked run, loads Python and re-runs live.
 
 import assert from "node:assert/strict";
-import { after, before, test } from "node:test";
+import { test } from "node:test";
 
-import { CHAPTER, launchBrowser, metricText, newPage, RUNTIME_TIMEOUT, setControl, startSite, WIDGET_STEP } from "./helpers.mjs";
+import { CHAPTER, metricText, newPage, RUNTIME_TIMEOUT, setControl, siteAndBrowser, WIDGET_STEP } from "./helpers.mjs";
 
-let site, browser;
-
-before(async () => {
-  site = await startSite({ prefix: "/courses/mm-lab/" });
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await site?.close();
-});
+const shared = siteAndBrowser({ prefix: "/courses/mm-lab/" });
 
 test("the site works from a sub-path of a static host", async () => {
-  const page = await newPage(browser);
+  const page = await newPage(shared.browser);
   const missing = [];
   page.on("response", (response) => { if (response.status() >= 400) missing.push(response.url()); });
-  await page.goto(`${site.url}index.html`);
+  await page.goto(`${shared.site.url}index.html`);
   await page.locator(`a[href="${CHAPTER}"]`).first().click();
   await page.waitForURL(`**/courses/mm-lab/${CHAPTER}`);
-  await page.goto(`${site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
   await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
   const before = await metricText(page, "tracking_error_rms");
   await setControl(page, "controller.gains.K3", 1.0);
