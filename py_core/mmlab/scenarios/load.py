@@ -139,8 +139,8 @@ def read_yaml(path):
     """The parsed YAML of the file at ``path``; ScenarioError when it cannot be read or parsed."""
     try:
         import yaml
-    except ImportError:  # pragma: no cover - PyYAML is a dependency of the CLI extra
-        raise ScenarioError([Problem("", None, "reading YAML needs PyYAML: pip install 'mmlab[cli]'")], str(path))
+    except ImportError:  # pragma: no cover - PyYAML is a dependency under CPython
+        raise ScenarioError([Problem("", None, "reading YAML needs PyYAML: pip install pyyaml")], str(path))
     try:
         with open(str(path), "r", encoding="utf-8") as handle:
             return yaml.safe_load(handle)
