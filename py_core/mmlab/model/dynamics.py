@@ -416,18 +416,34 @@ def constrained_accelerations(q, qdot, tau, params, disturbance=None):
     qdot = as_float_array(qdot, "qdot", (N_Q,))
     tau = as_float_array(tau, "tau", (N_NU,))
     drive = tau if disturbance is None else tau + as_float_array(disturbance, "disturbance", (N_NU,))
-    e = input_matrix(q, params)
-    rates = (np.swapaxes(e, -1, -2) @ qdot[..., np.newaxis])[..., 0]
-    f = ((e @ (drive - actuator_friction(rates, params))[..., np.newaxis])[..., 0] - bias_unchecked(q, qdot, params))
-    mass = mass_matrix_unchecked(q, params)
-    a = constraint_matrix(q)[..., 0, :]
-    a_rate = constraint_matrix_rate(q, qdot)[..., 0, :]
+    return constrained_accelerations_unchecked(q, qdot, drive, params)
+
+
+def constrained_accelerations_unchecked(q, qdot, drive, params):
+    """:func:`constrained_accelerations` without argument checks; ``drive`` = tau + tau_d."""
+    g = mobile_geometry_unchecked(q, params)
+    jac = point_mass_jacobians_unchecked(q, params, g)
+    m = masses(params)
+    mass = _weighted_gram(jac, m, jac) + rotational_mass_matrix(params)
+    acc = velocity_product_accelerations_unchecked(q, qdot, params, g) + params.g * E_Z
+    bias_force = np.einsum("...kin,k,...ki->...n", jac, m, acc)
+    # E (drive - friction), written out: E^T qdot gives the actuator rates (see input_matrix)
+    r, w = params.wheel_radius, params.track_width
+    forward_speed = qdot[..., 0] * g.ct + qdot[..., 1] * g.st
+    rates = np.concatenate(((forward_speed + 0.5 * w * qdot[..., 2])[..., np.newaxis] / r,
+                            (forward_speed - 0.5 * w * qdot[..., 2])[..., np.newaxis] / r, qdot[..., 3:]), axis=-1)
+    actuator = drive - actuator_friction(rates, params)
+    push = (actuator[..., 0] + actuator[..., 1]) / r
+    f = np.concatenate(((push * g.ct)[..., np.newaxis], (push * g.st)[..., np.newaxis],
+                        (0.5 * w * (actuator[..., 0] - actuator[..., 1]) / r)[..., np.newaxis], actuator[..., 2:]),
+                       axis=-1) - bias_force
+    a = np.zeros(q.shape)
+    a[..., 0], a[..., 1] = -g.st, g.ct
+    a_rate_qdot = -qdot[..., 2] * (g.ct * qdot[..., 0] + g.st * qdot[..., 1])
     active = N_Q if params.has_arm else N_Q - 3
-    m = mass[..., :active, :active]
-    m_inv_f = np.linalg.solve(m, f[..., :active, np.newaxis])[..., 0]
-    m_inv_a = np.linalg.solve(m, a[..., :active, np.newaxis])[..., 0]
-    lam = -(np.sum(a[..., :active] * m_inv_f, axis=-1) + np.sum(a_rate * qdot, axis=-1)) / np.sum(
-        a[..., :active] * m_inv_a, axis=-1)
+    both = np.linalg.solve(mass[..., :active, :active], np.stack((f[..., :active], a[..., :active]), axis=-1))
+    m_inv_f, m_inv_a = both[..., 0], both[..., 1]
+    lam = -(np.sum(a[..., :active] * m_inv_f, axis=-1) + a_rate_qdot) / np.sum(a[..., :active] * m_inv_a, axis=-1)
     qddot = np.zeros(q.shape)
     qddot[..., :active] = m_inv_f + lam[..., np.newaxis] * m_inv_a
     return qddot, lam

@@ -217,6 +217,22 @@ class Choice(object):
         return {"description": self.doc, "enum": list(self.options)}
 
 
+class Flag(object):
+    """true or false."""
+
+    def __init__(self, doc):
+        self.doc = doc
+
+    def validate(self, data, path, out):
+        if not isinstance(data, bool):
+            out.problems.append(Problem(path, data, "must be true or false"))
+            return None
+        return data
+
+    def json_schema(self):
+        return {"description": self.doc, "type": "boolean"}
+
+
 class Text(object):
     """Free text."""
 
@@ -287,6 +303,8 @@ def _describe(field):
         return "a number " + field.range_text() + " with its provenance"
     if isinstance(field, Choice):
         return "one of: " + ", ".join(field.options)
+    if isinstance(field, Flag):
+        return "true or false"
     if isinstance(field, Section):
         return "a section with fields: " + ", ".join(field.fields)
     return "text"

@@ -10,7 +10,10 @@ from __future__ import annotations
 
 import math
 
-from .fields import Choice, Problem, Quantity, Section, Text
+from ..control.open_loop import PROFILES
+from ..params import FIELDS as PARAM_FIELDS
+from ..params import PRESETS
+from .fields import Choice, Flag, Problem, Quantity, Section, Text
 
 THESIS_SPEED_LIMIT = 5.0 / 3.6  # m/s; thesis section 4.1 assumption 1: vehicle speed below 5 km/h
 MAX_STEPS = 200000  # fixed steps per run; keeps a run (and its trace) to a few seconds and megabytes
@@ -68,19 +71,87 @@ BASE_KINEMATIC = Section({
     }, "How the run is simulated."),
 }, "A base-only kinematic tracking scenario.", optional=("description",))
 
-SCHEMAS = {"base_kinematic": BASE_KINEMATIC}
+_PARAM_MAXIMA = {"m": 10.0, "kg": 10000.0, "kg m^2": 10000.0, "m/s^2": 100.0, "N m s/rad": 10000.0, "N m": 10000.0,
+                 "rad/s": 100.0}
+
+ROBOT_PRESET = Section({
+    "preset": Choice(list(PRESETS), "The parameter set to start from (mmlab.params): Table 8.1 and stated assumptions."),
+    "parameters": Section({
+        name: Quantity(unit, description[0].upper() + description[1:] + ".", low, _PARAM_MAXIMA[unit],
+                       exclusive_minimum=exclusive, label=name)
+        for name, unit, low, exclusive, description in PARAM_FIELDS
+    }, "Values that replace the preset's, each with its own provenance.", optional=[f[0] for f in PARAM_FIELDS]),
+}, "The robot: a preset, and any parameters changed from it.", optional=("parameters",))
+
+
+def _joint_section(doc, units, low, high, labels=None):
+    names = ("x", "y", "theta", "q1", "q2", "q3") if len(units) == 6 else ("v", "omega", "dq1", "dq2", "dq3")
+    return Section({name: Quantity(unit, "{} {}.".format(doc, name), low, high, label=(labels or {}).get(name, name),
+                                   step=0.01)
+                    for name, unit in zip(names, units)}, doc + ".")
+
+
+_ZETA = ("distance", "heading", "q1", "q2", "q3")
+
+
+def _zeta_section(doc, units, low, high):
+    return Section({name: Quantity(unit, "{}: {}.".format(doc, name), low, high, label=name, step=0.01)
+                    for name, unit in zip(_ZETA, units)}, doc + ".")
+
+
+MM_DYNAMIC = Section({
+    "kind": Choice(["mm_dynamic"], "The mobile manipulator driven by actuator torques (reduced Lagrange dynamics)."),
+    "title": Text("Title shown on pages and in reports."),
+    "description": Text("What the scenario shows, in a sentence or two."),
+    "robot": ROBOT_PRESET,
+    "initial": Section({
+        "q": _joint_section("Initial configuration", ("m", "m", "rad", "rad", "rad", "rad"), -100.0, 100.0),
+        "nu": _joint_section("Initial reduced velocity", ("m/s", "rad/s", "rad/s", "rad/s", "rad/s"), -10.0, 10.0),
+    }, "The state at t = 0."),
+    "controller": Section({
+        "type": Choice(["open_loop", "joint_pd"], "Open-loop torques, or joint-space PD with gravity compensation."),
+        "profile": Choice(list(PROFILES), "Open loop: the time profile of the torques."),
+        "start": Quantity("s", "Open loop, pulse: when the pulse starts.", 0.0, 600.0, label="pulse start", step=0.01),
+        "duration": Quantity("s", "Open loop, pulse: how long it lasts.", 0.0, 600.0, exclusive_minimum=True,
+                             label="pulse length", step=0.01),
+        "frequency": Quantity("Hz", "Open loop, sine: its frequency.", 0.0, 50.0, exclusive_minimum=True,
+                              label="frequency", step=0.01),
+        "amplitude": Section({name: Quantity("N m", "Open loop: torque amplitude at {}.".format(name), -500.0, 500.0,
+                                             label=name, step=0.1)
+                              for name in ("tau_R", "tau_L", "tau1", "tau2", "tau3")},
+                             "Open loop: the torque amplitude at each actuator."),
+        "setpoint": _zeta_section("PD setpoint", ("m", "rad", "rad", "rad", "rad"), -100.0, 100.0),
+        "kp": _zeta_section("PD stiffness", ("N/m", "N m/rad", "N m/rad", "N m/rad", "N m/rad"), 0.0, 1.0e5),
+        "kd": _zeta_section("PD damping", ("N s/m", "N m s/rad", "N m s/rad", "N m s/rad", "N m s/rad"), 0.0, 1.0e4),
+        "gravity_compensation": Flag("PD: add the model's gravity torques Gbar(q)."),
+    }, "How the actuator torques are chosen.",
+        optional=("profile", "start", "duration", "frequency", "amplitude", "setpoint", "kp", "kd",
+                  "gravity_compensation")),
+    "simulation": Section({
+        "duration": Quantity("s", "Simulated time.", 0.0, 600.0, exclusive_minimum=True, label="duration"),
+        "dt": Quantity("s", "RK4 step; the controller is sampled once per step (zero-order hold).", 0.0001, 0.05,
+                       label="time step", step=0.0005),
+        "model": Choice(["reduced", "constrained", "both"],
+                        "Which model to integrate: the reduced model (5.53), the constrained one with its "
+                        "Lagrange multiplier (5.45), or both side by side."),
+        "velocity_bound": Quantity("m/s or rad/s", "A run whose largest reduced velocity exceeds this is stopped as "
+                                                   "diverged.", 0.0, 1000.0, exclusive_minimum=True,
+                                   label="divergence bound"),
+    }, "How the run is simulated."),
+}, "The mobile manipulator under torques.", optional=("description",))
+
+SCHEMAS = {"base_kinematic": BASE_KINEMATIC, "mm_dynamic": MM_DYNAMIC}
+
+CONTROLLER_FIELDS = {
+    "open_loop": {"always": ("profile", "amplitude"), "pulse": ("start", "duration"), "sine": ("frequency",)},
+    "joint_pd": {"always": ("setpoint", "kp", "kd", "gravity_compensation")},
+}
 
 
 def cross_checks_base_kinematic(values):
     """Constraints between fields of a base_kinematic scenario: (problems, warnings)."""
     problems, warnings = [], []
-    sim = values["simulation"]
-    steps = sim["duration"] / sim["dt"]
-    if steps > MAX_STEPS:
-        problems.append(Problem("simulation.dt", sim["dt"], (
-            "with duration {:g} s this is {:.0f} steps; at most {} are allowed "
-            "(raise dt to at least {:g} s or shorten the run)").format(
-                sim["duration"], steps, MAX_STEPS, sim["duration"] / MAX_STEPS)))
+    _step_count(values, problems)
     ref = values["reference"]
     speed = ref["radius"] * ref["angular_rate"]
     if speed > THESIS_SPEED_LIMIT:
@@ -90,7 +161,52 @@ def cross_checks_base_kinematic(values):
     return problems, warnings
 
 
-CROSS_CHECKS = {"base_kinematic": cross_checks_base_kinematic}
+def _step_count(values, problems):
+    sim = values["simulation"]
+    steps = sim["duration"] / sim["dt"]
+    if steps > MAX_STEPS:
+        problems.append(Problem("simulation.dt", sim["dt"], (
+            "with duration {:g} s this is {:.0f} steps; at most {} are allowed "
+            "(raise dt to at least {:g} s or shorten the run)").format(
+                sim["duration"], steps, MAX_STEPS, sim["duration"] / MAX_STEPS)))
+
+
+def cross_checks_mm_dynamic(values):
+    """A controller's fields must match its type: the needed ones present, the others absent (never ignored)."""
+    problems, warnings = [], []
+    _step_count(values, problems)
+    controller = values["controller"]
+    kind = controller["type"]
+    rules = CONTROLLER_FIELDS[kind]
+    needed = set(rules["always"])
+    if kind == "open_loop" and controller.get("profile") in rules:
+        needed |= set(rules[controller["profile"]])
+    for name in sorted(needed - set(controller)):
+        problems.append(Problem("controller." + name, None, "needed by a {} controller{}".format(
+            kind, " with a {} profile".format(controller.get("profile")) if name in ("start", "duration", "frequency")
+            else ""), missing=True))
+    for name in sorted(set(controller) - needed - {"type"}):
+        problems.append(Problem("controller." + name, controller[name], "not used by a {} controller{}; remove it".format(
+            kind, " with a {} profile".format(controller.get("profile")) if kind == "open_loop" else "")))
+    try:
+        robot_params(values)
+    except ValueError as error:
+        problems.append(Problem("robot.parameters", None, str(error)))
+    return problems, warnings
+
+
+def robot_params(values, provenance=None):
+    """The Params of a scenario's robot section: the preset with the listed parameters replaced."""
+    robot = values["robot"]
+    base = PRESETS[robot["preset"]]
+    changes = robot.get("parameters") or {}
+    if not changes:
+        return base
+    tags = {name: (provenance or {}).get("robot.parameters." + name) for name in changes}
+    return base.replace(provenance=tags, **changes)
+
+
+CROSS_CHECKS = {"base_kinematic": cross_checks_base_kinematic, "mm_dynamic": cross_checks_mm_dynamic}
 
 
 def export_json_schema():

@@ -119,9 +119,9 @@ def base_metrics(t, error, status):
     }
 
 
-RUNNERS = {"base_kinematic": run_base_kinematic}
-
-
 def run(scenario):
     """Run a validated scenario; returns a Trace."""
-    return RUNNERS[scenario.kind](scenario)
+    from .mobile_manipulator import run_mm_dynamic
+
+    runners = {"base_kinematic": run_base_kinematic, "mm_dynamic": run_mm_dynamic}
+    return runners[scenario.kind](scenario)
