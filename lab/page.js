@@ -3,9 +3,9 @@
 import { ChapterSteps } from "./chapter/steps.js";
 import { chooseRuntime, PythonRuntime } from "./runtime/client.js";
 import { RuntimeStatus } from "./views/runtime_status.js";
-import { BaseTrackingWidget } from "./widgets/base_tracking.js";
+import { ScenarioWidget } from "./widgets/scenario_widget.js";
 
-const WIDGETS = { "base-tracking": BaseTrackingWidget };
+const WIDGETS = { scenario: ScenarioWidget };
 
 const config = JSON.parse(document.getElementById("mmlab-config").textContent);
 const article = document.querySelector("article.chapter");

@@ -99,6 +99,7 @@ function bakeWidget(options, out, page, widget) {
   const name = `${page.slug}--${widget.id}.json`;
   const args = ["bake", scenario, "--out", path.join(out, "data", name)];
   for (const control of widget.controls || []) args.push("--control", control);
+  for (const view of widget.views || []) args.push("--view", view);
   python(options, args, where);
   return `data/${name}`;
 }

@@ -6,9 +6,10 @@
 // inside code.  A fenced block with the info string `widget` declares a widget:
 //
 //   ```widget
-//   type: base-tracking
+//   type: scenario
 //   id: circle
 //   scenario: base_circle.yaml
+//   views: [3d, metrics, errors, path]        (optional: the scenario kind's views, in order)
 //   controls: [controller.gains.K1, reference.radius]
 //   ```
 
@@ -22,7 +23,8 @@ export class PageError extends Error {
   }
 }
 
-const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", controls: "array", caption: "string" };
+const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", views: "array", controls: "array", caption: "string" };
+export const WIDGET_TYPES = ["scenario"];
 const FRONT_KEYS = { title: "string", order: "number", summary: "string", slug: "string" };
 
 function checkKeys(object, allowed, where, file, line) {
@@ -165,6 +167,9 @@ export function createRenderer() {
     }
     checkKeys(spec, WIDGET_KEYS, "widget", env.file, line);
     for (const key of ["type", "id", "scenario"]) if (!spec[key]) throw new PageError(env.file, line, `widget needs "${key}"`);
+    if (!WIDGET_TYPES.includes(spec.type)) {
+      throw new PageError(env.file, line, `widget type "${spec.type}" is unknown; allowed: ${WIDGET_TYPES.join(", ")}`);
+    }
     spec.line = line;
     env.widgets.push(spec);
     return `@@WIDGET${env.widgets.length - 1}@@`;

@@ -1,11 +1,14 @@
-// Play/pause, a time scrubber and a speed choice for a recorded run.
-// It only moves through the recorded frame times and tells listeners which frame to show.
+// Play/pause, a scrubber and a speed choice for a recorded run (over time, or over the
+// parameter of a motion).  It only moves through the recorded frame values and tells
+// listeners which frame to show.
 
 const SPEEDS = [0.5, 1, 2, 4];
 
 export class Playback {
-  constructor(container, { onFrame, speed = 2 }) {
+  constructor(container, { onFrame, speed = 2, label = "t", unit = "s" }) {
     this.onFrame = onFrame;
+    this.label = label;
+    this.unit = unit;
     this.times = [0];
     this.index = 0;
     this.playing = false;
@@ -15,7 +18,7 @@ export class Playback {
     this.root.innerHTML = `
       <button type="button" class="play" aria-label="Play">Play</button>
       <input type="range" class="scrubber" min="0" max="0" step="1" value="0" aria-label="Time">
-      <output class="time">t = 0.00 s</output>
+      <output class="time"></output>
       <label class="speed">speed <select>${SPEEDS.map((s) => `<option value="${s}"${s === speed ? " selected" : ""}>${s}x</option>`).join("")}</select></label>`;
     container.appendChild(this.root);
     this.button = this.root.querySelector(".play");
@@ -44,7 +47,7 @@ export class Playback {
   seek(index) {
     this.index = Math.max(0, Math.min(index, this.times.length - 1));
     this.scrubber.value = String(this.index);
-    this.timeLabel.textContent = `t = ${this.times[this.index].toFixed(2)} s`;
+    this.timeLabel.textContent = `${this.label} = ${this.times[this.index].toFixed(2)} ${this.unit}`;
     this.onFrame(this.index, this.times[this.index]);
   }
 

@@ -45,25 +45,28 @@ function sizeOf(container, aspect) {
 }
 
 /**
- * A time plot. series: [{key, label, unit, axis: "left"|"right"}]; data from payload.series.
+ * A line plot over one series: time (with a marker that follows playback) or a swept variable.
+ * spec: {title, x, x_label, x_unit, series: [{key, label, unit, axis: "left"|"right"}], marker, log}.
  */
-export class TimePlot {
-  constructor(container, { title, series, aspect = 0.55 }) {
+export class LinePlot {
+  constructor(container, spec, { aspect = 0.55 } = {}) {
     this.container = container;
-    this.series = series;
+    this.spec = spec;
+    this.series = spec.series;
     this.aspect = aspect;
-    this.markerTime = null;
+    this.markerValue = typeof spec.marker === "number" ? spec.marker : null;
     const units = { left: null, right: null };
-    for (const s of series) units[s.axis || "left"] = s.unit;
+    for (const s of this.series) units[s.axis || "left"] = s.unit;
+    const distr = spec.log ? 3 : 1;
     const options = {
-      title,
+      title: spec.title,
       ...sizeOf(container, aspect),
-      scales: { x: { time: false } },
+      scales: { x: { time: false }, left: { distr }, right: { distr } },
       legend: { live: true },
-      plugins: [markerPlugin(() => this.markerTime)],
+      plugins: [markerPlugin(() => this.markerValue)],
       series: [
-        { label: "t [s]", value: (u, v) => (v === null || v === undefined ? "-" : v.toFixed(2)) },
-        ...series.map((s, i) => ({
+        { label: `${spec.x_label} [${spec.x_unit}]`, value: (u, v) => (v === null || v === undefined ? "-" : v.toFixed(2)) },
+        ...this.series.map((s, i) => ({
           label: `${s.label} [${s.unit}]`,
           stroke: COLORS[i % COLORS.length],
           width: 1.5,
@@ -72,12 +75,12 @@ export class TimePlot {
         })),
       ],
       axes: [
-        { label: "time [s]" },
+        { label: `${spec.x_label} [${spec.x_unit}]` },
         { scale: "left", label: units.left ? `[${units.left}]` : "" },
         ...(units.right ? [{ scale: "right", side: 1, label: `[${units.right}]`, grid: { show: false } }] : []),
       ],
     };
-    this.plot = new uPlot(options, [[0, 1], ...series.map(() => [0, 0])], container);
+    this.plot = new uPlot(options, [[0, 1], ...this.series.map(() => [1, 1])], container);
     new ResizeObserver(() => this.resize()).observe(container);
   }
 
@@ -85,12 +88,15 @@ export class TimePlot {
     if (this.container.clientWidth > 0) this.plot.setSize(sizeOf(this.container, this.aspect));
   }
 
-  update(payloadSeries) {
-    this.plot.setData([payloadSeries.t, ...this.series.map((s) => payloadSeries[s.key])]);
+  update(payloadSeries, spec = this.spec) {
+    if (typeof spec.marker === "number") this.markerValue = spec.marker;
+    this.plot.setData([payloadSeries[this.spec.x], ...this.series.map((s) => payloadSeries[s.key])]);
   }
 
-  setMarker(t) {
-    this.markerTime = t;
+  /** Follow playback (only for plots over the playback variable). */
+  setMarker(value) {
+    if (this.spec.marker !== "playback") return;
+    this.markerValue = value;
     this.plot.redraw(false, false);
   }
 }
@@ -101,6 +107,7 @@ export class TimePlot {
  */
 export class PathPlot {
   constructor(container, { title, paths, unit = "m" }) {
+    this.spec = { title, paths };
     this.container = container;
     this.paths = paths;
     this.markerIndex = null;

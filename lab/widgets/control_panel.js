@@ -3,11 +3,9 @@
 // scenario file (both packed by mmlab.viz.page.control_specs).  A value outside the range
 // is refused here, with the allowed range shown, and never sent to Python.
 
-const short = (x) => String(Number(x.toPrecision(6)));
+import { unitText } from "../views/tables.js";
 
-export function unitText(unit) {
-  return unit.replace(/\^2/g, "²").replace(/\^3/g, "³");
-}
+const short = (x) => String(Number(x.toPrecision(6)));
 
 function rangeText(spec) {
   const parts = [];

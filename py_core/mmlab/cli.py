@@ -45,6 +45,8 @@ def _parser():
     bake.add_argument("scenario")
     bake.add_argument("--control", action="append", default=[], metavar="PATH",
                       help="a field exposed as a page control (repeatable)")
+    bake.add_argument("--view", action="append", default=[], metavar="NAME",
+                      help="a view to show, in order (repeatable; default: the kind's own views)")
     bake.add_argument("--out", required=True)
     return parser
 
@@ -73,10 +75,21 @@ def _write_json(path, data):
 
 
 def cmd_run(args):
-    from .sim.runner import run
+    from .sim.runner import SIMULATED, run
 
     scenario = load_file(args.scenario, _overrides(args.overrides))
     _warn(scenario)
+    if scenario.kind not in SIMULATED:
+        from .viz.payloads import PAYLOADS
+
+        values = PAYLOADS[scenario.kind](scenario)["metrics"]
+        print("{}: {}".format(scenario.source, scenario.values["title"]))
+        for key in sorted(values):
+            print("  {:<26} {}".format(key, values[key]))
+        if args.out:
+            _write_json(args.out, {"scenario": {"source": scenario.source, "kind": scenario.kind,
+                                                "overrides": scenario.overrides}, "metrics": values})
+        return 0
     trace = run(scenario)
     metrics = trace.metrics
     print("{}: {}".format(scenario.source, scenario.values["title"]))
@@ -122,8 +135,9 @@ def cmd_bake(args):
 
     scenario = load_file(args.scenario)
     _warn(scenario)
-    payload = widget_payload(scenario, args.control)
-    payload["request"] = {"scenario": scenario.raw, "source": scenario.source, "controls": args.control}
+    payload = widget_payload(scenario, args.control, args.view or None)
+    payload["request"] = {"scenario": scenario.raw, "source": scenario.source, "controls": args.control,
+                          "views": payload["view_order"]}
     _write_json(args.out, payload)
     return 0
 

@@ -56,7 +56,7 @@ test("the baked run shows before Python loads; a control change re-runs it live"
   let held = 0;
   await page.context().route("**/pyodide/0.17.1/pyodide.asm.wasm", async (route) => { held++; await gate; await route.continue(); });
   await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
-  const widget = page.locator(".widget[data-widget='base-tracking']");
+  const widget = page.locator(".widget[data-widget='scenario']");
   await widget.locator("[data-metric='tracking_error_final']").waitFor();
   assert.equal(await widget.getAttribute("data-origin"), "baked");
   assert.notEqual(await page.locator("#runtime-status").getAttribute("data-state"), "ready");
@@ -66,7 +66,7 @@ test("the baked run shows before Python loads; a control change re-runs it live"
   assert.equal(Number(bakedFinal), Number(Number(baked.metrics.tracking_error_final).toExponential(3)));
   // the error plot and the 3D view have drawn something
   await page.waitForTimeout(300);
-  const plot = await pixelStats(widget.locator(".plot-errors canvas").first());
+  const plot = await pixelStats(widget.locator("[data-view='errors'] canvas").first());
   assert.ok(plot.colours > 5, `error plot looks blank: ${JSON.stringify(plot)}`);
   const view = await pixelStats(widget.locator(".meshcat-host canvas"));
   assert.ok(view.colours > 50 && view.spread > 5, `3D view looks blank: ${JSON.stringify(view)}`);

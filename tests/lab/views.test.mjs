@@ -4,7 +4,8 @@
 import assert from "node:assert/strict";
 import { test } from "node:test";
 
-import { checkValue, unitText } from "../../lab/widgets/control_panel.js";
+import { checkValue } from "../../lab/widgets/control_panel.js";
+import { formatNumber, unitText } from "../../lab/views/tables.js";
 import { chooseRuntime } from "../../lab/runtime/client.js";
 import { poseMatrix } from "../../lab/views/meshcat_view.js";
 
@@ -37,6 +38,10 @@ test("checkValue refuses values outside the schema range, honouring exclusive bo
   assert.match(checkValue(spec, 20.5), /outside the allowed range/);
   assert.match(checkValue(spec, Number.NaN), /not a number/);
   assert.equal(unitText("1/m^2"), "1/m²");
+  assert.equal(formatNumber(0.0123168), "0.0123");
+  assert.equal(formatNumber(5.2314e-8), "5.231e-8");
+  assert.equal(formatNumber(3), "3");
+  assert.equal(formatNumber(null), "never");
 });
 
 test("the runtime comes from the URL when valid, else from the build", () => {

@@ -140,7 +140,43 @@ MM_DYNAMIC = Section({
     }, "How the run is simulated."),
 }, "The mobile manipulator under torques.", optional=("description",))
 
-SCHEMAS = {"base_kinematic": BASE_KINEMATIC, "mm_dynamic": MM_DYNAMIC}
+_ANGLE = dict(minimum=-math.pi, maximum=math.pi, step=0.01)
+
+ARM_CONFIGURATION = Section({
+    "kind": Choice(["arm_configuration"], "One configuration of the arm: its kinematics and manipulability."),
+    "title": Text("Title shown on pages and in reports."),
+    "description": Text("What the scenario shows, in a sentence or two."),
+    "robot": ROBOT_PRESET,
+    "configuration": Section({
+        "q1": Quantity("rad", "Waist angle (about the vertical axis).", label="q1 waist", **_ANGLE),
+        "q2": Quantity("rad", "Shoulder angle (positive lifts the arm).", label="q2 shoulder", **_ANGLE),
+        "q3": Quantity("rad", "Elbow angle (positive lifts the forearm).", label="q3 elbow", **_ANGLE),
+    }, "The joint angles."),
+}, "An arm configuration.", optional=("description",))
+
+MM_CONFIGURATION = Section({
+    "kind": Choice(["mm_configuration"], "One configuration of the whole robot: task Jacobian and redundancy."),
+    "title": Text("Title shown on pages and in reports."),
+    "description": Text("What the scenario shows, in a sentence or two."),
+    "robot": ROBOT_PRESET,
+    "configuration": Section({
+        "x": Quantity("m", "Axle midpoint x.", -10.0, 10.0, label="x", step=0.01),
+        "y": Quantity("m", "Axle midpoint y.", -10.0, 10.0, label="y", step=0.01),
+        "theta": Quantity("rad", "Heading.", label="theta heading", **_ANGLE),
+        "q1": Quantity("rad", "Waist angle.", label="q1 waist", **_ANGLE),
+        "q2": Quantity("rad", "Shoulder angle.", label="q2 shoulder", **_ANGLE),
+        "q3": Quantity("rad", "Elbow angle.", label="q3 elbow", **_ANGLE),
+    }, "The configuration q."),
+    "null_motion": Section({
+        "direction": Choice(["drive", "turn"], "Which redundant motion to follow: the base drives and the arm "
+                                               "takes it back, or the base turns and the arm turns back."),
+        "amount": Quantity("m or rad", "How far the base drives (m) or turns (rad) along the null motion.",
+                           -1.0, 1.0, label="null motion amount", step=0.01),
+    }, "A motion in the null space of the task Jacobian: the end effector stays put."),
+}, "A configuration of the whole robot.", optional=("description",))
+
+SCHEMAS = {"base_kinematic": BASE_KINEMATIC, "mm_dynamic": MM_DYNAMIC, "arm_configuration": ARM_CONFIGURATION,
+           "mm_configuration": MM_CONFIGURATION}
 
 CONTROLLER_FIELDS = {
     "open_loop": {"always": ("profile", "amplitude"), "pulse": ("start", "duration"), "sine": ("frequency",)},
@@ -206,7 +242,18 @@ def robot_params(values, provenance=None):
     return base.replace(provenance=tags, **changes)
 
 
-CROSS_CHECKS = {"base_kinematic": cross_checks_base_kinematic, "mm_dynamic": cross_checks_mm_dynamic}
+def cross_checks_configuration(values):
+    """A configuration scenario's robot must be able to move its arm (an arm with mass or not, it has lengths)."""
+    problems = []
+    try:
+        robot_params(values)
+    except ValueError as error:
+        problems.append(Problem("robot.parameters", None, str(error)))
+    return problems, []
+
+
+CROSS_CHECKS = {"base_kinematic": cross_checks_base_kinematic, "mm_dynamic": cross_checks_mm_dynamic,
+                "arm_configuration": cross_checks_configuration, "mm_configuration": cross_checks_configuration}
 
 
 def export_json_schema():

@@ -119,8 +119,11 @@ def base_metrics(t, error, status):
     }
 
 
+SIMULATED = ("base_kinematic", "mm_dynamic")  # the other kinds are single configurations, evaluated by mmlab.viz
+
+
 def run(scenario):
-    """Run a validated scenario; returns a Trace."""
+    """Run a validated scenario of a simulated kind (see SIMULATED); returns a Trace."""
     from .mobile_manipulator import run_mm_dynamic
 
     runners = {"base_kinematic": run_base_kinematic, "mm_dynamic": run_mm_dynamic}

@@ -19,6 +19,13 @@ def _matrix_column_major(origin):
     return m.T.reshape(-1).tolist()
 
 
+def _local_matrix(obj):
+    """An object's own transform: a given column-major ``matrix``, or a translation to ``origin``."""
+    if "matrix" in obj:
+        return [float(v) for v in obj["matrix"]]
+    return _matrix_column_major(obj.get("origin", [0.0, 0.0, 0.0]))
+
+
 def _material(uuid, obj, line=False):
     material = {"uuid": uuid, "type": "LineBasicMaterial" if line else "MeshLambertMaterial",
                 "color": int(obj["color"])}
@@ -35,7 +42,13 @@ def object_command(obj):
         lx, ly, lz = (float(v) for v in obj["size"])
         geometry = {"uuid": geometry_id, "type": "BoxGeometry", "width": lx, "height": ly, "depth": lz}
         three_object = {"uuid": object_id, "type": "Mesh", "geometry": geometry_id, "material": material_id,
-                        "matrix": _matrix_column_major(obj.get("origin", [0.0, 0.0, 0.0]))}
+                        "matrix": _local_matrix(obj)}
+        material = _material(material_id, obj)
+    elif obj["shape"] == "sphere":
+        geometry = {"uuid": geometry_id, "type": "SphereGeometry", "radius": float(obj["radius"]),
+                    "widthSegments": 20, "heightSegments": 14}
+        three_object = {"uuid": object_id, "type": "Mesh", "geometry": geometry_id, "material": material_id,
+                        "matrix": _local_matrix(obj)}
         material = _material(material_id, obj)
     elif obj["shape"] == "line":
         flat = np.asarray(obj["points"], dtype=float).reshape(-1).tolist()
@@ -69,9 +82,10 @@ def camera_commands(camera):
 
 def scene_to_meshcat(scene):
     """{"setup": [commands], "camera": [commands], "frames": {"t", "paths": {meshcat path: rows}}}."""
+    frames = scene["frames"]
     return {
         "setup": [object_command(obj) for obj in scene["objects"]],
         "camera": camera_commands(scene["camera"]),
-        "frames": {"t": scene["frames"]["t"],
-                   "paths": {ROOT + "/" + node: rows for node, rows in scene["frames"]["poses"].items()}},
+        "frames": {"t": frames["t"], "label": frames.get("label", "t"), "unit": frames.get("unit", "s"),
+                   "paths": {ROOT + "/" + node: rows for node, rows in frames["poses"].items()}},
     }

@@ -1,10 +1,11 @@
 """What a page widget receives: one function shared by the build (CPython) and the worker (Pyodide).
 
-``widget_payload`` runs a scenario and packs what the widget draws: the
-series for the plots, the meshcat commands and frames for the 3D view, the
-metrics, the status, and the control specs (unit and range from the schema,
-default and provenance from the scenario).  ``handle_request`` is the
-worker's entry point: JSON in, JSON out, errors carried back as data.
+``widget_payload`` runs (or evaluates) a scenario and packs what the widget
+draws: the series for the plots, the meshcat commands and frames for the 3D
+view, the metrics, the status, the named views (:mod:`mmlab.viz.payloads`)
+and the control specs (unit and range from the schema, default and
+provenance from the scenario).  ``handle_request`` is the worker's entry
+point: JSON in, JSON out, errors carried back as data.
 """
 from __future__ import annotations
 
@@ -18,12 +19,7 @@ import numpy as np
 
 from ..scenarios.fields import Quantity
 from ..scenarios.load import ScenarioError, from_dict
-from ..sim.runner import run
-from .meshcat import scene_to_meshcat
-from .scene import base_tracking_scene
-
-SERIES_DECIMALS = 6  # 1 micrometre / microradian: finer than any plot shows
-
+from .payloads import PAYLOADS
 
 def control_specs(scenario, paths):
     """For each dotted path: label, unit, range and step from the schema; value and provenance from the scenario."""
@@ -46,40 +42,42 @@ def runtime_info():
             "implementation": "pyodide" if sys.platform == "emscripten" else platform.python_implementation()}
 
 
-def widget_payload(scenario, controls=()):
-    """Run ``scenario`` and return everything its widget shows (a JSON-ready dict)."""
+def widget_payload(scenario, controls=(), views=None):
+    """Run or evaluate ``scenario`` and return everything its widget shows (a JSON-ready dict).
+
+    ``views`` names the views to show, in order (default: the kind's own choice); an unknown
+    name is a ValueError that lists the kind's views.
+    """
     started = time.perf_counter()
-    trace = run(scenario)
-    simulated = time.perf_counter()
-    series, units = trace.flat_columns(SERIES_DECIMALS)
-    scene = base_tracking_scene(scenario.values["robot"], trace)
-    packed = time.perf_counter()
-    return {
+    payload = PAYLOADS[scenario.kind](scenario)
+    computed = time.perf_counter()
+    chosen = list(views) if views else payload["default_views"]
+    unknown = [name for name in chosen if name not in payload["views"]]
+    if unknown:
+        raise ValueError("view(s) {} not available for a {} scenario; available: {}".format(
+            ", ".join(unknown), scenario.kind, ", ".join(payload["views"])))
+    payload.update({
         "scenario": {"title": scenario.values["title"], "kind": scenario.kind, "source": scenario.source,
-                     "overrides": scenario.overrides,
-                     "warnings": [w.as_dict() for w in scenario.warnings]},
+                     "overrides": scenario.overrides, "warnings": [w.as_dict() for w in scenario.warnings]},
         "controls": control_specs(scenario, controls),
-        "series": series,
-        "units": units,
-        "metrics": trace.metrics,
-        "status": trace.status,
-        "meshcat": scene_to_meshcat(scene),
+        "view_order": chosen,
         "runtime": runtime_info(),
-        "timing": {"simulate_s": simulated - started, "pack_s": packed - simulated},
-    }
+        "timing": {"compute_s": computed - started},
+    })
+    return payload
 
 
 def handle_request(request_json):
     """The worker's entry: ``{"scenario": {...}, "overrides": {...}, "controls": [...], "source": "..."}``.
 
-    Returns JSON: ``{"ok": true, "payload": ...}``, or ``{"ok": false, "error":
+    ``views`` (optional) selects the views.  Returns JSON: ``{"ok": true, "payload": ...}``, or ``{"ok": false, "error":
     {"kind": "invalid", "problems": [...]}}`` for a refused scenario, or
     ``{"ok": false, "error": {"kind": "exception", "message", "traceback"}}``.
     """
     try:
         request = json.loads(request_json)
         scenario = from_dict(request["scenario"], request.get("source", "<page>"), request.get("overrides"))
-        response = {"ok": True, "payload": widget_payload(scenario, request.get("controls", ()))}
+        response = {"ok": True, "payload": widget_payload(scenario, request.get("controls", ()), request.get("views"))}
     except ScenarioError as error:
         response = {"ok": False, "error": {"kind": "invalid", "problems": [p.as_dict() for p in error.problems],
                                            "message": str(error)}}

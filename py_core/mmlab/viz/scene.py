@@ -52,9 +52,20 @@ def frame_indices(count, max_frames=MAX_FRAMES):
     return indices
 
 
+# Drawing dimensions for robots whose scenario gives none (the mobile manipulator kinds).
+# Drawing only: no physics depends on them.  source: assumed (the thesis gives no drawings' sizes).
+DEFAULT_APPEARANCE = {"body_length": 0.5, "body_height": 0.12, "track_belt_width": 0.06, "track_length": 0.5,
+                      "link_width": 0.035, "pedestal_width": 0.08}
+ARM_COLOR = 0xc8553d
+JOINT_COLOR = 0x2f2f2f
+PEDESTAL_COLOR = 0x6b7f88
+EE_PATH_COLOR = 0x8f2d56
+
+
 def tracked_base_objects(robot, node="base"):
     """Body, two tracks and a heading marker of the tracked base, in the base node's frame.
 
+    ``robot`` holds ``wheel_radius``, ``track_width`` and ``appearance`` (drawing sizes).
     The node frame is the axle midpoint on the ground, x forward, y left.
     Tracks: length ``appearance.track_length``, height 2 x wheel_radius, centred
     at y = +-track_width/2.  Body: between the tracks, raised by wheel_radius/2.
@@ -121,3 +132,117 @@ def base_tracking_scene(robot, trace, max_frames=MAX_FRAMES):
     camera = {"target": [float(centre[0]), float(centre[1]), 0.0],
               "position": [float(centre[0]) - 0.45 * span, float(centre[1]) - 0.75 * span, 0.75 * span]}
     return {"objects": objects, "frames": frames, "camera": camera}
+
+
+def matrix_to_quaternion(rotation):
+    """Unit quaternions [w, x, y, z] of rotation matrices (..., 3, 3) -> (..., 4) (Shepperd's method)."""
+    r = np.asarray(rotation, dtype=float)
+    trace = r[..., 0, 0] + r[..., 1, 1] + r[..., 2, 2]
+    candidates = np.stack((trace, r[..., 0, 0], r[..., 1, 1], r[..., 2, 2]), axis=-1)
+    pick = np.argmax(candidates, axis=-1)
+    out = np.empty(r.shape[:-2] + (4,))
+    w_big = np.sqrt(np.maximum(1.0 + trace, 0.0)) * 0.5
+    x_big = np.sqrt(np.maximum(1.0 + r[..., 0, 0] - r[..., 1, 1] - r[..., 2, 2], 0.0)) * 0.5
+    y_big = np.sqrt(np.maximum(1.0 - r[..., 0, 0] + r[..., 1, 1] - r[..., 2, 2], 0.0)) * 0.5
+    z_big = np.sqrt(np.maximum(1.0 - r[..., 0, 0] - r[..., 1, 1] + r[..., 2, 2], 0.0)) * 0.5
+    with np.errstate(divide="ignore", invalid="ignore"):
+        options = (
+            (w_big, (r[..., 2, 1] - r[..., 1, 2]) / (4 * w_big), (r[..., 0, 2] - r[..., 2, 0]) / (4 * w_big),
+             (r[..., 1, 0] - r[..., 0, 1]) / (4 * w_big)),
+            ((r[..., 2, 1] - r[..., 1, 2]) / (4 * x_big), x_big, (r[..., 0, 1] + r[..., 1, 0]) / (4 * x_big),
+             (r[..., 0, 2] + r[..., 2, 0]) / (4 * x_big)),
+            ((r[..., 0, 2] - r[..., 2, 0]) / (4 * y_big), (r[..., 0, 1] + r[..., 1, 0]) / (4 * y_big), y_big,
+             (r[..., 1, 2] + r[..., 2, 1]) / (4 * y_big)),
+            ((r[..., 1, 0] - r[..., 0, 1]) / (4 * z_big), (r[..., 0, 2] + r[..., 2, 0]) / (4 * z_big),
+             (r[..., 1, 2] + r[..., 2, 1]) / (4 * z_big), z_big),
+        )
+    for k, option in enumerate(options):
+        chosen = pick == k
+        for j in range(4):
+            out[..., j] = np.where(chosen, option[j], out[..., j]) if k else np.where(chosen, option[j], 0.0)
+    return out
+
+
+def frames_to_poses(frames):
+    """Node poses [x, y, z, qw, qx, qy, qz] of homogeneous transforms (..., 4, 4) -> (..., 7)."""
+    frames = np.asarray(frames, dtype=float)
+    return np.concatenate((frames[..., :3, 3], matrix_to_quaternion(frames[..., :3, :3])), axis=-1)
+
+
+def mobile_manipulator_objects(params, look=None):
+    """The base, the pedestal to the arm base, three links, joints and an end-effector triad.
+
+    Nodes: ``base`` (axle midpoint), ``link1`` .. ``link3`` (DH frames 1-3, whose
+    origins are the links' far ends: the waist top, the elbow, the end effector).
+    """
+    look = dict(DEFAULT_APPEARANCE, **(look or {}))
+    width = look["link_width"]
+    d, h = params.arm_offset, params.platform_height
+    robot = {"wheel_radius": params.wheel_radius, "track_width": params.track_width, "appearance": look}
+    body_top = 0.5 * params.wheel_radius + look["body_height"]
+    pedestal = max(h - body_top, 0.01)
+    objects = tracked_base_objects(robot) + [
+        {"path": "base/pedestal", "shape": "box", "size": [look["pedestal_width"], look["pedestal_width"], pedestal],
+         "origin": [d, 0.0, body_top + 0.5 * pedestal], "color": PEDESTAL_COLOR, "opacity": 1.0},
+        # link 1 runs down frame 1's -y axis (frame 1's y is the waist axis), link 2 and 3 along their -x
+        {"path": "link1/body", "shape": "box", "size": [width, max(params.l1, 0.005), width],
+         "origin": [0.0, -0.5 * params.l1, 0.0], "color": ARM_COLOR, "opacity": 1.0},
+        {"path": "link2/body", "shape": "box", "size": [params.l2, width, width],
+         "origin": [-0.5 * params.l2, 0.0, 0.0], "color": ARM_COLOR, "opacity": 1.0},
+        {"path": "link3/body", "shape": "box", "size": [params.l3, 0.8 * width, 0.8 * width],
+         "origin": [-0.5 * params.l3, 0.0, 0.0], "color": ARM_COLOR, "opacity": 1.0},
+    ]
+    for node in ("link1", "link2"):
+        objects.append({"path": node + "/joint", "shape": "sphere", "radius": 0.75 * width, "origin": [0.0, 0.0, 0.0],
+                        "color": JOINT_COLOR, "opacity": 1.0})
+    triad = 0.06
+    for axis, color in ((0, 0xd62728), (1, 0x2ca02c), (2, 0x1f77b4)):
+        size = [0.006, 0.006, 0.006]
+        size[axis] = triad
+        origin = [0.0, 0.0, 0.0]
+        origin[axis] = 0.5 * triad
+        objects.append({"path": "link3/axis{}".format("xyz"[axis]), "shape": "box", "size": size, "origin": origin,
+                        "color": color, "opacity": 1.0})
+    return objects
+
+
+def mobile_manipulator_poses(frames):
+    """Per-node poses from world_frames (..., 5, 4, 4): base, link1, link2, link3."""
+    return {"base": frames_to_poses(frames[..., 0, :, :]), "link1": frames_to_poses(frames[..., 2, :, :]),
+            "link2": frames_to_poses(frames[..., 3, :, :]), "link3": frames_to_poses(frames[..., 4, :, :])}
+
+
+def ellipsoid_object(path, centre, axes, color=0x30638e, opacity=0.3):
+    """An ellipsoid with semi-axes given as the columns of ``axes`` (3x3: directions times lengths) at ``centre``."""
+    matrix = np.eye(4)
+    matrix[:3, :3] = np.asarray(axes, dtype=float)
+    matrix[:3, 3] = centre
+    return {"path": path, "shape": "sphere", "radius": 1.0, "matrix": matrix.T.reshape(-1).tolist(),
+            "color": color, "opacity": opacity}
+
+
+def camera_around(points, distance=1.0):
+    """A camera looking at the middle of ``points`` (N, 3) from the front left, far enough to see them all."""
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    low, high = points.min(axis=0), points.max(axis=0)
+    centre = 0.5 * (low + high)
+    span = max(float(np.max(high - low)), 0.8) * distance
+    return {"target": [float(v) for v in centre],
+            "position": [float(centre[0]) + 0.9 * span, float(centre[1]) - 1.1 * span, float(centre[2]) + 0.7 * span]}
+
+
+def mobile_manipulator_scene(params, times, q, extra_objects=(), max_frames=MAX_FRAMES):
+    """The robot animated through configurations q (N, 6) at ``times`` (N,), with extra static objects."""
+    from ..model.kinematics import world_frames
+
+    q = np.asarray(q, dtype=float)
+    indices = frame_indices(len(q), max_frames)
+    frames = world_frames(q[indices], params)
+    poses = mobile_manipulator_poses(frames)
+    visible = np.concatenate((frames[:, 0, :3, 3], frames[:, 4, :3, 3]))
+    return {
+        "objects": mobile_manipulator_objects(params) + list(extra_objects),
+        "frames": {"t": np.round(np.asarray(times, dtype=float)[indices], 6).tolist(),
+                   "poses": {node: np.round(rows, 6).tolist() for node, rows in poses.items()}},
+        "camera": camera_around(visible),
+    }

@@ -1,39 +1,31 @@
-// The base-tracking widget: 3D view with playback, error and path plots, controls, metrics.
+// The scenario widget: the views a page asks for (3D with playback, line and path plots,
+// matrices, values), controls, and live re-runs in the page's Python worker.
 //
 // It shows the baked payload (computed by the build under CPython) at once, then re-runs
-// the scenario in the page's Python worker whenever a control changes.  Runs are
-// coalesced: at most one in flight, and only the latest pending change runs next.
-// A diverged, refused or failed run never replaces the last good result.
+// the scenario in the worker whenever a control changes.  Runs are coalesced: at most one
+// in flight, and only the latest pending change runs next.  A diverged, refused or failed
+// run never replaces the last good result.  Every number shown comes from Python.
 
 import { MeshcatView } from "../views/meshcat_view.js";
-import { PathPlot, TimePlot } from "../views/plots.js";
+import { LinePlot, PathPlot } from "../views/plots.js";
 import { Playback } from "../views/playback.js";
+import { MatrixView, ValuesView } from "../views/tables.js";
 import { ControlPanel } from "./control_panel.js";
 
-const METRICS = [
-  ["tracking_error_final", "final position error", "m"],
-  ["heading_error_final", "final heading error", "rad"],
-  ["tracking_error_rms", "RMS position error", "m"],
-  ["settle_time", "settles into 1 cm / 0.01 rad at", "s"],
-];
-
-function formatNumber(value) {
-  if (value === null || value === undefined) return "never";
-  if (value === 0) return "0";
-  const magnitude = Math.abs(value);
-  return magnitude >= 0.01 && magnitude < 1e4 ? value.toFixed(magnitude < 1 ? 4 : 2) : value.toExponential(3);
+function escapeHtml(text) {
+  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
 }
 
-function nearestIndex(times, t) {
-  let lo = 0, hi = times.length - 1;
+function nearestIndex(values, target) {
+  let lo = 0, hi = values.length - 1;
   while (lo < hi) {
     const mid = (lo + hi) >> 1;
-    if (times[mid] < t) lo = mid + 1; else hi = mid;
+    if (values[mid] < target) lo = mid + 1; else hi = mid;
   }
   return lo;
 }
 
-export class BaseTrackingWidget {
+export class ScenarioWidget {
   constructor(root, { runtime }) {
     this.root = root;
     this.runtime = runtime;
@@ -41,6 +33,7 @@ export class BaseTrackingWidget {
     this.current = null; // the payload on show (always a good run)
     this.inFlight = false;
     this.pending = null;
+    this.views = {};
   }
 
   async mount() {
@@ -55,67 +48,78 @@ export class BaseTrackingWidget {
   }
 
   build(baked) {
+    const order = baked.view_order;
+    const has3d = order.some((name) => baked.views[name].type === "meshcat");
     this.root.innerHTML = `
       <header class="widget-head">
-        <h3>${baked.scenario.title}</h3>
-        <p class="widget-source">scenario <code>${baked.request.source}</code></p>
+        <h3>${escapeHtml(baked.scenario.title)}</h3>
+        <p class="widget-source">scenario <code>${escapeHtml(baked.request.source)}</code></p>
       </header>
       <p class="widget-status" role="status" aria-live="polite"></p>
       <p class="widget-notice" role="alert" hidden></p>
-      <div class="widget-grid">
-        <div class="widget-main">
-          <figure class="view-3d"><div class="meshcat-host"></div>
-            <figcaption>3D view: the base (grey body, dark tracks, orange nose) and the reference robot (red outline) on the reference path (red); the base's path in teal.
-            <button type="button" class="reset-view">Reset view</button></figcaption></figure>
-          <div class="controls-host"></div>
-        </div>
-        <div class="widget-side">
-          <dl class="metrics"></dl>
-          <figure class="plot-errors"></figure>
-          <figure class="plot-path"></figure>
-        </div>
+      <div class="widget-grid${has3d ? "" : " no-3d"}">
+        <div class="widget-main"></div>
+        <div class="widget-side"></div>
       </div>
       <div class="widget-actions"><button type="button" class="stop-run" hidden>Stop the run</button></div>`;
     this.status = this.root.querySelector(".widget-status");
     this.notice = this.root.querySelector(".widget-notice");
-    this.view = new MeshcatView(this.root.querySelector(".meshcat-host"));
-    this.playback = new Playback(this.root.querySelector(".view-3d"), { onFrame: (i, t) => this.onFrame(i, t) });
-    this.root.querySelector(".reset-view").addEventListener("click", () => this.view.aimCamera());
-    this.errors = new TimePlot(this.root.querySelector(".plot-errors"), {
-      title: "Tracking errors (robot frame, eq. 7.6)",
-      series: [
-        { key: "e1", label: "e1 along", unit: "m" },
-        { key: "e2", label: "e2 lateral", unit: "m" },
-        { key: "e3", label: "e3 heading", unit: "rad", axis: "right" },
-      ],
-    });
-    this.path = new PathPlot(this.root.querySelector(".plot-path"), {
-      title: "Path, top view",
-      paths: [
-        { x: "x_r", y: "y_r", label: "reference", color: "#d1495b", dash: [6, 4] },
-        { x: "x", y: "y", label: "base", color: "#00798c" },
-      ],
-    });
-    this.controls = new ControlPanel(this.root.querySelector(".controls-host"), baked.controls, {
-      onChange: (overrides) => this.schedule(overrides),
-    });
+    const main = this.root.querySelector(".widget-main");
+    const side = this.root.querySelector(".widget-side");
+    for (const name of order) {
+      const spec = baked.views[name];
+      const figure = document.createElement("figure");
+      figure.className = `view view-${spec.type}`;
+      figure.dataset.view = name;
+      (spec.type === "meshcat" ? main : side).appendChild(figure);
+      this.views[name] = this.createView(figure, spec, baked);
+    }
+    const controls = document.createElement("div");
+    controls.className = "controls-host";
+    (has3d ? main : side).appendChild(controls);
+    this.controls = new ControlPanel(controls, baked.controls, { onChange: (overrides) => this.schedule(overrides) });
     this.stopButton = this.root.querySelector(".stop-run");
     this.stopButton.addEventListener("click", () => {
       this.pending = null;
       this.runtime.cancel();
     });
-    this.metrics = this.root.querySelector(".metrics");
+  }
+
+  createView(figure, spec, baked) {
+    if (spec.type === "meshcat") {
+      const host = document.createElement("div");
+      host.className = "meshcat-host";
+      figure.appendChild(host);
+      const view = new MeshcatView(host);
+      const caption = document.createElement("figcaption");
+      caption.innerHTML = `${escapeHtml(spec.caption || "")} <button type="button" class="reset-view">Reset view</button>`;
+      figure.appendChild(caption);
+      caption.querySelector(".reset-view").addEventListener("click", () => view.aimCamera());
+      if (baked.meshcat.frames.t.length > 1) {
+        this.playback = new Playback(figure, { onFrame: (i, t) => this.onFrame(i, t), label: baked.meshcat.frames.label,
+          unit: baked.meshcat.frames.unit });
+      }
+      this.meshcat = view;
+      return view;
+    }
+    if (spec.type === "line") return new LinePlot(figure, spec);
+    if (spec.type === "path") return new PathPlot(figure, spec);
+    if (spec.type === "matrix") return new MatrixView(figure);
+    if (spec.type === "values") return new ValuesView(figure);
+    throw new Error(`unknown view type ${spec.type}`);
   }
 
   show(payload, { origin, aimCamera = false }) {
     this.current = payload;
-    this.view.show(payload.meshcat, { aimCamera });
-    this.errors.update(payload.series);
-    this.path.update(payload.series);
-    this.playback.load(payload.meshcat.frames.t);
-    this.metrics.innerHTML = METRICS.map(([key, label, unit]) =>
-      `<div data-metric="${key}"><dt>${label}</dt><dd><span class="value">${formatNumber(payload.metrics[key])}</span> ${payload.metrics[key] === null ? "" : unit}</dd></div>`,
-    ).join("");
+    for (const name of payload.view_order) {
+      const spec = payload.views[name];
+      const view = this.views[name];
+      if (spec.type === "meshcat") view.show(payload.meshcat, { aimCamera });
+      else if (spec.type === "line" || spec.type === "path") view.update(payload.series, spec);
+      else view.update(spec);
+    }
+    if (this.playback) this.playback.load(payload.meshcat.frames.t);
+    else if (this.meshcat) this.meshcat.setFrame(0);
     const rt = payload.runtime;
     const where = origin === "baked"
       ? `Baked run, computed when the site was built (CPython ${rt.python}, NumPy ${rt.numpy}).`
@@ -123,13 +127,17 @@ export class BaseTrackingWidget {
     const warnings = (payload.scenario.warnings || []).map((w) => ` Warning: ${w.path}: ${w.message}.`).join("");
     this.shownStatus = where + warnings;
     this.setStatus(this.shownStatus);
+    this.setNotice(payload.status.reason && !payload.status.diverged ? payload.status.reason : "");
     this.root.dataset.origin = origin;
   }
 
   onFrame(index, t) {
-    this.view.setFrame(index);
-    this.errors.setMarker(t);
-    if (this.current) this.path.setMarkerIndex(nearestIndex(this.current.series.t, t));
+    if (this.meshcat) this.meshcat.setFrame(index);
+    for (const name of this.current.view_order) {
+      const view = this.views[name];
+      if (view instanceof LinePlot) view.setMarker(t);
+      else if (view instanceof PathPlot) view.setMarkerIndex(nearestIndex(this.current.series.t || [], t));
+    }
   }
 
   setStatus(text) {
@@ -155,7 +163,8 @@ export class BaseTrackingWidget {
     this.setStatus(this.runtime.state === "ready" ? "Re-running in Python…" : "Waiting for the Python runtime to load…");
     try {
       const { response, elapsedMs } = await this.runtime.run({
-        scenario: this.request.scenario, source: this.request.source, controls: this.request.controls, overrides,
+        scenario: this.request.scenario, source: this.request.source, controls: this.request.controls,
+        views: this.request.views, overrides,
       });
       this.receive(response, elapsedMs);
     } catch (error) {
@@ -190,7 +199,6 @@ export class BaseTrackingWidget {
       return;
     }
     this.root.dataset.diverged = "false";
-    this.setNotice("");
     payload.elapsedMs = elapsedMs;
     this.show(payload, { origin: "live" });
     performance.mark("mmlab:live-shown");
