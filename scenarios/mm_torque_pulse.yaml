@@ -4,9 +4,13 @@ kind: mm_dynamic
 title: A torque pulse on the tracks and the shoulder
 description: >-
   For 0.5 s the right track pulls harder than the left and the shoulder lifts; afterwards the robot
-  coasts: the base's turn swings the arm, and the arm's swing pushes the base.
+  coasts while the arm falls back and swings: the base's turn swings the arm, and the arm's swing
+  pushes the base. A little friction takes the energy out.
 robot:
   preset: thesis
+  parameters:
+    joint_viscous: {value: 0.3, source: assumed, why: "a lab choice: a little joint friction, so the arm's swing after the pulse dies out"}
+    track_viscous: {value: 0.05, source: assumed, why: "a lab choice: a little rolling loss at the sprockets"}
 initial:
   q:
     x: {value: 0.0, source: assumed, why: "a lab choice: start at the origin"}
@@ -30,7 +34,7 @@ controller:
     tau_R: {value: 3.0, source: assumed, why: "a lab choice: about 50 N of track force"}
     tau_L: {value: 1.0, source: assumed, why: "a lab choice: less on the left, so the base turns left"}
     tau1: {value: 0.0, source: assumed, why: "a lab choice: the waist left free"}
-    tau2: {value: 20.0, source: assumed, why: "a lab choice: more than the arm's 12 N m weight at the shoulder"}
+    tau2: {value: 16.0, source: assumed, why: "a lab choice: a little more than the arm's weight at the shoulder (about 12.5 N m)"}
     tau3: {value: 0.0, source: assumed, why: "a lab choice: the elbow left free"}
 simulation:
   duration: {value: 3.0, source: assumed, why: "a lab choice: the pulse and the coasting after it"}

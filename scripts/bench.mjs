@@ -9,7 +9,9 @@ setup({ withBrowser: true });
 const env = { ...process.env, CHROMIUM_PATH: chromiumPath() };
 const steps = [
   [process.execPath, [path.join("lab", "build", "build.mjs")]],
-  [VENV_PYTHON, [path.join("bench", "cpython_default.py")]],
+  [VENV_PYTHON, [path.join("bench", "cpython_runs.py")]],
+  [VENV_PYTHON, [path.join("bench", "dynamics_vs_mujoco.py")]],
+  [process.execPath, [path.join("bench", "pyodide_runs.mjs")]],
   [process.execPath, [path.join("bench", "page_timing.mjs"), ...process.argv.slice(2)]],
 ];
 for (const [command, args] of steps) {

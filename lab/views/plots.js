@@ -2,6 +2,7 @@
 // They draw what the payload holds; nothing here computes physics.
 
 import uPlot from "../../vendor/uplot/uPlot.esm.js";
+import { unitText } from "./tables.js";
 
 const COLORS = ["#00798c", "#d1495b", "#edae49", "#30638e", "#66a182"];
 
@@ -55,19 +56,25 @@ export class LinePlot {
     this.series = spec.series;
     this.aspect = aspect;
     this.markerValue = typeof spec.marker === "number" ? spec.marker : null;
-    const units = { left: null, right: null };
-    for (const s of this.series) units[s.axis || "left"] = s.unit;
+    const units = { left: [], right: [] };
+    for (const s of this.series) {
+      const side = s.axis === "right" ? "right" : "left";
+      if (!units[side].includes(s.unit)) units[side].push(s.unit);
+    }
+    units.left = units.left.length ? units.left.join("; ") : null;
+    units.right = units.right.length ? units.right.join("; ") : null;
     const distr = spec.log ? 3 : 1;
+    const tickValues = spec.log ? { values: (u, ticks) => ticks.map((v) => (v === null || v === undefined ? "" : v.toExponential(0))) } : {};
     const options = {
       title: spec.title,
       ...sizeOf(container, aspect),
-      scales: { x: { time: false }, left: { distr }, right: { distr } },
+      scales: { x: { time: false }, left: { distr, log: 10 }, right: { distr, log: 10 } },
       legend: { live: true },
       plugins: [markerPlugin(() => this.markerValue)],
       series: [
         { label: `${spec.x_label} [${spec.x_unit}]`, value: (u, v) => (v === null || v === undefined ? "-" : v.toFixed(2)) },
         ...this.series.map((s, i) => ({
-          label: `${s.label} [${s.unit}]`,
+          label: `${s.label} [${unitText(s.unit)}]`,
           stroke: COLORS[i % COLORS.length],
           width: 1.5,
           scale: s.axis === "right" ? "right" : "left",
@@ -76,8 +83,8 @@ export class LinePlot {
       ],
       axes: [
         { label: `${spec.x_label} [${spec.x_unit}]` },
-        { scale: "left", label: units.left ? `[${units.left}]` : "" },
-        ...(units.right ? [{ scale: "right", side: 1, label: `[${units.right}]`, grid: { show: false } }] : []),
+        { scale: "left", label: units.left ? `[${unitText(units.left)}]` : "", size: spec.log ? 60 : 50, ...tickValues },
+        ...(units.right ? [{ scale: "right", side: 1, label: `[${unitText(units.right)}]`, grid: { show: false }, ...tickValues }] : []),
       ],
     };
     this.plot = new uPlot(options, [[0, 1], ...this.series.map(() => [1, 1])], container);

@@ -53,9 +53,15 @@ def test_torque_pulse_energy_is_the_work_done():
     trace = run(load_file(SCENARIOS / "mm_torque_pulse.yaml"))
     s = trace.series
     assert trace.metrics["energy_balance_error"] < 1e-4
-    assert s["work_in"][-1] > 1.0  # the pulse did work, and after it the energy is constant
+    assert s["work_in"][-1] > 1.0  # the pulse did work
+    # after it no actuator works: friction takes the energy out, and only friction
     after = s["t"] > 0.75
-    assert np.ptp(s["total_energy"][after]) < 1e-4 * s["work_in"][-1]
+    assert np.ptp(s["work_in"][after]) == 0.0
+    energy = s["total_energy"][after]
+    assert np.all(np.diff(energy) <= 1e-9 * s["work_in"][-1])
+    lost = s["work_friction"][after] - s["work_friction"][after][0]
+    np.testing.assert_allclose(energy[0] - energy, lost, atol=1e-4 * s["work_in"][-1])
+    assert lost[-1] > 0.1 * s["work_in"][-1]  # the friction of this scenario is visible
 
 
 def test_base_only_preset_keeps_the_massless_arm_still():

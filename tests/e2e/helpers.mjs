@@ -76,15 +76,15 @@ export function cpythonMetrics(scenario, overrides = {}) {
   return trace.metrics;
 }
 
-/** Set a control's number box and commit it (as a student pressing Enter). */
-export async function setControl(page, fieldPath, value) {
-  const box = page.locator(`.control[data-path="${fieldPath}"] .number`);
+/** Set a control's number box and commit it (as a student pressing Enter); `scope` a page or a widget locator. */
+export async function setControl(scope, fieldPath, value) {
+  const box = scope.locator(`.control[data-path="${fieldPath}"] .number`);
   await box.fill(String(value));
   await box.press("Enter");
 }
 
-export function metricText(page, key) {
-  return page.locator(`[data-metric="${key}"] .value`).textContent();
+export function metricText(scope, key) {
+  return scope.locator(`[data-metric="${key}"] .value`).textContent();
 }
 
 /**

@@ -84,11 +84,15 @@ ROBOT_PRESET = Section({
 }, "The robot: a preset, and any parameters changed from it.", optional=("parameters",))
 
 
-def _joint_section(doc, units, low, high, labels=None):
+def _joint_section(doc, units, low, high, label):
+    """A section with one quantity per coordinate; angles (rad) are bounded by +-pi, the rest by low..high."""
     names = ("x", "y", "theta", "q1", "q2", "q3") if len(units) == 6 else ("v", "omega", "dq1", "dq2", "dq3")
-    return Section({name: Quantity(unit, "{} {}.".format(doc, name), low, high, label=(labels or {}).get(name, name),
-                                   step=0.01)
-                    for name, unit in zip(names, units)}, doc + ".")
+    fields = {}
+    for name, unit in zip(names, units):
+        bounds = (-math.pi, math.pi) if unit == "rad" else (low, high)
+        fields[name] = Quantity(unit, "{} {}.".format(doc, name), bounds[0], bounds[1], label="{} {}".format(label, name),
+                                step=0.01)
+    return Section(fields, doc + ".")
 
 
 _ZETA = ("distance", "heading", "q1", "q2", "q3")
@@ -105,8 +109,9 @@ MM_DYNAMIC = Section({
     "description": Text("What the scenario shows, in a sentence or two."),
     "robot": ROBOT_PRESET,
     "initial": Section({
-        "q": _joint_section("Initial configuration", ("m", "m", "rad", "rad", "rad", "rad"), -100.0, 100.0),
-        "nu": _joint_section("Initial reduced velocity", ("m/s", "rad/s", "rad/s", "rad/s", "rad/s"), -10.0, 10.0),
+        "q": _joint_section("Initial configuration", ("m", "m", "rad", "rad", "rad", "rad"), -100.0, 100.0, "initial"),
+        "nu": _joint_section("Initial reduced velocity", ("m/s", "rad/s", "rad/s", "rad/s", "rad/s"), -10.0, 10.0,
+                             "initial"),
     }, "The state at t = 0."),
     "controller": Section({
         "type": Choice(["open_loop", "joint_pd"], "Open-loop torques, or joint-space PD with gravity compensation."),

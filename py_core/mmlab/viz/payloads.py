@@ -35,6 +35,12 @@ def _round(values):
     return np.round(np.asarray(values, dtype=float), SERIES_DECIMALS).tolist()
 
 
+def _significant(values, digits=6):
+    """Round to significant digits, for small quantities plotted on log axes (errors, drifts)."""
+    values = np.asarray(values, dtype=float)
+    return [float("{:.{}g}".format(v, digits)) for v in values]
+
+
 def _item(key, label, value, unit=""):
     return {"key": key, "label": label, "value": None if value is None else float(value), "unit": unit}
 
@@ -105,8 +111,8 @@ def mm_dynamic_payload(scenario):
              _item("energy_balance_error", "work-energy balance error (relative)", m["energy_balance_error"]),
              _item("max_constraint_force", "largest sideways force", m["max_constraint_force"], "N")]
     if "model_difference" in s:
-        series["model_difference"] = _round(np.maximum(s["model_difference"], 1e-16))
-        series["constraint_violation"] = _round(np.maximum(s["constraint_violation"], 1e-16))
+        series["model_difference"] = _significant(np.maximum(s["model_difference"], 1e-16))
+        series["constraint_violation"] = _significant(np.maximum(s["constraint_violation"], 1e-16))
         units.update({"model_difference": "m, rad", "constraint_violation": "m/s"})
         views["models"] = _line("Reduced (5.53) against constrained (5.45): largest difference in q, and the "
                                 "constrained model's sideways velocity", [
@@ -154,7 +160,8 @@ def arm_configuration_payload(scenario):
               "w_q2": _round(arm_model.arm_manipulability(along_q2, params)),
               "printed_q2": _round(np.abs(arm_model.thesis_printed_manipulability(along_q2, params)))}
     scene = mobile_manipulator_scene(params, [0.0], q[np.newaxis], [ellipsoid])
-    scene["camera"] = camera_around(np.array([[params.arm_offset, 0.0, params.platform_height], ee_world]), 1.6)
+    scene["camera"] = camera_around(np.array([[params.arm_offset, 0.0, params.platform_height], ee_world,
+                                              [0.0, 0.0, 0.0]]), 1.3)
     singular_now = "elbow (sin q3 = 0)" if elbow < 1e-3 else ("shoulder (wrist on the waist axis)" if reach < 1e-3 else
                                                               "none")
     metrics = {"ee_arm": ee_arm.tolist(), "ee_world": ee_world.tolist(), "det_J": det, "manipulability": w,
@@ -213,7 +220,7 @@ def mm_configuration_payload(scenario):
     names = ["v", "omega", "dq1", "dq2", "dq3"]
     series = {"s": _round(s), "x": _round(path[:, 0]), "y": _round(path[:, 1]), "theta": _round(path[:, 2]),
               "q1": _round(path[:, 3]), "q2": _round(path[:, 4]), "q3": _round(path[:, 5]),
-              "ee_drift": _round(np.maximum(drift, 1e-16))}
+              "ee_drift": _significant(np.maximum(drift, 1e-16))}
     metrics = {"ee": ee.tolist(), "rank": int(np.sum(singular > 1e-9)), "singular_values": singular.tolist(),
                "null_dimension": int(basis.shape[1]), "ee_drift_max": float(np.max(drift)),
                "null_direction": direction.tolist()}

@@ -226,9 +226,9 @@ def camera_around(points, distance=1.0):
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     low, high = points.min(axis=0), points.max(axis=0)
     centre = 0.5 * (low + high)
-    span = max(float(np.max(high - low)), 0.8) * distance
+    span = max(float(np.max(high - low)), 0.5) * distance
     return {"target": [float(v) for v in centre],
-            "position": [float(centre[0]) + 0.9 * span, float(centre[1]) - 1.1 * span, float(centre[2]) + 0.7 * span]}
+            "position": [float(centre[0]) + 0.7 * span, float(centre[1]) - 1.0 * span, float(centre[2]) + 0.55 * span]}
 
 
 def mobile_manipulator_scene(params, times, q, extra_objects=(), max_frames=MAX_FRAMES):
@@ -239,10 +239,10 @@ def mobile_manipulator_scene(params, times, q, extra_objects=(), max_frames=MAX_
     indices = frame_indices(len(q), max_frames)
     frames = world_frames(q[indices], params)
     poses = mobile_manipulator_poses(frames)
-    visible = np.concatenate((frames[:, 0, :3, 3], frames[:, 4, :3, 3]))
+    visible = np.concatenate((frames[:, 0, :3, 3], frames[:, 4, :3, 3], frames[:, 0, :3, 3] * [1, 1, 0]))
     return {
         "objects": mobile_manipulator_objects(params) + list(extra_objects),
         "frames": {"t": np.round(np.asarray(times, dtype=float)[indices], 6).tolist(),
                    "poses": {node: np.round(rows, 6).tolist() for node, rows in poses.items()}},
-        "camera": camera_around(visible),
+        "camera": camera_around(visible, 1.7),
     }

@@ -1,0 +1,73 @@
+// Wall time of the lab's runs inside the bundled Pyodide 0.17.1 (headless Chromium), the
+// same cases as bench/cpython_runs.py, each sent to the page's worker as a control change is.
+//
+//   node bench/pyodide_runs.mjs [--repeat 3] [--only TEXT]      (after npm run build)
+//
+// Prints, per case, the median of the worker's round trip (request in, JSON payload out)
+// and of the Python computation inside it (payload.timing.compute_s).
+
+import { spawnSync } from "node:child_process";
+import path from "node:path";
+
+import { launchBrowser, newPage, startSite, CHAPTER, PYTHON, ROOT, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
+
+const arg = (name, fallback) => {
+  const at = process.argv.indexOf(name);
+  return at >= 0 ? process.argv[at + 1] : fallback;
+};
+const REPEAT = Number(arg("--repeat", 3));
+const ONLY = arg("--only", "");
+const CASES = [
+  ["base circle, chapter 1 default", "base_circle.yaml", {}],
+  ["MM joint PD, 20 s at 1 ms", "mm_pd_thesis.yaml", { "simulation.duration": 20, "simulation.dt": 0.001 }],
+  ["MM torque pulse, page default (both models)", "mm_torque_pulse.yaml", {}],
+];
+
+const median = (values) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+};
+
+/** The scenario file as the build sends it (read by the core's own YAML reader). */
+function rawScenario(file) {
+  const result = spawnSync(PYTHON, ["-c",
+    "import json, sys; from mmlab.scenarios.load import read_yaml; print(json.dumps(read_yaml(sys.argv[1])))",
+    path.join(ROOT, "scenarios", file)], { encoding: "utf8" });
+  if (result.status !== 0) throw new Error(`cannot read ${file}: ${result.stderr}`);
+  return JSON.parse(result.stdout);
+}
+
+const site = await startSite();
+const browser = await launchBrowser();
+try {
+  const page = await newPage(browser);
+  await page.goto(`${site.url}${CHAPTER}?runtime=bundled`);
+  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+  const info = await page.evaluate(() => { window.mmlabRuntime.runTimeLimitMs = 300000; return window.mmlabRuntime.info; });
+  console.log(`headless Chromium, bundled Pyodide (Python ${info.python}, NumPy ${info.numpy})`);
+  for (const [name, file, overrides] of CASES) {
+    if (ONLY && !name.includes(ONLY)) continue;
+    const scenario = rawScenario(file);
+    const trips = [];
+    const computes = [];
+    for (let i = 0; i < REPEAT; i++) {
+      const result = await page.evaluate(async ({ scenario, source, overrides }) => {
+        const started = performance.now();
+        const { response } = await window.mmlabRuntime.run({ scenario, source, controls: [], overrides });
+        return { ms: performance.now() - started, ok: response.ok, error: response.error,
+          compute: response.ok ? response.payload.timing.compute_s : null };
+      }, { scenario, source: file, overrides });
+      if (!result.ok) throw new Error(`${name}: ${JSON.stringify(result.error)}`);
+      trips.push(result.ms);
+      computes.push(result.compute * 1000);
+    }
+    console.log(`${name} (${file}${Object.keys(overrides).length ? ", " + JSON.stringify(overrides) : ""})`);
+    console.log(`  worker round trip  median ${(median(trips) / 1000).toFixed(3)} s  (min ${(Math.min(...trips) / 1000).toFixed(3)}, max ${(Math.max(...trips) / 1000).toFixed(3)}, n=${REPEAT})`);
+    console.log(`  Python compute     median ${(median(computes) / 1000).toFixed(3)} s`);
+  }
+  if (page.problems?.length) console.log("page problems:", page.problems);
+} finally {
+  await browser.close();
+  await site.close();
+}

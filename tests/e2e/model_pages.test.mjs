@@ -1,0 +1,70 @@
+// The three model chapters (arm, whole robot, dynamics) as the first one is tested: the baked
+// view before Python loads, a non-blank 3D view, then a live re-run in the bundled runtime whose
+// result differs as the physics says it must; no console errors.
+
+import assert from "node:assert/strict";
+import { test } from "node:test";
+
+import { metricText, newPage, pixelStats, RUNTIME_TIMEOUT, setControl, siteAndBrowser } from "./helpers.mjs";
+
+const shared = siteAndBrowser();
+
+const CASES = [
+  {
+    name: "the arm page: the elbow stretched is singular",
+    page: "arm.html", step: "try-it-move-the-joints", widget: "arm",
+    change: ["configuration.q3", 0], metric: "manipulability",
+    check: (baked, live) => {
+      assert.ok(Number(baked) > 0.01, baked);
+      assert.equal(live, "0", "w = |det J| vanishes with sin q3 = 0");
+    },
+  },
+  {
+    name: "the whole-robot page: a longer null motion, the end effector stays still",
+    page: "whole-robot.html", step: "try-it-move-while-the-hand-stays-still", widget: "redundancy",
+    change: ["null_motion.amount", -0.3], metric: "ee_drift_max",
+    check: (baked, live) => {
+      assert.notEqual(live, baked);
+      assert.ok(Number(live) < 1e-6, `the end effector drifted ${live} m`);
+    },
+  },
+  {
+    name: "the dynamics page, free motion: a coarse step breaks energy conservation",
+    page: "dynamics.html", step: "try-it-free-motion", widget: "free",
+    change: ["simulation.dt", 0.04], metric: "total_energy_change",
+    check: (baked, live) => assert.ok(Math.abs(Number(live)) > 100 * Math.abs(Number(baked)), `${baked} -> ${live}`),
+  },
+  {
+    name: "the dynamics page, torque pulse: no shoulder torque, less work done",
+    page: "dynamics.html", step: "try-it-a-torque-pulse", widget: "pulse",
+    change: ["controller.amplitude.tau2", 0], metric: "max_constraint_force",
+    check: (baked, live) => assert.notEqual(live, baked),
+  },
+];
+
+for (const c of CASES) {
+  test(c.name, async () => {
+    const page = await newPage(shared.browser);
+    let release;
+    const gate = new Promise((resolve) => { release = resolve; });
+    await page.context().route("**/pyodide/0.17.1/pyodide.asm.wasm", async (route) => { await gate; await route.continue(); });
+    await page.goto(`${shared.site.url}${c.page}?runtime=bundled#${c.step}`);
+    const widget = page.locator(`#widget-${c.widget}`);
+    await widget.locator(`[data-metric="${c.metric}"]`).waitFor();
+    assert.equal(await widget.getAttribute("data-origin"), "baked");
+    assert.notEqual(await page.locator("#runtime-status").getAttribute("data-state"), "ready");
+    await page.waitForTimeout(300);
+    const view = await pixelStats(widget.locator(".meshcat-host canvas"));
+    assert.ok(view.colours > 50 && view.spread > 5, `3D view looks blank: ${JSON.stringify(view)}`);
+    const baked = await metricText(widget, c.metric);
+
+    release();
+    await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+    await setControl(widget, c.change[0], c.change[1]);
+    await page.waitForSelector(`#widget-${c.widget}[data-origin='live']`, { timeout: 60000 });
+    c.check(baked, await metricText(widget, c.metric));
+    assert.match(await widget.locator(".widget-status").textContent(), /Live run in the page \(Pyodide, Python 3\.8/);
+    assert.deepEqual(page.problems, []);
+    await page.context().close();
+  });
+}
