@@ -1,0 +1,237 @@
+"""CMAC: Albus's cerebellar model articulation controller, hashed, as the thesis's feed-forward.
+
+The thesis (section 7.2, Tables 7.1-7.2) uses a CMAC to learn the "unknown
+dynamics" f and gives only its parameters: L = 150 layers, Q = 6 divisions,
+a hash size (5000 for the base, 50000 for the MM), learning rate 0.2, decay
+rate 0.001, 4 -> 2 and 10 -> 5 inputs -> outputs.  Its internals follow digest
+``seed_thesis_control.md`` section 4.2 (an inference, not thesis text):
+
+* each input is scaled to ``u_i = (x_i - low_i) / (high_i - low_i)`` and clipped
+  to [0, 1] (a clipped sample is counted, never hidden: see ``clipped``);
+* layer j shifts the grid by ``o_ij`` in [0, 1): ``p_ij = u_i (Q - 1) + o_ij``,
+  cell ``c_ij = floor(p_ij)``, position in the cell ``h_ij = p_ij - c_ij``;
+* the active cell of layer j has the hashed address
+  ``a_j = (sum_i H[i, j, c_ij]) mod hash_size``;
+* its receptive field is ``g_j = prod_i 16 h_ij^2 (1 - h_ij)^2`` (spline, peak 1
+  in the middle of the cell, continuous output) or ``g_j = 1`` (binary, Albus);
+  the basis is ``phi_j = g_j / sum_k g_k`` when normalised, else ``g_j``;
+* the output is ``f_hat = sum_j phi_j W[a_j]`` (eq. 7.21, ``f_hat = phi^T w_hat``).
+
+Online adaptation (eq. 7.26/7.49 with the decay rate read as e-modification,
+digest decision G7), once per control step for the L active cells:
+
+    W[a_j] += learning_rate * (phi_j s - decay ||s|| W[a_j])
+
+The learning rate is applied per control step (the digest's Macnab-style
+"beta dt" reading of Table 7.1's 0.2): it is the discrete form of
+``w_hat_dot = Gamma phi s`` with Gamma = learning_rate / dt.  Offline
+pre-training is normalised LMS on recorded pairs (the digest's "error training
+method", section 4.3): ``W[a_j] += rate phi_j (y - f_hat) / sum_k phi_k^2``.
+
+The offsets and hash table come from a seeded SplitMix64 generator written
+with Python integers masked to 64 bits, so they are the same in CPython and in
+Pyodide (wasm32), whatever the NumPy version; Python's ``hash()`` is never used.
+"""
+from __future__ import annotations
+
+import io
+import json
+from collections import namedtuple
+
+import numpy as np
+
+MASK64 = (1 << 64) - 1
+FIELDS = ("spline", "binary")
+
+CmacConfig = namedtuple("CmacConfig", [
+    "n_inputs", "n_outputs", "layers", "divisions", "hash_size", "learning_rate", "decay", "field",
+    "normalised", "input_low", "input_high", "seed"])
+CmacConfig.__doc__ = """A CMAC's parameters (see the module docstring).
+
+n_inputs, n_outputs: sizes; layers L; divisions Q (cells per input per layer, >= 2);
+hash_size: rows of the weight memory; learning_rate (per control step) and
+decay (e-modification, 1/(unit of s)); field: "spline" or "binary"; normalised:
+divide the basis by its sum; input_low, input_high: (n_inputs,) the ranges the
+inputs are scaled from; seed: integer for the offsets and the hash table.
+"""
+
+
+def thesis_config(n_inputs, n_outputs, hash_size, input_low, input_high, **changes):
+    """Table 7.1/7.2's parameters (L = 150, Q = 6, rate 0.2, decay 0.001) and the digest's defaults.
+
+    The field (spline), normalisation (no) and seed (1) are lab choices the thesis does not state.
+    """
+    config = CmacConfig(n_inputs=n_inputs, n_outputs=n_outputs, layers=150, divisions=6, hash_size=hash_size,
+                        learning_rate=0.2, decay=0.001, field="spline", normalised=False,
+                        input_low=tuple(float(v) for v in input_low), input_high=tuple(float(v) for v in input_high),
+                        seed=1)
+    return check_config(config._replace(**changes))
+
+
+def check_config(config):
+    """The config with its ranges as float tuples; ValueError naming the field that is wrong."""
+    for name, least in (("n_inputs", 1), ("n_outputs", 1), ("layers", 1), ("divisions", 2), ("hash_size", 1),
+                        ("seed", 0)):
+        value = getattr(config, name)
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < least:
+            raise ValueError("cmac.{}: expected an integer >= {}, got {!r}".format(name, least, value))
+    for name in ("learning_rate", "decay"):
+        value = getattr(config, name)
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value >= 0):
+            raise ValueError("cmac.{}: expected a finite number >= 0, got {!r}".format(name, value))
+    if config.field not in FIELDS:
+        raise ValueError("cmac.field: expected one of {}, got {!r}".format(", ".join(FIELDS), config.field))
+    low = tuple(float(v) for v in config.input_low)
+    high = tuple(float(v) for v in config.input_high)
+    if len(low) != config.n_inputs or len(high) != config.n_inputs:
+        raise ValueError("cmac.input_low/input_high: expected {} values each, got {} and {}".format(
+            config.n_inputs, len(low), len(high)))
+    for i, (lo, hi) in enumerate(zip(low, high)):
+        if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            raise ValueError("cmac.input_high[{}]: must be finite and above input_low[{}] = {!r}, got {!r}".format(
+                i, i, lo, hi))
+    return config._replace(input_low=low, input_high=high, normalised=bool(config.normalised))
+
+
+def splitmix64(state):
+    """One step of SplitMix64: (next state, 64-bit output), both Python ints."""
+    state = (state + 0x9E3779B97F4A7C15) & MASK64
+    z = state
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK64
+    return state, z ^ (z >> 31)
+
+
+def tables(config):
+    """The seeded offsets (n_inputs, L) in [0, 1) and hash table (n_inputs, L, Q) of int64 in [0, 2^31)."""
+    n, layers, q = config.n_inputs, config.layers, config.divisions
+    state = (config.seed * 0xD1B54A32D192ED03) & MASK64
+    offsets = []
+    for _ in range(n * layers):
+        state, value = splitmix64(state)
+        offsets.append((value >> 11) * (1.0 / (1 << 53)))
+    entries = []
+    for _ in range(n * layers * q):
+        state, value = splitmix64(state)
+        entries.append(value >> 33)
+    return (np.array(offsets, dtype=float).reshape(n, layers),
+            np.array(entries, dtype=np.int64).reshape(n, layers, q))
+
+
+Activation = namedtuple("Activation", ["addresses", "basis", "clipped"])
+Activation.__doc__ = """The active cells for one input: addresses (L,) int64, basis phi (L,), clipped (n_inputs,) bool."""
+
+
+class Cmac(object):
+    """A CMAC with its tables and weight memory ``weights`` (hash_size, n_outputs).
+
+    >>> net = Cmac(thesis_config(2, 1, 5000, [-1, -1], [1, 1]))
+    >>> active = net.activate([0.2, -0.4])
+    >>> net.output(active).shape
+    (1,)
+    """
+
+    def __init__(self, config, weights=None):
+        self.config = check_config(config)
+        self.offsets, self.hash_table = tables(self.config)
+        self._low = np.array(self.config.input_low)
+        self._span = np.array(self.config.input_high) - self._low
+        self._rows = np.arange(self.config.n_inputs)[:, None]
+        self._layers = np.arange(self.config.layers)[None, :]
+        shape = (self.config.hash_size, self.config.n_outputs)
+        if weights is None:
+            self.weights = np.zeros(shape)
+        else:
+            weights = np.array(weights, dtype=float)
+            if weights.shape != shape:
+                raise ValueError("weights: expected shape {}, got {}".format(shape, weights.shape))
+            self.weights = weights
+
+    def activate(self, x):
+        """The active cells and basis at input ``x`` (n_inputs,); see the module docstring."""
+        config = self.config
+        u = (np.asarray(x, dtype=float) - self._low) / self._span
+        clipped = (u < 0.0) | (u > 1.0)
+        u = np.clip(u, 0.0, 1.0)
+        position = u[:, None] * (config.divisions - 1) + self.offsets
+        cell = position.astype(np.int64)  # floor: position >= 0
+        addresses = self.hash_table[self._rows, self._layers, cell].sum(axis=0) % config.hash_size
+        if config.field == "spline":
+            h = position - cell
+            g = np.prod(16.0 * (h * (1.0 - h)) ** 2, axis=0)
+        else:
+            g = np.ones(config.layers)
+        if config.normalised:
+            total = g.sum()
+            # the sum is 0 only if every layer's cell edge falls exactly on x (measure zero): share equally
+            g = g / total if total > 0.0 else np.full(config.layers, 1.0 / config.layers)
+        return Activation(addresses, g, clipped)
+
+    def output(self, activation):
+        """``f_hat = sum_j phi_j W[a_j]``: (n_outputs,)."""
+        return activation.basis @ self.weights[activation.addresses]
+
+    def adapt(self, activation, s):
+        """One online step: ``W[a_j] += rate (phi_j s - decay ||s|| W[a_j])`` (cells hit twice add twice)."""
+        config = self.config
+        s = np.asarray(s, dtype=float)
+        rows = self.weights[activation.addresses]
+        change = config.learning_rate * (np.outer(activation.basis, s) - config.decay * np.sqrt(s @ s) * rows)
+        np.add.at(self.weights, activation.addresses, change)
+
+    def train_offline(self, inputs, targets, epochs=1, rate=None, shuffle_seed=None):
+        """Normalised LMS over recorded pairs: ``W[a_j] += rate phi_j (y - f_hat) / sum_k phi_k^2``.
+
+        inputs (N, n_inputs), targets (N, n_outputs); rate defaults to the learning rate.
+        Returns the RMS output error over the samples after each epoch, a list.
+        """
+        inputs = np.asarray(inputs, dtype=float)
+        targets = np.asarray(targets, dtype=float)
+        if inputs.ndim != 2 or inputs.shape[1] != self.config.n_inputs:
+            raise ValueError("inputs: expected shape (N, {}), got {}".format(self.config.n_inputs, inputs.shape))
+        if targets.shape != (len(inputs), self.config.n_outputs):
+            raise ValueError("targets: expected shape ({}, {}), got {}".format(
+                len(inputs), self.config.n_outputs, targets.shape))
+        rate = self.config.learning_rate if rate is None else float(rate)
+        order = np.arange(len(inputs))
+        shuffler = np.random.RandomState(shuffle_seed) if shuffle_seed is not None else None
+        history = []
+        for _ in range(int(epochs)):
+            if shuffler is not None:
+                shuffler.shuffle(order)
+            for k in order:
+                active = self.activate(inputs[k])
+                error = targets[k] - self.output(active)
+                norm = active.basis @ active.basis
+                if norm > 0.0:
+                    np.add.at(self.weights, active.addresses, (rate / norm) * np.outer(active.basis, error))
+            history.append(self.rms_error(inputs, targets))
+        return history
+
+    def rms_error(self, inputs, targets):
+        """RMS of ``f_hat(x) - y`` over the pairs, all outputs together."""
+        outputs = np.array([self.output(self.activate(x)) for x in np.asarray(inputs, dtype=float)])
+        return float(np.sqrt(np.mean((outputs - np.asarray(targets, dtype=float)) ** 2)))
+
+    def weight_norm(self):
+        """Frobenius norm of the weight memory."""
+        return float(np.sqrt(np.sum(self.weights ** 2)))
+
+    def save(self, file):
+        """Write the config and weights as an .npz file (a path or a binary file object)."""
+        meta = json.dumps(self.config._asdict())
+        np.savez_compressed(file, weights=self.weights, config=np.array(meta))
+
+    @classmethod
+    def load(cls, file):
+        """A Cmac from :meth:`save`'s file; the tables are rebuilt from the seed."""
+        with np.load(file) as data:
+            fields = json.loads(str(data["config"]))
+            fields["input_low"], fields["input_high"] = tuple(fields["input_low"]), tuple(fields["input_high"])
+            return cls(CmacConfig(**fields), data["weights"])
+
+    def to_bytes(self):
+        """:meth:`save` into bytes (for the page's downloads)."""
+        buffer = io.BytesIO()
+        self.save(buffer)
+        return buffer.getvalue()
