@@ -24,6 +24,12 @@ CASES = (
     # issue 3's figure: 20 s of the MM under joint PD at a 1 ms step, reduced model
     ("MM joint PD, 20 s at 1 ms", "mm_pd_thesis.yaml", {"simulation.duration": 20.0, "simulation.dt": 0.001}),
     ("MM torque pulse, page default (both models)", "mm_torque_pulse.yaml", {}),
+    # issue 4: the base circle (20 s) with the CMAC on, at the scenario's control rate
+    ("base circle S8-1, 20 s, SMC + CMAC (pretrained)", "base_smc_cmac_circle.yaml", {"simulation.duration": 20.0}),
+    ("base circle S8-1, 20 s, SMC + CMAC (cold start)", "base_smc_cmac_circle.yaml",
+     {"simulation.duration": 20.0, "controller.cmac.pretraining": "none"}),
+    ("base circle S8-1, 20 s, SMC alone", "base_smc_cmac_circle.yaml",
+     {"simulation.duration": 20.0, "controller.feedforward": "none"}),
 )
 
 

@@ -21,6 +21,11 @@ const CASES = [
   ["base circle, chapter 1 default", "base_circle.yaml", {}],
   ["MM joint PD, 20 s at 1 ms", "mm_pd_thesis.yaml", { "simulation.duration": 20, "simulation.dt": 0.001 }],
   ["MM torque pulse, page default (both models)", "mm_torque_pulse.yaml", {}],
+  ["base circle S8-1, 20 s, SMC + CMAC (pretrained)", "base_smc_cmac_circle.yaml", { "simulation.duration": 20 }],
+  ["base circle S8-1, 20 s, SMC + CMAC (cold start)", "base_smc_cmac_circle.yaml",
+    { "simulation.duration": 20, "controller.cmac.pretraining": "none" }],
+  ["base circle S8-1, 20 s, SMC alone", "base_smc_cmac_circle.yaml",
+    { "simulation.duration": 20, "controller.feedforward": "none" }],
 ];
 
 const median = (values) => {

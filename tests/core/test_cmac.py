@@ -123,7 +123,7 @@ def test_online_adaptation_drives_the_output_towards_a_target_and_decay_bounds_i
 def test_clipped_inputs_are_reported():
     net = Cmac(thesis_config(3, 1, 5000, [-1] * 3, [1] * 3))
     active = net.activate([0.0, 1.5, -3.0])
-    assert active.clipped.tolist() == [False, True, True]
+    assert active.clipped == [False, True, True]
     np.testing.assert_array_equal(active.addresses, net.activate([0.0, 1.0, -1.0]).addresses)
 
 
@@ -156,3 +156,18 @@ def test_bad_config_names_the_field(change, message):
 def test_wrong_weight_shape_is_refused():
     with pytest.raises(ValueError, match=r"weights: expected shape \(5000, 1\)"):
         Cmac(thesis_config(2, 1, 5000, [-1, -1], [1, 1]), weights=np.zeros((10, 1)))
+
+
+def test_batch_activation_equals_one_at_a_time():
+    for field, normalised in (("spline", False), ("spline", True), ("binary", False)):
+        net = Cmac(thesis_config(3, 2, 5000, [-1, -2, 0], [1, 2, 5], field=field, normalised=normalised))
+        net.weights[:] = np.random.RandomState(2).normal(size=net.weights.shape)
+        inputs = np.random.RandomState(4).uniform(-3, 6, (50, 3))  # some outside the ranges
+        addresses, basis, clipped = net.activate_batch(inputs)
+        outputs = net.output_batch(addresses, basis)
+        for k, x in enumerate(inputs):
+            one = net.activate(x)
+            np.testing.assert_array_equal(addresses[k], one.addresses)
+            np.testing.assert_allclose(basis[k], one.basis, rtol=1e-12, atol=1e-300)
+            assert clipped[k].tolist() == one.clipped
+            np.testing.assert_allclose(outputs[k], net.output(one), rtol=1e-12)

@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 from mmlab.scenarios import ScenarioError, from_dict, load_file
+from mmlab.scenarios.load import read_yaml
 from mmlab.scenarios.schema import SCHEMAS, export_json_schema
 
 from conftest import ROOT, SCENARIOS
@@ -111,9 +112,8 @@ def test_json_schema_agrees_with_the_validator():
     schema = export_json_schema()
     jsonschema.Draft202012Validator.check_schema(schema)
     validator = jsonschema.Draft202012Validator(schema)
-    for path in SCENARIO_FILES:
-        with open(path) as handle:
-            assert not list(validator.iter_errors(yaml.safe_load(handle))), path.name
+    for path in SCENARIO_FILES:  # a variant (extends: ...) is checked as it resolves
+        assert not list(validator.iter_errors(read_yaml(path))), path.name
     for mutate in (
         lambda d: d["controller"]["gains"].update(K4=copy.deepcopy(d["controller"]["gains"]["K1"])),
         lambda d: d["controller"]["gains"]["K1"].pop("why"),
@@ -179,3 +179,24 @@ def test_committed_json_schema_is_current():
         committed = json.load(handle)
     assert committed == export_json_schema(), (
         "scenarios/scenario.schema.json is stale: run .venv/bin/python -m mmlab schema --out scenarios/scenario.schema.json")
+
+
+def test_a_variant_file_extends_its_parent_with_named_changes(tmp_path):
+    parent = load_file(SCENARIOS / "base_smc_cmac_circle.yaml")
+    variant = load_file(SCENARIOS / "base_smc_cmac_circle_offset.yaml")
+    assert variant.get("initial_offset.along") == -0.2 and parent.get("initial_offset.along") == 0.0
+    assert variant.get("controller.feedback_gain.v") == parent.get("controller.feedback_gain.v")
+    assert variant.values["title"] != parent.values["title"]
+    assert variant.provenance["initial_offset.along"]["source"] == "assumed"
+    assert "extends" not in variant.raw  # the page gets the resolved scenario
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("extends: {}\ntitle: x\nchanges:\n  controller.gains.K9: {{value: 1.0, source: assumed, why: x}}\n"
+                   .format(SCENARIOS / "base_smc_cmac_circle.yaml"))
+    with pytest.raises(ScenarioError) as caught:
+        load_file(bad)
+    assert caught.value.problems[0].path == "changes.controller.gains.K9"
+    assert "no such field in a base_dynamic scenario" in caught.value.problems[0].message
+    loop = tmp_path / "loop.yaml"
+    loop.write_text("extends: loop.yaml\n")
+    with pytest.raises(ScenarioError, match="extends itself"):
+        load_file(loop)

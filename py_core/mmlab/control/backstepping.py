@@ -16,6 +16,8 @@ not in the thesis).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..model._arrays import as_float_array, stack_last
@@ -68,6 +70,65 @@ def kanayama_command_unchecked(error, reference_velocity, gains):
     v_c = v_r * np.cos(e3) + k1 * e1
     omega_c = omega_r + k2 * v_r * e2 + k3 * v_r * np.sin(e3)
     return stack_last(v_c, omega_c)
+
+
+def error_rate_unchecked(error, velocity, reference_velocity):
+    """Rate of the robot-frame error (Kanayama 1990): (..., 3) [m/s, m/s, rad/s].
+
+    ``e1dot = omega e2 - v + v_r cos e3``, ``e2dot = -omega e1 + v_r sin e3``,
+    ``e3dot = omega_r - omega``, for the base's actual velocity [v, omega].
+    """
+    e1, e2, e3 = error[..., 0], error[..., 1], error[..., 2]
+    v, omega = velocity[..., 0], velocity[..., 1]
+    v_r, omega_r = reference_velocity[..., 0], reference_velocity[..., 1]
+    return stack_last(omega * e2 - v + v_r * np.cos(e3), -omega * e1 + v_r * np.sin(e3), omega_r - omega)
+
+
+def kanayama_command_rate_unchecked(error, velocity, reference_velocity, reference_acceleration, gains):
+    """Time derivative of the command of eq. 7.7 along the motion: (..., 2) [m/s^2, rad/s^2].
+
+    The dynamic controllers need ``v_c_dot`` (digest 3.2: analytic, not filtered):
+
+        vdot_c     = vdot_r cos e3 - v_r sin(e3) e3dot + K1 e1dot
+        omegadot_c = omegadot_r + K2 (vdot_r e2 + v_r e2dot) + K3 (vdot_r sin e3 + v_r cos(e3) e3dot)
+
+    with the error rate of :func:`error_rate_unchecked` at the actual velocity.
+    """
+    k1, k2, k3 = gains
+    rate = error_rate_unchecked(error, velocity, reference_velocity)
+    e2, e3 = error[..., 1], error[..., 2]
+    v_r = reference_velocity[..., 0]
+    a_v, a_omega = reference_acceleration[..., 0], reference_acceleration[..., 1]
+    sin3, cos3 = np.sin(e3), np.cos(e3)
+    vdot_c = a_v * cos3 - v_r * sin3 * rate[..., 2] + k1 * rate[..., 0]
+    omegadot_c = (a_omega + k2 * (a_v * e2 + v_r * rate[..., 1])
+                  + k3 * (a_v * sin3 + v_r * cos3 * rate[..., 2]))
+    return stack_last(vdot_c, omegadot_c)
+
+
+def backstepping_floats(pose, velocity, reference_pose, reference_velocity, reference_acceleration, gains):
+    """One sample of eqs. 7.6-7.7 in floats, for closed-loop inner loops: (error, command, command_rate).
+
+    The same as :func:`tracking_error_unchecked`, :func:`kanayama_command_unchecked` and
+    :func:`kanayama_command_rate_unchecked` (the tests hold them equal), on plain floats,
+    which is several times faster for one sample (more so in Pyodide).  Returns tuples.
+    """
+    x, y, theta = pose
+    v, omega = velocity
+    v_r, omega_r = reference_velocity
+    a_v, a_omega = reference_acceleration
+    k1, k2, k3 = gains
+    dx, dy = reference_pose[0] - x, reference_pose[1] - y
+    c, s = math.cos(theta), math.sin(theta)
+    e1, e2 = c * dx + s * dy, -s * dx + c * dy
+    e3 = math.atan2(math.sin(reference_pose[2] - theta), math.cos(reference_pose[2] - theta))
+    sin3, cos3 = math.sin(e3), math.cos(e3)
+    v_c = v_r * cos3 + k1 * e1
+    omega_c = omega_r + k2 * v_r * e2 + k3 * v_r * sin3
+    e1dot, e2dot, e3dot = omega * e2 - v + v_r * cos3, -omega * e1 + v_r * sin3, omega_r - omega
+    vdot_c = a_v * cos3 - v_r * sin3 * e3dot + k1 * e1dot
+    omegadot_c = a_omega + k2 * (a_v * e2 + v_r * e2dot) + k3 * (a_v * sin3 + v_r * cos3 * e3dot)
+    return (e1, e2, e3), (v_c, omega_c), (vdot_c, omegadot_c)
 
 
 def kanayama_lyapunov(error, gains):

@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 from collections import namedtuple
 
 import numpy as np
@@ -119,7 +120,7 @@ def tables(config):
 
 
 Activation = namedtuple("Activation", ["addresses", "basis", "clipped"])
-Activation.__doc__ = """The active cells for one input: addresses (L,) int64, basis phi (L,), clipped (n_inputs,) bool."""
+Activation.__doc__ = """The active cells for one input: addresses (L,) ints, basis phi (L,), clipped: per input, a list of bools."""
 
 
 class Cmac(object):
@@ -134,10 +135,14 @@ class Cmac(object):
     def __init__(self, config, weights=None):
         self.config = check_config(config)
         self.offsets, self.hash_table = tables(self.config)
-        self._low = np.array(self.config.input_low)
-        self._span = np.array(self.config.input_high) - self._low
-        self._rows = np.arange(self.config.n_inputs)[:, None]
-        self._layers = np.arange(self.config.layers)[None, :]
+        self._span_list = [high - low for low, high in zip(self.config.input_low, self.config.input_high)]
+        self._ones = np.ones(self.config.layers)
+        # flat index of H[i, j, 0]: H[i, j, c] is _flat_hash[_cell_base[i, j] + c]
+        self._flat_hash = self.hash_table.ravel().astype(float)
+        self._ones_inputs = np.ones(self.config.n_inputs)
+        # (np.intp: on wasm32 NumPy indexes with int32; take() refuses int64 indices there)
+        self._cell_base = ((np.arange(self.config.n_inputs)[:, None] * self.config.layers
+                            + np.arange(self.config.layers)[None, :]) * self.config.divisions).astype(np.intp)
         shape = (self.config.hash_size, self.config.n_outputs)
         if weights is None:
             self.weights = np.zeros(shape)
@@ -148,41 +153,81 @@ class Cmac(object):
             self.weights = weights
 
     def activate(self, x):
-        """The active cells and basis at input ``x`` (n_inputs,); see the module docstring."""
+        """The active cells and basis at input ``x`` (n_inputs,); see the module docstring.
+
+        (Written for the NumPy of the bundled Pyodide, where each call on a small array costs
+        microseconds: the per-input scaling is plain Python, the per-layer work whole rows.)
+        """
         config = self.config
-        u = (np.asarray(x, dtype=float) - self._low) / self._span
-        clipped = (u < 0.0) | (u > 1.0)
-        u = np.clip(u, 0.0, 1.0)
-        position = u[:, None] * (config.divisions - 1) + self.offsets
-        cell = position.astype(np.int64)  # floor: position >= 0
-        addresses = self.hash_table[self._rows, self._layers, cell].sum(axis=0) % config.hash_size
+        scale = config.divisions - 1
+        u, clipped = [], []
+        for value, low, span in zip(x, config.input_low, self._span_list):
+            ui = (float(value) - low) / span
+            clipped.append(ui < 0.0 or ui > 1.0)
+            u.append(0.0 if ui < 0.0 else 1.0 if ui > 1.0 else ui)
+        position = self.offsets + np.array([[v * scale] for v in u])
+        cell = position.astype(np.intp)  # floor: position >= 0
+        # sum over the inputs of H[i, j, c_ij] as one product with ones (exact: the entries are
+        # integers below 2^31 held in float64, so their sums stay far below 2^53)
+        total = np.dot(self._ones_inputs, self._flat_hash.take(self._cell_base + cell))
+        addresses = (total % config.hash_size).astype(np.intp)
         if config.field == "spline":
             h = position - cell
-            g = np.prod(16.0 * (h * (1.0 - h)) ** 2, axis=0)
+            g = np.prod(h - h * h, axis=0)
+            g = (16.0 ** config.n_inputs) * g * g  # prod_i 16 h^2 (1 - h)^2
         else:
-            g = np.ones(config.layers)
+            g = self._ones
         if config.normalised:
-            total = g.sum()
+            total_g = float(g.sum())
             # the sum is 0 only if every layer's cell edge falls exactly on x (measure zero): share equally
-            g = g / total if total > 0.0 else np.full(config.layers, 1.0 / config.layers)
+            g = g / total_g if total_g > 0.0 else self._ones / config.layers
         return Activation(addresses, g, clipped)
 
     def output(self, activation):
         """``f_hat = sum_j phi_j W[a_j]``: (n_outputs,)."""
-        return activation.basis @ self.weights[activation.addresses]
+        return np.dot(activation.basis, self.weights.take(activation.addresses, axis=0))
 
     def adapt(self, activation, s):
         """One online step: ``W[a_j] += rate (phi_j s - decay ||s|| W[a_j])`` (cells hit twice add twice)."""
         config = self.config
-        s = np.asarray(s, dtype=float)
-        rows = self.weights[activation.addresses]
-        change = config.learning_rate * (np.outer(activation.basis, s) - config.decay * np.sqrt(s @ s) * rows)
+        s = [float(v) for v in s]
+        change = activation.basis.reshape(-1, 1) * np.array([config.learning_rate * v for v in s])
+        if config.decay:
+            leak = config.learning_rate * config.decay * math.sqrt(sum(v * v for v in s))
+            change -= leak * self.weights.take(activation.addresses, axis=0)
         np.add.at(self.weights, activation.addresses, change)
+
+    def activate_batch(self, inputs):
+        """:meth:`activate` for many inputs (N, n_inputs) at once: addresses (N, L), basis (N, L), clipped (N, n)."""
+        config = self.config
+        low = np.array(config.input_low)
+        u = (np.asarray(inputs, dtype=float) - low) / np.array(self._span_list)
+        clipped = (u < 0.0) | (u > 1.0)
+        u = np.minimum(np.maximum(u, 0.0), 1.0)
+        position = self.offsets[np.newaxis] + u[:, :, np.newaxis] * (config.divisions - 1)
+        cell = position.astype(np.intp)
+        total = np.einsum("i,nij->nj", self._ones_inputs, self._flat_hash.take(self._cell_base[np.newaxis] + cell))
+        addresses = (total % config.hash_size).astype(np.intp)
+        if config.field == "spline":
+            h = position - cell
+            g = np.prod(h - h * h, axis=1)
+            g = (16.0 ** config.n_inputs) * g * g
+        else:
+            g = np.ones(addresses.shape)
+        if config.normalised:
+            sums = g.sum(axis=1, keepdims=True)
+            g = np.where(sums > 0.0, g / np.where(sums > 0.0, sums, 1.0), 1.0 / config.layers)
+        return addresses, g, clipped
+
+    def output_batch(self, addresses, basis):
+        """:meth:`output` for the activations of :meth:`activate_batch`: (N, n_outputs)."""
+        return np.einsum("nl,nlo->no", basis, self.weights[addresses])
 
     def train_offline(self, inputs, targets, epochs=1, rate=None, shuffle_seed=None):
         """Normalised LMS over recorded pairs: ``W[a_j] += rate phi_j (y - f_hat) / sum_k phi_k^2``.
 
-        inputs (N, n_inputs), targets (N, n_outputs); rate defaults to the learning rate.
+        inputs (N, n_inputs), targets (N, n_outputs); rate defaults to the learning rate.  The
+        pairs are visited one by one in each epoch (shuffled when ``shuffle_seed`` is given).
         Returns the RMS output error over the samples after each epoch, a list.
         """
         inputs = np.asarray(inputs, dtype=float)
@@ -193,25 +238,30 @@ class Cmac(object):
             raise ValueError("targets: expected shape ({}, {}), got {}".format(
                 len(inputs), self.config.n_outputs, targets.shape))
         rate = self.config.learning_rate if rate is None else float(rate)
+        addresses, basis, _ = self.activate_batch(inputs)
+        norms = np.einsum("nl,nl->n", basis, basis)
+        steps = np.where(norms > 0.0, rate / np.where(norms > 0.0, norms, 1.0), 0.0)
         order = np.arange(len(inputs))
         shuffler = np.random.RandomState(shuffle_seed) if shuffle_seed is not None else None
+        weights = self.weights
         history = []
         for _ in range(int(epochs)):
             if shuffler is not None:
                 shuffler.shuffle(order)
-            for k in order:
-                active = self.activate(inputs[k])
-                error = targets[k] - self.output(active)
-                norm = active.basis @ active.basis
-                if norm > 0.0:
-                    np.add.at(self.weights, active.addresses, (rate / norm) * np.outer(active.basis, error))
-            history.append(self.rms_error(inputs, targets))
+            for k in order.tolist():
+                rows, phi = addresses[k], basis[k]
+                error = targets[k] - np.dot(phi, weights.take(rows, axis=0))
+                np.add.at(weights, rows, (steps[k] * phi).reshape(-1, 1) * error)
+            history.append(self._rms(addresses, basis, targets))
         return history
+
+    def _rms(self, addresses, basis, targets):
+        return float(np.sqrt(np.mean((self.output_batch(addresses, basis) - targets) ** 2)))
 
     def rms_error(self, inputs, targets):
         """RMS of ``f_hat(x) - y`` over the pairs, all outputs together."""
-        outputs = np.array([self.output(self.activate(x)) for x in np.asarray(inputs, dtype=float)])
-        return float(np.sqrt(np.mean((outputs - np.asarray(targets, dtype=float)) ** 2)))
+        addresses, basis, _ = self.activate_batch(inputs)
+        return self._rms(addresses, basis, np.asarray(targets, dtype=float))
 
     def weight_norm(self):
         """Frobenius norm of the weight memory."""

@@ -73,8 +73,9 @@ class Quantity(object):
     """A physical number: unit, allowed range, and a label for controls."""
 
     def __init__(self, unit, doc, minimum=None, maximum=None, exclusive_minimum=False,
-                 exclusive_maximum=False, label=None, step=None):
+                 exclusive_maximum=False, label=None, step=None, integer=False):
         self.unit = unit
+        self.integer = integer
         self.doc = doc
         self.minimum = minimum
         self.maximum = maximum
@@ -91,6 +92,8 @@ class Quantity(object):
         if self.maximum is not None:
             parts.append("{} {}".format("<" if self.exclusive_maximum else "<=", _num(self.maximum)))
         text = " and ".join(parts) if parts else "any finite number"
+        if self.integer:
+            text = "a whole number " + text
         return "{} {}".format(text, self.unit).strip()
 
     def check_number(self, number):
@@ -101,7 +104,7 @@ class Quantity(object):
             number <= self.minimum if self.exclusive_minimum else number < self.minimum)
         high_bad = self.maximum is not None and (
             number >= self.maximum if self.exclusive_maximum else number > self.maximum)
-        if low_bad or high_bad:
+        if low_bad or high_bad or (self.integer and number != int(number)):
             return "must be {}".format(self.range_text())
         return None
 
@@ -156,10 +159,10 @@ class Quantity(object):
         if not ok:
             return None
         out.provenance[path] = {k: data[k] for k in ("source", "ref", "why", "note") if k in data}
-        return float(data["value"])
+        return int(data["value"]) if self.integer else float(data["value"])
 
     def json_schema(self):
-        value = {"type": "number"}
+        value = {"type": "integer" if self.integer else "number"}
         if self.minimum is not None:
             value["exclusiveMinimum" if self.exclusive_minimum else "minimum"] = self.minimum
         if self.maximum is not None:
@@ -189,7 +192,7 @@ class Quantity(object):
         return {"unit": self.unit, "label": self.label, "doc": self.doc,
                 "minimum": self.minimum, "maximum": self.maximum,
                 "exclusive_minimum": self.exclusive_minimum, "exclusive_maximum": self.exclusive_maximum,
-                "step": self.step}
+                "step": 1 if self.integer else self.step}
 
 
 def _nonempty_text(value):

@@ -7,6 +7,7 @@ worker (as JSON), so both interpreters validate with the same code.
 from __future__ import annotations
 
 import copy
+import os
 
 from .fields import Problem, Quantity, Section
 from .schema import CROSS_CHECKS, SCHEMAS
@@ -135,8 +136,66 @@ def from_dict(data, source="<scenario>", overrides=None):
     return Scenario(values, out.provenance, overrides, warnings, source, merged)
 
 
-def read_yaml(path):
-    """The parsed YAML of the file at ``path``; ScenarioError when it cannot be read or parsed."""
+def read_yaml(path, _seen=()):
+    """The parsed scenario file at ``path``, with ``extends`` resolved; ScenarioError when it cannot be read.
+
+    A variant names the file it builds on and what it changes, each change a dotted field path
+    with the whole new field (a quantity with its provenance)::
+
+        extends: base_smc_cmac_circle.yaml        # relative to this file
+        title: "S8-1 from an offset start"
+        changes:
+          initial_offset.along: {value: -0.2, source: assumed, why: "..."}
+
+    Its other top-level fields (title, description) replace the parent's.
+    """
+    data = _parse_yaml(path)
+    if not (isinstance(data, dict) and "extends" in data):
+        return data
+    return _resolve_variant(path, data, _seen)
+
+
+def _resolve_variant(path, data, seen):
+    where = str(path)
+    parent_name = data["extends"]
+    if not isinstance(parent_name, str) or not parent_name.strip():
+        raise ScenarioError([Problem("extends", parent_name, "must name the scenario file this one builds on")], where)
+    parent_path = os.path.join(os.path.dirname(where), parent_name)
+    key = os.path.realpath(parent_path)
+    if key in seen or key == os.path.realpath(where):
+        raise ScenarioError([Problem("extends", parent_name, "extends itself (through {})".format(
+            " -> ".join(os.path.basename(p) for p in seen) or "this file"))], where)
+    parent = read_yaml(parent_path, tuple(seen) + (os.path.realpath(where),))
+    if not isinstance(parent, dict):
+        raise ScenarioError([Problem("extends", parent_name, "the file it names is not a scenario mapping")], where)
+    merged = copy.deepcopy(parent)
+    changes = data.get("changes") or {}
+    if not isinstance(changes, dict):
+        raise ScenarioError([Problem("changes", changes, "expected a mapping of field.path: new field")], where)
+    problems = []
+    for key_name, value in data.items():
+        if key_name not in ("extends", "changes"):
+            merged[key_name] = value
+    schema = SCHEMAS.get(merged.get("kind"))
+    for field_path, value in changes.items():
+        field = schema.find(str(field_path)) if schema else None
+        if field is None:
+            problems.append(Problem("changes." + str(field_path), value, "no such field in a {} scenario".format(
+                merged.get("kind"))))
+            continue
+        node = merged
+        parts = str(field_path).split(".")
+        for part in parts[:-1]:
+            if not isinstance(node.get(part), dict):
+                node[part] = {}
+            node = node[part]
+        node[parts[-1]] = copy.deepcopy(value)
+    if problems:
+        raise ScenarioError(problems, where)
+    return merged
+
+
+def _parse_yaml(path):
     try:
         import yaml
     except ImportError:  # pragma: no cover - PyYAML is a dependency under CPython

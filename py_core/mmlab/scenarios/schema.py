@@ -31,10 +31,35 @@ TRACKED_BASE = Section({
     }, "Dimensions used only to draw the base in the 3D view."),
 }, "The tracked base (thesis Table 8.1).")
 
-BASE_KINEMATIC = Section({
-    "kind": Choice(["base_kinematic"], "A tracked base driven by commanded body velocities (no dynamics)."),
-    "title": Text("Title shown on pages and in reports."),
-    "description": Text("What the scenario shows, in a sentence or two."),
+def _header(kind, doc, robot=None):
+    """The fields every scenario starts with: its kind, title, description (and the robot)."""
+    fields = {"kind": Choice([kind], doc), "title": Text("Title shown on pages and in reports."),
+              "description": Text("What the scenario shows, in a sentence or two.")}
+    if robot is not None:
+        fields["robot"] = robot
+    return fields
+
+
+KANAYAMA_GAINS = Section({
+    "K1": Quantity("1/s", "Gain on the along-track error e1.", 0.0, 20.0, exclusive_minimum=True,
+                   label="K1", step=0.1),
+    "K2": Quantity("1/m^2", "Gain on the lateral error e2 (scaled by v_r).", 0.0, 100.0,
+                   exclusive_minimum=True, label="K2", step=0.1),
+    "K3": Quantity("1/m", "Gain on the heading error e3 (scaled by v_r).", 0.0, 40.0,
+                   exclusive_minimum=True, label="K3", step=0.1),
+}, "Backstepping gains, all > 0 (thesis eq. 7.7).")
+
+INITIAL_OFFSET = Section({
+    "along": Quantity("m", "Start offset ahead of the reference start pose.", -2.0, 2.0,
+                      label="start offset ahead", step=0.01),
+    "lateral": Quantity("m", "Start offset to the left of the reference start pose.", -2.0, 2.0,
+                        label="start offset left", step=0.01),
+    "heading": Quantity("rad", "Start heading minus the reference start heading.", -math.pi, math.pi,
+                        label="start heading offset", step=0.01),
+}, "Where the base starts (at rest), relative to the reference start pose.")
+
+BASE_KINEMATIC = Section(dict(_header(
+    "base_kinematic", "A tracked base driven by commanded body velocities (no dynamics)."), **{
     "robot": TRACKED_BASE,
     "reference": Section({
         "type": Choice(["circle"], "Shape of the reference path."),
@@ -42,24 +67,10 @@ BASE_KINEMATIC = Section({
         "angular_rate": Quantity("rad/s", "Angular rate of the reference around the circle (counter-clockwise).",
                                  0.01, 2.0, label="reference angular rate", step=0.01),
     }, "The reference path (thesis eqs. 7.1-7.5)."),
-    "initial_offset": Section({
-        "along": Quantity("m", "Start offset ahead of the reference start pose.", -2.0, 2.0,
-                          label="start offset ahead", step=0.01),
-        "lateral": Quantity("m", "Start offset to the left of the reference start pose.", -2.0, 2.0,
-                            label="start offset left", step=0.01),
-        "heading": Quantity("rad", "Start heading minus the reference start heading.", -math.pi, math.pi,
-                            label="start heading offset", step=0.01),
-    }, "Where the base starts, relative to the reference start pose."),
+    "initial_offset": INITIAL_OFFSET,
     "controller": Section({
         "type": Choice(["kanayama"], "The kinematic backstepping law of thesis eq. 7.7."),
-        "gains": Section({
-            "K1": Quantity("1/s", "Gain on the along-track error e1.", 0.0, 20.0, exclusive_minimum=True,
-                           label="K1", step=0.1),
-            "K2": Quantity("1/m^2", "Gain on the lateral error e2 (scaled by v_r).", 0.0, 100.0,
-                           exclusive_minimum=True, label="K2", step=0.1),
-            "K3": Quantity("1/m", "Gain on the heading error e3 (scaled by v_r).", 0.0, 40.0,
-                           exclusive_minimum=True, label="K3", step=0.1),
-        }, "Backstepping gains, all > 0 (thesis eq. 7.7)."),
+        "gains": KANAYAMA_GAINS,
     }, "The controller."),
     "simulation": Section({
         "duration": Quantity("s", "Simulated time.", 0.0, 600.0, exclusive_minimum=True, label="duration"),
@@ -69,7 +80,7 @@ BASE_KINEMATIC = Section({
         "error_bound": Quantity("m", "A run whose position error exceeds this bound is stopped as diverged.",
                                 0.0, 1000.0, exclusive_minimum=True, label="divergence bound"),
     }, "How the run is simulated."),
-}, "A base-only kinematic tracking scenario.", optional=("description",))
+}), "A base-only kinematic tracking scenario.", optional=("description",))
 
 _PARAM_MAXIMA = {"m": 10.0, "kg": 10000.0, "kg m^2": 10000.0, "m/s^2": 100.0, "N m s/rad": 10000.0, "N m": 10000.0,
                  "rad/s": 100.0}
@@ -103,11 +114,9 @@ def _zeta_section(doc, units, low, high):
                     for name, unit in zip(_ZETA, units)}, doc + ".")
 
 
-MM_DYNAMIC = Section({
-    "kind": Choice(["mm_dynamic"], "The mobile manipulator driven by actuator torques (reduced Lagrange dynamics)."),
-    "title": Text("Title shown on pages and in reports."),
-    "description": Text("What the scenario shows, in a sentence or two."),
-    "robot": ROBOT_PRESET,
+MM_DYNAMIC = Section(dict(_header(
+    "mm_dynamic", "The mobile manipulator driven by actuator torques (reduced Lagrange dynamics).",
+    robot=ROBOT_PRESET), **{
     "initial": Section({
         "q": _joint_section("Initial configuration", ("m", "m", "rad", "rad", "rad", "rad"), -100.0, 100.0, "initial"),
         "nu": _joint_section("Initial reduced velocity", ("m/s", "rad/s", "rad/s", "rad/s", "rad/s"), -10.0, 10.0,
@@ -143,27 +152,140 @@ MM_DYNAMIC = Section({
                                                    "diverged.", 0.0, 1000.0, exclusive_minimum=True,
                                    label="divergence bound"),
     }, "How the run is simulated."),
-}, "The mobile manipulator under torques.", optional=("description",))
+}), "The mobile manipulator under torques.", optional=("description",))
 
 _ANGLE = dict(minimum=-math.pi, maximum=math.pi, step=0.01)
 
-ARM_CONFIGURATION = Section({
-    "kind": Choice(["arm_configuration"], "One configuration of the arm: its kinematics and manipulability."),
-    "title": Text("Title shown on pages and in reports."),
-    "description": Text("What the scenario shows, in a sentence or two."),
-    "robot": ROBOT_PRESET,
-    "configuration": Section({
-        "q1": Quantity("rad", "Waist angle (about the vertical axis).", label="q1 waist", **_ANGLE),
-        "q2": Quantity("rad", "Shoulder angle (positive lifts the arm).", label="q2 shoulder", **_ANGLE),
-        "q3": Quantity("rad", "Elbow angle (positive lifts the forearm).", label="q3 elbow", **_ANGLE),
-    }, "The joint angles."),
-}, "An arm configuration.", optional=("description",))
 
-MM_CONFIGURATION = Section({
-    "kind": Choice(["mm_configuration"], "One configuration of the whole robot: task Jacobian and redundancy."),
-    "title": Text("Title shown on pages and in reports."),
-    "description": Text("What the scenario shows, in a sentence or two."),
-    "robot": ROBOT_PRESET,
+def _arm_angles(docs, labels, doc):
+    """A section of the three joint angles q1, q2, q3 [rad], each within +-pi."""
+    return Section({name: Quantity("rad", text, label=label, **_ANGLE)
+                    for name, text, label in zip(("q1", "q2", "q3"), docs, labels)}, doc)
+
+
+def _pair(doc, names_units, low, high, label, exclusive=False, step=None):
+    """A section of one quantity per channel, e.g. {v: (m/s), omega: (rad/s)}."""
+    return Section({name: Quantity(unit, "{}: {} channel.".format(doc, name), low, high, exclusive_minimum=exclusive,
+                                   label="{} {}".format(label, name), step=step)
+                    for name, unit in names_units}, doc + ".")
+
+
+def cmac_section(what):
+    """The CMAC's parameters (mmlab.control.cmac; Tables 7.1 and 7.2)."""
+    return Section({
+        "layers": Quantity("", "Number of layers L (each input activates one cell per layer).", 1, 1000,
+                           integer=True, label="CMAC layers"),
+        "divisions": Quantity("", "Divisions Q of each input per layer.", 2, 100, integer=True, label="CMAC divisions"),
+        "hash_size": Quantity("", "Rows of the hashed weight memory.", 1, 10000000, integer=True, label="hash size"),
+        "learning_rate": Quantity("", "Online rate per control step (W += rate (phi s - decay |s| W)) and the "
+                                      "offline NLMS step.", 0.0, 100.0, label="learning rate", step=0.01),
+        "decay": Quantity("1/(unit of s)", "e-modification: the weights leak at decay |s| (Table 7.1's decay rate).",
+                          0.0, 10.0, label="decay rate", step=0.0001),
+        "field": Choice(["spline", "binary"], "Receptive field: a smooth spline bump per cell, or Albus's binary one."),
+        "normalised": Flag("Divide the basis by its sum (a partition of unity)."),
+        "seed": Quantity("", "Seed of the offsets and hash table.", 0, 2 ** 31 - 1, integer=True, label="seed"),
+        "online": Flag("Adapt the weights during the run (eq. 7.26/7.49)."),
+        "pretraining": Choice(["none", "nominal_model"], "Start from zero weights, or from weights trained offline "
+                                                         "(NLMS) on pairs recorded along a run on the nominal "
+                                                         "model (the robot the controller assumes)."),
+        "pretraining_epochs": Quantity("", "Passes of offline training over the recorded pairs.", 1, 50, integer=True,
+                                       label="pretraining epochs"),
+        "input_range": what,
+    }, "The CMAC feed-forward (thesis section 7.2, Tables 7.1-7.2; internals digest section 4.2).",
+        optional=("pretraining_epochs",))
+
+
+BASE_CMAC_RANGE = Section({
+    "speed": Quantity("m/s", "Inputs v_c span +-this.", 0.0, 10.0, exclusive_minimum=True, label="CMAC range v_c"),
+    "yaw_rate": Quantity("rad/s", "Inputs omega_c span +-this.", 0.0, 20.0, exclusive_minimum=True,
+                         label="CMAC range omega_c"),
+    "acceleration": Quantity("m/s^2", "Inputs vdot_c span +-this.", 0.0, 100.0, exclusive_minimum=True,
+                             label="CMAC range vdot_c"),
+    "yaw_acceleration": Quantity("rad/s^2", "Inputs omegadot_c span +-this.", 0.0, 100.0, exclusive_minimum=True,
+                                 label="CMAC range omegadot_c"),
+}, "The CMAC's input ranges (option A of digest 4.2: the commanded velocities and their rates); samples "
+   "outside are clipped and counted.")
+
+BASE_DYNAMIC = Section(dict(_header(
+    "base_dynamic", "The tracked base with its dynamics, under a torque-level tracking controller.",
+    robot=ROBOT_PRESET), **{
+    "locked_arm": _arm_angles(("Waist angle the arm is held at.", "Shoulder angle the arm is held at.",
+                               "Elbow angle the arm is held at."), ("locked q1", "locked q2", "locked q3"),
+                              "Where an arm with mass is held while the base drives (needed when the preset's arm "
+                              "has mass)."),
+    "plant": Section({
+        "mass_scale": Quantity("", "The real masses are the nominal ones times this.", 0.1, 10.0,
+                               label="plant mass factor", step=0.01),
+        "inertia_scale": Quantity("", "The real inertias are the nominal ones times this.", 0.1, 10.0,
+                                  label="plant inertia factor", step=0.01),
+        "track_viscous": Quantity("N m s/rad", "The real viscous friction at each sprocket.", 0.0, 100.0,
+                                  label="plant sprocket viscous friction", step=0.01),
+        "track_coulomb": Quantity("N m", "The real Coulomb friction at each sprocket.", 0.0, 100.0,
+                                  label="plant sprocket Coulomb friction", step=0.01),
+    }, "How the real robot differs from the nominal one the controller assumes (the robot section).",
+        optional=("mass_scale", "inertia_scale", "track_viscous", "track_coulomb")),
+    "reference": Section({
+        "type": Choice(["circle", "spiral"], "Shape of the reference path (digest 5.3)."),
+        "radius": Quantity("m", "Circle: its radius.", 0.2, 5.0, label="circle radius", step=0.05),
+        "angular_rate": Quantity("rad/s", "Circle: angular rate around it (counter-clockwise).", 0.01, 2.0,
+                                 label="reference angular rate", step=0.01),
+        "pitch": Quantity("m/rad", "Spiral: radius gained per radian, c in r = c phi.", 0.01, 2.0,
+                          label="spiral pitch", step=0.001),
+        "angle_rate": Quantity("rad/s", "Spiral: rate of the spiral angle phi.", 0.01, 2.0,
+                               label="spiral angle rate", step=0.001),
+    }, "The reference path (thesis eqs. 7.1-7.5).", optional=("radius", "angular_rate", "pitch", "angle_rate")),
+    "initial_offset": INITIAL_OFFSET,
+    "controller": Section({
+        "type": Choice(["sliding_mode", "kinematic_pd"],
+                       "Backstepping into a sliding-mode torque loop (thesis 7.2), or the kinematic-only baseline: "
+                       "backstepping with a PD velocity loop."),
+        "gains": KANAYAMA_GAINS,
+        "surface": Choice(["integral", "plain"], "Sliding surface: s = Lambda int(v_c - v) + (v_c - v) (reading R1 "
+                                                 "of digest 3.2), or s = v_c - v."),
+        "slope": _pair("Surface slope Lambda", (("v", "1/s"), ("omega", "1/s")), 0.0, 100.0, "Lambda",
+                       step=0.1),
+        "feedback_gain": _pair("Sliding gain K_s", (("v", "N s/m"), ("omega", "N m s/rad")), 0.0, 1.0e5, "K_s",
+                               exclusive=True, step=1.0),
+        "d_max": Quantity("N or N m", "Robust term's bound on the unlearned dynamics and disturbance.", 0.0, 1.0e4,
+                          label="d_max", step=0.1),
+        "boundary_layer": Quantity("m/s or rad/s", "Boundary layer delta of the robust term (0: discontinuous).",
+                                   0.0, 10.0, label="boundary layer", step=0.001),
+        "feedforward": Choice(["cmac", "none", "exact_model"],
+                              "The feed-forward f_hat: the CMAC, none (sliding mode alone), or the real robot's "
+                              "exact model (computed torque, the best case)."),
+        "cmac": cmac_section(BASE_CMAC_RANGE),
+        "kp": _pair("PD velocity loop stiffness", (("v", "N s/m"), ("omega", "N m s/rad")), 0.0, 1.0e5, "Kp",
+                    step=1.0),
+        "kd": _pair("PD velocity loop damping", (("v", "N s^2/m"), ("omega", "N m s^2/rad")), 0.0, 1.0e4, "Kd",
+                    step=0.1),
+        "torque_limit": Quantity("N m", "Each sprocket's torque is clipped to +-this (saturation is reported).",
+                                 0.0, 1.0e4, exclusive_minimum=True, label="torque limit", step=0.1),
+    }, "The controller.", optional=("surface", "slope", "feedback_gain", "d_max", "boundary_layer", "feedforward",
+                                    "cmac", "kp", "kd")),
+    "disturbance": Section({
+        "amplitude": Quantity("N m", "Sinusoidal torque on each sprocket: its amplitude.", 0.0, 1.0e3,
+                              label="disturbance amplitude", step=0.01),
+        "angular_frequency": Quantity("rad/s", "Its angular frequency (tau_d = a sin(w t), the same on both).",
+                                      0.0, 100.0, label="disturbance frequency", step=0.01),
+    }, "Disturbance torques at the sprockets (thesis 8.3: sinusoidal, values not given)."),
+    "simulation": Section({
+        "duration": Quantity("s", "Simulated time.", 0.0, 600.0, exclusive_minimum=True, label="duration"),
+        "dt": Quantity("s", "Control period and RK4 step: the torque is held over each step.", 0.0001, 0.05,
+                       label="control period", step=0.0005),
+        "error_bound": Quantity("m", "A run whose position error exceeds this bound is stopped as diverged.",
+                                0.0, 1000.0, exclusive_minimum=True, label="divergence bound"),
+    }, "How the run is simulated."),
+}), "A tracked base with dynamics under a tracking controller.", optional=("description", "locked_arm", "plant"))
+
+ARM_CONFIGURATION = Section(dict(_header(
+    "arm_configuration", "One configuration of the arm: its kinematics and manipulability.", robot=ROBOT_PRESET), **{
+    "configuration": _arm_angles(("Waist angle (about the vertical axis).", "Shoulder angle (positive lifts the arm).",
+                                  "Elbow angle (positive lifts the forearm)."), ("q1 waist", "q2 shoulder", "q3 elbow"),
+                                 "The joint angles."),
+}), "An arm configuration.", optional=("description",))
+
+MM_CONFIGURATION = Section(dict(_header(
+    "mm_configuration", "One configuration of the whole robot: task Jacobian and redundancy.", robot=ROBOT_PRESET), **{
     "configuration": Section({
         "x": Quantity("m", "Axle midpoint x.", -10.0, 10.0, label="x", step=0.01),
         "y": Quantity("m", "Axle midpoint y.", -10.0, 10.0, label="y", step=0.01),
@@ -178,9 +300,10 @@ MM_CONFIGURATION = Section({
         "amount": Quantity("m or rad", "How far the base drives (m) or turns (rad) along the null motion.",
                            -1.0, 1.0, label="null motion amount", step=0.01),
     }, "A motion in the null space of the task Jacobian: the end effector stays put."),
-}, "A configuration of the whole robot.", optional=("description",))
+}), "A configuration of the whole robot.", optional=("description",))
 
-SCHEMAS = {"base_kinematic": BASE_KINEMATIC, "mm_dynamic": MM_DYNAMIC, "arm_configuration": ARM_CONFIGURATION,
+SCHEMAS = {"base_kinematic": BASE_KINEMATIC, "base_dynamic": BASE_DYNAMIC, "mm_dynamic": MM_DYNAMIC,
+           "arm_configuration": ARM_CONFIGURATION,
            "mm_configuration": MM_CONFIGURATION}
 
 CONTROLLER_FIELDS = {
@@ -257,7 +380,129 @@ def cross_checks_configuration(values):
     return problems, []
 
 
-CROSS_CHECKS = {"base_kinematic": cross_checks_base_kinematic, "mm_dynamic": cross_checks_mm_dynamic,
+def _fields_match(section, path, needed, why, problems, allowed=()):
+    """The fields of ``section`` other than ``type`` must be ``needed`` plus any of ``allowed``."""
+    for name in sorted(set(needed) - set(section)):
+        problems.append(Problem("{}.{}".format(path, name), None, "needed {}".format(why), missing=True))
+    for name in sorted(set(section) - set(needed) - set(allowed) - {"type"}):
+        problems.append(Problem("{}.{}".format(path, name), section[name], "not used {}; remove it".format(why)))
+
+
+REFERENCE_FIELDS = {"circle": ("radius", "angular_rate"), "spiral": ("pitch", "angle_rate")}
+SLIDING_FIELDS = ("gains", "surface", "slope", "feedback_gain", "d_max", "boundary_layer", "feedforward",
+                  "torque_limit")
+
+
+def _sliding_mode_fields(controller):
+    """Needed fields; the CMAC section may stay when the feed-forward is switched off (and the slope with
+    the plain surface), so a page can switch them."""
+    return set(SLIDING_FIELDS) | ({"cmac"} if controller.get("feedforward") == "cmac" else set())
+
+
+def _cmac_fields(cmac, path, problems):
+    if cmac and cmac.get("pretraining") == "nominal_model" and "pretraining_epochs" not in cmac:
+        problems.append(Problem(path + ".pretraining_epochs", None, "needed with pretraining: nominal_model",
+                                missing=True))
+
+
+def _discrete_loop_warnings(gains, inertias, dt, path, names, warnings):
+    """A velocity loop sampled every dt with gain K on inertia M is stable only for K dt / M < 2."""
+    for name, inertia in zip(names, inertias):
+        if name in gains and inertia > 0.0 and gains[name] * dt / inertia >= 1.0:
+            warnings.append(Problem("{}.{}".format(path, name), gains[name], (
+                "K dt / M = {:.2f} with the control period {:g} s and the nominal inertia {:.3g}: the sampled "
+                "loop is stable only below 2 and rings above 1; lower the gain or the period").format(
+                    gains[name] * dt / inertia, dt, inertia)))
+
+
+def cross_checks_base_dynamic(values):
+    """Fields that must go together in a base_dynamic scenario, and the stability conditions as warnings."""
+    problems, warnings = [], []
+    _step_count(values, problems)
+    ref = values["reference"]
+    _fields_match(ref, "reference", REFERENCE_FIELDS[ref["type"]], "by a {} reference".format(ref["type"]), problems)
+    controller = values["controller"]
+    needed = _sliding_mode_fields(controller) if controller["type"] == "sliding_mode" else {
+        "gains", "kp", "kd", "torque_limit"}
+    _fields_match(controller, "controller", needed, "by a {} controller{}".format(
+        controller["type"], " with this feed-forward" if controller["type"] == "sliding_mode" else ""),
+        problems, allowed=("cmac",) if controller["type"] == "sliding_mode" else ())
+    _cmac_fields(controller.get("cmac"), "controller.cmac", problems)
+    try:
+        params = robot_params(values)
+    except ValueError as error:
+        problems.append(Problem("robot.parameters", None, str(error)))
+        return problems, warnings
+    if params.has_arm and "locked_arm" not in values:
+        problems.append(Problem("locked_arm", None, "needed: the {} preset's arm has mass, and where it is held "
+                                "changes the base's inertia".format(values["robot"]["preset"]), missing=True))
+    if not params.has_arm and "locked_arm" in values:
+        problems.append(Problem("locked_arm", values["locked_arm"],
+                                "not used: this robot's arm has no mass; remove it"))
+    if problems:
+        return problems, warnings
+    dt = values["simulation"]["dt"]
+    base = base_model(values, nominal=True)
+    inertias = (base.mass_matrix[0][0], base.mass_matrix[1][1])
+    for key in ("feedback_gain", "kp"):
+        if key in controller:
+            _discrete_loop_warnings(controller[key], inertias, dt, "controller." + key, ("v", "omega"), warnings)
+    if controller["type"] == "sliding_mode" and controller["d_max"] > 0.0 and controller["boundary_layer"] == 0.0:
+        warnings.append(Problem("controller.boundary_layer", 0.0, (
+            "the robust term d_max s/|s| switches sign at every step near s = 0 (chattering at the control "
+            "rate); a boundary layer of a few percent of the velocity smooths it")))
+    speed = _reference_top_speed(values)
+    if speed > THESIS_SPEED_LIMIT:
+        warnings.append(Problem("reference.type", ref["type"], (
+            "the reference reaches {:.3f} m/s, beyond the thesis's model assumption of at most 5 km/h "
+            "({:.3f} m/s, section 4.1)").format(speed, THESIS_SPEED_LIMIT)))
+    cmac = controller.get("cmac")
+    if cmac and speed > cmac["input_range"]["speed"]:
+        warnings.append(Problem("controller.cmac.input_range.speed", cmac["input_range"]["speed"], (
+            "the reference speed reaches {:.3f} m/s: commanded speeds beyond the range are clipped "
+            "(the trace reports the share)").format(speed)))
+    return problems, warnings
+
+
+def _reference_top_speed(values):
+    ref, duration = values["reference"], values["simulation"]["duration"]
+    if ref["type"] == "circle":
+        return ref["radius"] * ref["angular_rate"]
+    phi = ref["angle_rate"] * duration
+    return ref["pitch"] * ref["angle_rate"] * math.sqrt(1.0 + phi * phi)
+
+
+def plant_params(values, provenance=None):
+    """The real robot's Params: the nominal robot changed by the scenario's ``plant`` section."""
+    nominal = robot_params(values, provenance)
+    plant = values.get("plant") or {}
+    changes = {}
+    mass_scale, inertia_scale = plant.get("mass_scale", 1.0), plant.get("inertia_scale", 1.0)
+    if mass_scale != 1.0:
+        changes.update({name: getattr(nominal, name) * mass_scale for name in ("m_base", "m1", "m2", "m3")})
+    if inertia_scale != 1.0:
+        changes.update({name: getattr(nominal, name) * inertia_scale for name in ("I_base", "I1", "I2", "I3")})
+    for name in ("track_viscous", "track_coulomb"):
+        if name in plant:
+            changes[name] = plant[name]
+    if not changes:
+        return nominal
+    tags = {name: {"source": "assumed", "why": "the scenario's plant section: the real robot differs from the "
+                                               "nominal one"} for name in changes}
+    return nominal.replace(provenance=tags, **changes)
+
+
+def base_model(values, nominal):
+    """The locked-arm base model (mmlab.model.base_dynamics) of the nominal robot or of the real one."""
+    from ..model.base_dynamics import locked_base
+
+    params = robot_params(values) if nominal else plant_params(values)
+    arm = values.get("locked_arm") or {}
+    return locked_base(params, (arm.get("q1", 0.0), arm.get("q2", 0.0), arm.get("q3", 0.0)))
+
+
+CROSS_CHECKS = {"base_dynamic": cross_checks_base_dynamic, "base_kinematic": cross_checks_base_kinematic,
+                "mm_dynamic": cross_checks_mm_dynamic,
                 "arm_configuration": cross_checks_configuration, "mm_configuration": cross_checks_configuration}
 
 

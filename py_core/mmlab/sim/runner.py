@@ -13,18 +13,12 @@ import numpy as np
 
 from ..control.backstepping import kanayama_command_unchecked, tracking_error_unchecked
 from ..model.base import compose_pose, pose_rate_unchecked, track_rates_from_body_velocity
-from . import reference as references
+from .reference import base_reference, time_grid
 from .integrate import rk4_step
 from .trace import Trace
 
 SETTLE_POSITION = 0.01  # m; the thesis claim C6 band (digest seed_thesis_control.md section 6)
 SETTLE_HEADING = 0.01  # rad
-
-
-def _base_reference(spec, t):
-    if spec["type"] == "circle":
-        return references.circle(t, spec["radius"], spec["angular_rate"])
-    raise ValueError("reference.type: unknown reference {!r}".format(spec["type"]))
 
 
 def run_base_kinematic(scenario):
@@ -36,10 +30,8 @@ def run_base_kinematic(scenario):
     """
     values = scenario.values
     sim = values["simulation"]
-    dt = sim["dt"]
-    steps = int(round(sim["duration"] / dt))
-    t = np.arange(steps + 1) * dt
-    ref = _base_reference(values["reference"], t)
+    dt, steps, t = time_grid(sim)
+    ref = base_reference(values["reference"], t)
     gains_spec = values["controller"]["gains"]
     gains = (float(gains_spec["K1"]), float(gains_spec["K2"]), float(gains_spec["K3"]))
     offset = values["initial_offset"]
@@ -119,12 +111,13 @@ def base_metrics(t, error, status):
     }
 
 
-SIMULATED = ("base_kinematic", "mm_dynamic")  # the other kinds are single configurations, evaluated by mmlab.viz
+SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic")  # the other kinds are single configurations, evaluated by mmlab.viz
 
 
 def run(scenario):
     """Run a validated scenario of a simulated kind (see SIMULATED); returns a Trace."""
+    from .base_dynamic import run_base_dynamic
     from .mobile_manipulator import run_mm_dynamic
 
-    runners = {"base_kinematic": run_base_kinematic, "mm_dynamic": run_mm_dynamic}
+    runners = {"base_kinematic": run_base_kinematic, "base_dynamic": run_base_dynamic, "mm_dynamic": run_mm_dynamic}
     return runners[scenario.kind](scenario)

@@ -1,15 +1,7 @@
 """What each kind of scenario shows on a page: its data, and the named views over that data.
 
 A builder returns ``{"series", "units", "meshcat", "metrics", "status", "views", "default_views"}``.
-``views`` maps a name (what a page's widget block lists) to a view spec the page
-renders without knowing any physics:
-
-* ``{"type": "meshcat"}``: the 3D view of ``meshcat`` (with playback when it has frames);
-* ``{"type": "line", "title", "x", "x_label", "series": [{"key", "label", "unit", "axis"}], "marker", "log"}``:
-  curves over ``series[x]``; ``marker`` is ``"playback"`` (follows the 3D view), a number, or None;
-* ``{"type": "path", "title", "paths": [{"x", "y", "label", "color", "dash"}]}``: curves in a plane, equal axes;
-* ``{"type": "matrix", "title", "rows", "row_labels", "col_labels", "unit", "caption"}``;
-* ``{"type": "values", "title", "items": [{"key", "label", "value", "unit"}]}``.
+``views`` maps a name (what a page's widget block lists) to a view spec (:mod:`mmlab.viz.views`).
 """
 from __future__ import annotations
 
@@ -26,32 +18,7 @@ from .scene import (
     EE_PATH_COLOR, PATH_COLOR, REFERENCE_COLOR, base_tracking_scene, camera_around, ellipsoid_object,
     frame_indices, mobile_manipulator_scene, path_line,
 )
-
-SERIES_DECIMALS = 6  # 1 micrometre / microradian: finer than any plot shows
-OK = {"diverged": False, "diverged_at": None, "reason": None}
-
-
-def _round(values):
-    return np.round(np.asarray(values, dtype=float), SERIES_DECIMALS).tolist()
-
-
-def _significant(values, digits=6):
-    """Round to significant digits, for small quantities plotted on log axes (errors, drifts)."""
-    values = np.asarray(values, dtype=float)
-    return [float("{:.{}g}".format(v, digits)) for v in values]
-
-
-def _item(key, label, value, unit=""):
-    return {"key": key, "label": label, "value": None if value is None else float(value), "unit": unit}
-
-
-def _line(title, series, x="t", x_label="time", x_unit="s", marker="playback", log=False):
-    return {"type": "line", "title": title, "x": x, "x_label": x_label, "x_unit": x_unit, "series": series,
-            "marker": marker, "log": log}
-
-
-def _curve(key, label, unit, axis="left"):
-    return {"key": key, "label": label, "unit": unit, "axis": axis}
+from .views import OK, SERIES_DECIMALS, curve, line_view, rounded, significant, value_item
 
 
 def base_kinematic_payload(scenario):
@@ -61,16 +28,16 @@ def base_kinematic_payload(scenario):
     views = {
         "3d": {"type": "meshcat", "caption": "The base (grey body, dark tracks, orange nose) and the reference robot "
                                              "(red outline) on the reference path (red); the base's path in teal."},
-        "errors": _line("Tracking errors (robot frame, eq. 7.6)", [
-            _curve("e1", "e1 along", "m"), _curve("e2", "e2 lateral", "m"), _curve("e3", "e3 heading", "rad", "right")]),
+        "errors": line_view("Tracking errors (robot frame, eq. 7.6)", [
+            curve("e1", "e1 along", "m"), curve("e2", "e2 lateral", "m"), curve("e3", "e3 heading", "rad", "right")]),
         "path": {"type": "path", "title": "Path, top view", "paths": [
             {"x": "x_r", "y": "y_r", "label": "reference", "color": "#d1495b", "dash": [6, 4]},
             {"x": "x", "y": "y", "label": "base", "color": "#00798c"}]},
         "metrics": {"type": "values", "title": "Result", "items": [
-            _item("tracking_error_final", "final position error", m["tracking_error_final"], "m"),
-            _item("heading_error_final", "final heading error", m["heading_error_final"], "rad"),
-            _item("tracking_error_rms", "RMS position error", m["tracking_error_rms"], "m"),
-            _item("settle_time", "settles into 1 cm / 0.01 rad at", m["settle_time"], "s")]},
+            value_item("tracking_error_final", "final position error", m["tracking_error_final"], "m"),
+            value_item("heading_error_final", "final heading error", m["heading_error_final"], "rad"),
+            value_item("tracking_error_rms", "RMS position error", m["tracking_error_rms"], "m"),
+            value_item("settle_time", "settles into 1 cm / 0.01 rad at", m["settle_time"], "s")]},
     }
     return {"series": series, "units": units, "metrics": m, "status": trace.status,
             "meshcat": scene_to_meshcat(base_tracking_scene(scenario.values["robot"], trace)),
@@ -82,7 +49,7 @@ def mm_dynamic_payload(scenario):
     params = trace.params
     series, units = trace.flat_columns(SERIES_DECIMALS)
     s, m = trace.series, trace.metrics
-    series["balance"] = _round(s["total_energy"] - s["work_in"] + s["work_friction"])
+    series["balance"] = rounded(s["total_energy"] - s["work_in"] + s["work_friction"])
     units.update({"kinetic": "J", "potential": "J", "total_energy": "J", "work_in": "J", "work_friction": "J",
                   "balance": "J", "lambda": "N", "manipulability": "m^3", "distance": "m"})
     ee = s["ee"]
@@ -94,36 +61,36 @@ def mm_dynamic_payload(scenario):
     views = {
         "3d": {"type": "meshcat", "caption": "The robot (reduced model); the end effector's path in purple, the "
                                              "base's in teal."},
-        "energy": _line("Energy: kinetic T, potential P, total T + P, and T + P - work in + friction losses", [
-            _curve("kinetic", "T", "J"), _curve("potential", "P", "J"), _curve("total_energy", "T + P", "J"),
-            _curve("balance", "balance", "J")]),
-        "lambda": _line("Lagrange multiplier: the ground's sideways force on the axle (eq. 5.45)",
-                        [_curve("lambda", "lambda", "N")]),
-        "joints": _line("Arm joints", [_curve("q1", "q1", "rad"), _curve("q2", "q2", "rad"), _curve("q3", "q3", "rad")]),
-        "base": _line("Base velocities", [_curve("v", "v", "m/s"), _curve("omega", "omega", "rad/s", "right")]),
-        "torques": _line("Actuator torques", [_curve(k, k, "N m") for k in ("tau_R", "tau_L", "tau1", "tau2", "tau3")]),
-        "ee": _line("End effector", [_curve("x_e", "x_e", "m"), _curve("y_e", "y_e", "m"), _curve("z_e", "z_e", "m")]),
+        "energy": line_view("Energy: kinetic T, potential P, total T + P, and T + P - work in + friction losses", [
+            curve("kinetic", "T", "J"), curve("potential", "P", "J"), curve("total_energy", "T + P", "J"),
+            curve("balance", "balance", "J")]),
+        "lambda": line_view("Lagrange multiplier: the ground's sideways force on the axle (eq. 5.45)",
+                        [curve("lambda", "lambda", "N")]),
+        "joints": line_view("Arm joints", [curve("q1", "q1", "rad"), curve("q2", "q2", "rad"), curve("q3", "q3", "rad")]),
+        "base": line_view("Base velocities", [curve("v", "v", "m/s"), curve("omega", "omega", "rad/s", "right")]),
+        "torques": line_view("Actuator torques", [curve(k, k, "N m") for k in ("tau_R", "tau_L", "tau1", "tau2", "tau3")]),
+        "ee": line_view("End effector", [curve("x_e", "x_e", "m"), curve("y_e", "y_e", "m"), curve("z_e", "z_e", "m")]),
         "path": {"type": "path", "title": "Top view: base and end effector", "paths": [
             {"x": "x", "y": "y", "label": "base (axle midpoint)", "color": "#00798c"},
             {"x": "x_e", "y": "y_e", "label": "end effector", "color": "#8f2d56"}]},
     }
-    items = [_item("total_energy_change", "change of T + P", m["total_energy_change"], "J"),
-             _item("energy_balance_error", "work-energy balance error (relative)", m["energy_balance_error"]),
-             _item("max_constraint_force", "largest sideways force", m["max_constraint_force"], "N")]
+    items = [value_item("total_energy_change", "change of T + P", m["total_energy_change"], "J"),
+             value_item("energy_balance_error", "work-energy balance error (relative)", m["energy_balance_error"]),
+             value_item("max_constraint_force", "largest sideways force", m["max_constraint_force"], "N")]
     if "model_difference" in s:
-        series["model_difference"] = _significant(np.maximum(s["model_difference"], 1e-16))
-        series["constraint_violation"] = _significant(np.maximum(s["constraint_violation"], 1e-16))
+        series["model_difference"] = significant(np.maximum(s["model_difference"], 1e-16))
+        series["constraint_violation"] = significant(np.maximum(s["constraint_violation"], 1e-16))
         units.update({"model_difference": "m, rad", "constraint_violation": "m/s"})
-        views["models"] = _line("Reduced (5.53) against constrained (5.45): largest difference in q, and the "
+        views["models"] = line_view("Reduced (5.53) against constrained (5.45): largest difference in q, and the "
                                 "constrained model's sideways velocity", [
-                                    _curve("model_difference", "max |q_reduced - q_constrained|", "m, rad"),
-                                    _curve("constraint_violation", "|A(q) qdot|, constrained", "m/s")], log=True)
-        items += [_item("max_model_difference", "largest difference between the models", m["max_model_difference"],
+                                    curve("model_difference", "max |q_reduced - q_constrained|", "m, rad"),
+                                    curve("constraint_violation", "|A(q) qdot|, constrained", "m/s")], log=True)
+        items += [value_item("max_model_difference", "largest difference between the models", m["max_model_difference"],
                         "m, rad"),
-                  _item("max_constraint_violation", "largest sideways velocity (constrained)",
+                  value_item("max_constraint_violation", "largest sideways velocity (constrained)",
                         m["max_constraint_violation"], "m/s")]
     if "setpoint_error_final" in m:
-        items.append(_item("setpoint_error_final", "final setpoint error", m["setpoint_error_final"], "m, rad"))
+        items.append(value_item("setpoint_error_final", "final setpoint error", m["setpoint_error_final"], "m, rad"))
     views["metrics"] = {"type": "values", "title": "Result", "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status,
             "meshcat": scene_to_meshcat(scene), "views": views, "default_views": ["3d", "metrics", "energy", "lambda"]}
@@ -154,11 +121,11 @@ def arm_configuration_payload(scenario):
     sweep = np.linspace(-math.pi, math.pi, 361)
     along_q3 = np.stack((np.full_like(sweep, q_arm[0]), np.full_like(sweep, q_arm[1]), sweep), axis=-1)
     along_q2 = np.stack((np.full_like(sweep, q_arm[0]), sweep, np.full_like(sweep, q_arm[2])), axis=-1)
-    series = {"sweep": _round(sweep),
-              "w_q3": _round(arm_model.arm_manipulability(along_q3, params)),
-              "printed_q3": _round(np.abs(arm_model.thesis_printed_manipulability(along_q3, params))),
-              "w_q2": _round(arm_model.arm_manipulability(along_q2, params)),
-              "printed_q2": _round(np.abs(arm_model.thesis_printed_manipulability(along_q2, params)))}
+    series = {"sweep": rounded(sweep),
+              "w_q3": rounded(arm_model.arm_manipulability(along_q3, params)),
+              "printed_q3": rounded(np.abs(arm_model.thesis_printed_manipulability(along_q3, params))),
+              "w_q2": rounded(arm_model.arm_manipulability(along_q2, params)),
+              "printed_q2": rounded(np.abs(arm_model.thesis_printed_manipulability(along_q2, params)))}
     scene = mobile_manipulator_scene(params, [0.0], q[np.newaxis], [ellipsoid])
     scene["camera"] = camera_around(np.array([[params.arm_offset, 0.0, params.platform_height], ee_world,
                                               [0.0, 0.0, 0.0]]), 1.3)
@@ -177,19 +144,19 @@ def arm_configuration_payload(scenario):
                      "rows": np.round(jac, 5).tolist(), "row_labels": ["x", "y", "z"], "col_labels": joints,
                      "caption": "det J = {:.5f} m^3".format(det)},
         "manipulability": {"type": "values", "title": "Manipulability", "items": [
-            _item("ee_x", "end effector x in {0}", ee_arm[0], "m"), _item("ee_y", "end effector y in {0}", ee_arm[1], "m"),
-            _item("ee_z", "end effector z in {0}", ee_arm[2], "m"),
-            _item("manipulability", "w = |det J|", w, "m^3"),
-            _item("manipulability_yoshikawa", "sqrt(det(J J^T))", w_yoshikawa, "m^3"),
-            _item("thesis_printed", "thesis's printed l2 l3 (l2 c2 + l3 c23)(-c3)", printed, "m^3"),
-            _item("w_ratio", "w / w_max (w_max = {:.5f} m^3)".format(w_max), w / w_max),
-            _item("elbow_margin", "elbow singularity margin |sin q3|", elbow),
-            _item("shoulder_margin", "shoulder singularity margin |l2 c2 + l3 c23|", reach, "m")]},
-        "sweep_q3": _line("Manipulability as q3 varies (q1, q2 as set)", [
-            _curve("w_q3", "|det J| (correct)", "m^3"), _curve("printed_q3", "thesis's printed formula", "m^3")],
+            value_item("ee_x", "end effector x in {0}", ee_arm[0], "m"), value_item("ee_y", "end effector y in {0}", ee_arm[1], "m"),
+            value_item("ee_z", "end effector z in {0}", ee_arm[2], "m"),
+            value_item("manipulability", "w = |det J|", w, "m^3"),
+            value_item("manipulability_yoshikawa", "sqrt(det(J J^T))", w_yoshikawa, "m^3"),
+            value_item("thesis_printed", "thesis's printed l2 l3 (l2 c2 + l3 c23)(-c3)", printed, "m^3"),
+            value_item("w_ratio", "w / w_max (w_max = {:.5f} m^3)".format(w_max), w / w_max),
+            value_item("elbow_margin", "elbow singularity margin |sin q3|", elbow),
+            value_item("shoulder_margin", "shoulder singularity margin |l2 c2 + l3 c23|", reach, "m")]},
+        "sweep_q3": line_view("Manipulability as q3 varies (q1, q2 as set)", [
+            curve("w_q3", "|det J| (correct)", "m^3"), curve("printed_q3", "thesis's printed formula", "m^3")],
             x="sweep", x_label="q3", x_unit="rad", marker=float(q_arm[2])),
-        "sweep_q2": _line("Manipulability as q2 varies (q1, q3 as set)", [
-            _curve("w_q2", "|det J| (correct)", "m^3"), _curve("printed_q2", "thesis's printed formula", "m^3")],
+        "sweep_q2": line_view("Manipulability as q2 varies (q1, q3 as set)", [
+            curve("w_q2", "|det J| (correct)", "m^3"), curve("printed_q2", "thesis's printed formula", "m^3")],
             x="sweep", x_label="q2", x_unit="rad", marker=float(q_arm[1])),
     }
     return {"series": series, "units": {"sweep": "rad"}, "metrics": metrics, "status": dict(OK),
@@ -218,9 +185,9 @@ def mm_configuration_payload(scenario):
     scene["frames"]["label"], scene["frames"]["unit"] = "s", ("m" if spec["direction"] == "drive" else "rad")
     direction = redundancy.null_direction(q, params, spec["direction"]) if status["reason"] is None else np.zeros(5)
     names = ["v", "omega", "dq1", "dq2", "dq3"]
-    series = {"s": _round(s), "x": _round(path[:, 0]), "y": _round(path[:, 1]), "theta": _round(path[:, 2]),
-              "q1": _round(path[:, 3]), "q2": _round(path[:, 4]), "q3": _round(path[:, 5]),
-              "ee_drift": _significant(np.maximum(drift, 1e-16))}
+    series = {"s": rounded(s), "x": rounded(path[:, 0]), "y": rounded(path[:, 1]), "theta": rounded(path[:, 2]),
+              "q1": rounded(path[:, 3]), "q2": rounded(path[:, 4]), "q3": rounded(path[:, 5]),
+              "ee_drift": significant(np.maximum(drift, 1e-16))}
     metrics = {"ee": ee.tolist(), "rank": int(np.sum(singular > 1e-9)), "singular_values": singular.tolist(),
                "null_dimension": int(basis.shape[1]), "ee_drift_max": float(np.max(drift)),
                "null_direction": direction.tolist()}
@@ -235,20 +202,29 @@ def mm_configuration_payload(scenario):
                        "rows": np.round(basis, 4).tolist(), "row_labels": names,
                        "col_labels": ["n{}".format(k + 1) for k in range(basis.shape[1])],
                        "caption": "J_v S n = 0 for every column: {} redundant directions".format(basis.shape[1])},
-        "motion": _line("Along the null motion: the configuration", [
-            _curve("theta", "theta", "rad"), _curve("q1", "q1", "rad"), _curve("q2", "q2", "rad"),
-            _curve("q3", "q3", "rad")], x="s", x_label="s", x_unit=unit),
-        "drift": _line("End-effector drift (integration error only)", [_curve("ee_drift", "|p_e(s) - p_e(0)|", "m")],
+        "motion": line_view("Along the null motion: the configuration", [
+            curve("theta", "theta", "rad"), curve("q1", "q1", "rad"), curve("q2", "q2", "rad"),
+            curve("q3", "q3", "rad")], x="s", x_label="s", x_unit=unit),
+        "drift": line_view("End-effector drift (integration error only)", [curve("ee_drift", "|p_e(s) - p_e(0)|", "m")],
                        x="s", x_label="s", x_unit=unit, log=True),
         "values": {"type": "values", "title": "Redundancy", "items": [
-            _item("rank", "rank of J_v S", metrics["rank"]),
-            _item("null_dimension", "dimension of the null space", metrics["null_dimension"]),
-            _item("ee_drift_max", "largest end-effector drift", metrics["ee_drift_max"], "m")]},
+            value_item("rank", "rank of J_v S", metrics["rank"]),
+            value_item("null_dimension", "dimension of the null space", metrics["null_dimension"]),
+            value_item("ee_drift_max", "largest end-effector drift", metrics["ee_drift_max"], "m")]},
     }
     return {"series": series, "units": {"s": unit}, "metrics": metrics, "status": status,
             "meshcat": scene_to_meshcat(scene), "views": views,
             "default_views": ["3d", "values", "task_jacobian", "null_basis", "motion", "drift"]}
 
 
-PAYLOADS = {"base_kinematic": base_kinematic_payload, "mm_dynamic": mm_dynamic_payload,
-            "arm_configuration": arm_configuration_payload, "mm_configuration": mm_configuration_payload}
+MODEL_PAYLOADS = {"base_kinematic": base_kinematic_payload, "mm_dynamic": mm_dynamic_payload,
+                  "arm_configuration": arm_configuration_payload, "mm_configuration": mm_configuration_payload}
+
+
+def _all_payloads():
+    from .control_payloads import CONTROL_PAYLOADS
+
+    return dict(MODEL_PAYLOADS, **CONTROL_PAYLOADS)
+
+
+PAYLOADS = _all_payloads()

@@ -1,0 +1,67 @@
+# yaml-language-server: $schema=scenario.schema.json
+# Thesis run S8-1 (section 8.3.1, Figs. 8.2-8.4): the tracked base on a circle under backstepping
+# into the sliding-mode loop with the CMAC feed-forward, disturbances on the sprockets, and a real
+# robot heavier than the controller's nominal one. The thesis gives none of these numbers: every
+# value below not from Table 8.1 or Table 7.1 is a digest default (seed_thesis_control.md 5.4).
+kind: base_dynamic
+title: "S8-1: the base on a circle, sliding mode with the CMAC"
+description: >-
+  Starting at rest on the reference at the origin, the base follows a 1 m circle at 0.25 m/s until
+  the reference heading reaches 6.5 rad, while sinusoidal torques disturb both sprockets and the
+  real robot is 20 % heavier than the controller assumes.
+robot:
+  preset: thesis-ugv
+plant:
+  mass_scale: {value: 1.2, source: assumed, why: "the thesis's uncertainty is qualitative; +20 % mass (digest 5.4)"}
+  inertia_scale: {value: 1.2, source: assumed, why: "the same +20 % on the inertias (digest 5.4)"}
+  track_viscous: {value: 0.01, source: assumed, why: "not in the thesis; about 5.6 N per m/s at the tracks, which the nominal model lacks"}
+  track_coulomb: {value: 0.2, source: assumed, why: "not in the thesis; about 6.7 N of track-ground drag, which the nominal model lacks"}
+reference:
+  type: circle
+  radius: {value: 1.0, source: assumed, why: "the thesis tries several radii but gives none (digest 5.3 default)"}
+  angular_rate: {value: 0.25, source: assumed, why: "not in the thesis; 0.25 m/s at 1 m (digest 5.3)"}
+initial_offset:
+  along: {value: 0.0, source: thesis, ref: "section 8.3.1: starts at (x, y, theta) = (0, 0, 0)"}
+  lateral: {value: 0.0, source: thesis, ref: "section 8.3.1: starts at (x, y, theta) = (0, 0, 0)"}
+  heading: {value: 0.0, source: thesis, ref: "section 8.3.1: starts at (x, y, theta) = (0, 0, 0)"}
+controller:
+  type: sliding_mode
+  gains:
+    K1: {value: 2.0, source: assumed, why: "the thesis says only K1 > 0 (eq. 7.7); digest 5.4 default"}
+    K2: {value: 4.0, source: assumed, why: "the thesis says only K2 > 0; K2 = K3^2/4 damps the lateral error critically (digest 3.2)"}
+    K3: {value: 4.0, source: assumed, why: "the thesis says only K3 > 0 (eq. 7.7); digest 5.4 default"}
+  surface: integral
+  slope:
+    v: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 default Lambda = 5 I"}
+    omega: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 default Lambda = 5 I"}
+  feedback_gain:
+    v: {value: 250.0, source: assumed, why: "not in the thesis; 5 1/s times the nominal mass of 50 kg (digest 5.4)"}
+    omega: {value: 17.0, source: assumed, why: "not in the thesis; 5 1/s times the nominal yaw inertia of 3.4 kg m^2"}
+  d_max: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
+  boundary_layer: {value: 0.05, source: assumed, why: "not in the thesis; digest 5.4 default, against chattering"}
+  feedforward: cmac
+  cmac:
+    layers: {value: 150, source: thesis, ref: "Table 7.1 (no. of layers)"}
+    divisions: {value: 6, source: thesis, ref: "Table 7.1 (no. of divisions)"}
+    hash_size: {value: 5000, source: thesis, ref: "Table 7.1 (hash size)"}
+    learning_rate: {value: 0.2, source: thesis, ref: "Table 7.1 (learning rate)", note: "read as the rate per control step (digest 4.2)"}
+    decay: {value: 0.001, source: thesis, ref: "Table 7.1 (decay rate)", note: "read as e-modification (digest G7)"}
+    field: spline
+    normalised: false
+    seed: {value: 1, source: assumed, why: "a lab choice: any seed; fixed so runs replay exactly"}
+    online: true
+    pretraining: nominal_model
+    pretraining_epochs: {value: 8, source: assumed, why: "the thesis trains offline first but gives no procedure (digest 4.3); 8 passes over 1000 recorded pairs"}
+    input_range:
+      speed: {value: 1.4, source: assumed, why: "the thesis's 5 km/h model limit (digest 5.4)"}
+      yaw_rate: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
+      acceleration: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
+      yaw_acceleration: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
+  torque_limit: {value: 20.0, source: assumed, why: "the thesis gives no actuator limits; about 330 N of track force"}
+disturbance:
+  amplitude: {value: 0.5, source: assumed, why: "the thesis says sinusoidal, not how large (digest 5.4: 0.5 N m)"}
+  angular_frequency: {value: 2.0, source: assumed, why: "the thesis gives no frequency (digest 5.4: 2 rad/s)"}
+simulation:
+  duration: {value: 26.0, source: assumed, why: "the thesis ends at theta = 6.5 rad (section 8.3.1): 26 s at 0.25 rad/s"}
+  dt: {value: 0.01, source: assumed, why: "not in the thesis; a 100 Hz loop, 20 times the fastest designed rate (5 1/s), and quick enough to re-run live in the page"}
+  error_bound: {value: 50.0, source: assumed, why: "a lab choice: 50 m off a 1 m circle can only mean divergence"}

@@ -1,0 +1,252 @@
+"""The base's torque-level controllers: the model they run on, their parts, and the thesis's claims C6-C10, C16.
+
+Claims are numbered as in digest seed_thesis_control.md section 6; the tolerances are the digest's
+suggested checks (not thesis numbers: the thesis reports none).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from mmlab import dynamics
+from mmlab.control.backstepping import (backstepping_floats, kanayama_command_rate_unchecked,
+                                        kanayama_command_unchecked, tracking_error_unchecked)
+from mmlab.control.sliding_mode import robust_term, sliding_mode_force, ultimate_bound
+from mmlab.model.base_dynamics import base_acceleration, closed_form_rate, locked_base
+from mmlab.params import preset
+from mmlab.scenarios import ScenarioError, load_file
+from mmlab.sim import reference
+from mmlab.sim.runner import run
+
+from conftest import SCENARIOS
+
+CIRCLE = SCENARIOS / "base_smc_cmac_circle.yaml"
+OFFSET = {"initial_offset.along": -0.2, "initial_offset.lateral": -0.2, "initial_offset.heading": 0.3}
+
+
+def circle_run(**overrides):
+    return run(load_file(CIRCLE, overrides))
+
+
+# --- the plant -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name, arm", [("thesis-ugv", (0.0, 0.0, 0.0)), ("thesis", (0.4, 0.7, -1.1))])
+def test_locked_base_equals_the_full_model_with_the_arm_held(name, arm):
+    params = preset(name).replace(track_viscous=0.02, track_coulomb=0.3)
+    model = locked_base(params, arm)
+    rng = np.random.RandomState(5)
+    for _ in range(20):
+        v, omega = rng.uniform(-1, 1, 2)
+        tau = rng.uniform(-5, 5, 2)
+        q = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-3, 3)] + list(arm))
+        nu = np.array([v, omega, 0.0, 0.0, 0.0])
+        # the arm held: solve the first two rows of the reduced model with dq = 0
+        mbar, hbar, ebar = dynamics.reduced(q, nu, params)
+        rates = dynamics.actuator_rates(nu, params)
+        friction = ebar @ dynamics.actuator_friction(rates, params)
+        rhs = (ebar[:2, :2] @ tau) - hbar[:2] - friction[:2]
+        expected = np.linalg.solve(mbar[:2, :2], rhs)
+        np.testing.assert_allclose(base_acceleration(model, v, omega, tau[0], tau[1]), expected, rtol=1e-10,
+                                   atol=1e-12)
+        fast = closed_form_rate(model)(0.0, [0.0, 0.0, q[2], v, omega], tau)
+        np.testing.assert_allclose(fast[3:], expected, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(fast[:3], [v * math.cos(q[2]), v * math.sin(q[2]), omega], rtol=1e-15)
+
+
+def test_bare_base_matches_the_digest_closed_form():
+    # digest 1.1: Mbar = [[m, 0], [0, I + m d^2]], hbar = [-m d omega^2, m d v omega]
+    params = preset("thesis-ugv")
+    model = locked_base(params)
+    m, d = params.m_base, params.arm_offset
+    np.testing.assert_allclose(model.mass_matrix, [[m, 0.0], [0.0, params.I_base + m * d * d]], rtol=1e-14)
+    np.testing.assert_allclose(model.bias_ww, [-m * d, 0.0], atol=1e-12)
+    np.testing.assert_allclose(model.bias_vw, [0.0, m * d], atol=1e-12)
+    np.testing.assert_allclose(model.bias_vv, [0.0, 0.0], atol=1e-12)
+
+
+# --- the reference and the backstepping command's rate ---------------------------------------
+
+def test_spiral_reference_derivatives_and_end_point():
+    t = np.linspace(0.0, 26.0, 26001)
+    ref = reference.spiral(t, 0.462, 4.467 / 26.0)
+    dt = t[1] - t[0]
+    x, y, theta = ref.pose.T
+    xdot, ydot = np.gradient(x, dt), np.gradient(y, dt)
+    inner = slice(5, -5)
+    np.testing.assert_allclose(np.hypot(xdot, ydot)[inner], ref.velocity[inner, 0], rtol=1e-5, atol=1e-8)
+    np.testing.assert_allclose(np.gradient(theta, dt)[inner], ref.velocity[inner, 1], rtol=1e-5)
+    np.testing.assert_allclose(np.gradient(ref.velocity[:, 0], dt)[inner], ref.acceleration[inner, 0], rtol=1e-4,
+                               atol=1e-8)
+    np.testing.assert_allclose(np.gradient(ref.velocity[:, 1], dt)[inner], ref.acceleration[inner, 1], rtol=1e-4,
+                               atol=1e-8)
+    # the heading is the direction of travel
+    np.testing.assert_allclose(np.cos(theta[inner]) * ydot[inner] - np.sin(theta[inner]) * xdot[inner], 0.0,
+                               atol=1e-6)
+    # digest 5.3: ends at the thesis's (-0.5, -2) m
+    np.testing.assert_allclose(ref.pose[-1, :2], [-0.500, -2.002], atol=2e-3)
+
+
+def test_command_rate_is_the_time_derivative_of_the_command_along_a_run():
+    scenario = load_file(SCENARIOS / "base_smc_cmac_spiral.yaml", OFFSET)
+    s = run(scenario).series
+    gains = (2.0, 4.0, 4.0)
+    t = s["t"]
+    ref = reference.spiral(t, scenario.get("reference.pitch"), scenario.get("reference.angle_rate"))
+    command = kanayama_command_unchecked(s["error"], s["reference_velocity"], gains)
+    rate = kanayama_command_rate_unchecked(s["error"], s["nu"], s["reference_velocity"], ref.acceleration, gains)
+    numeric = np.gradient(command, t, axis=0)
+    inner = slice(10, -10)
+    scale = np.max(np.abs(rate[inner]), axis=0)
+    assert np.max(np.abs(numeric[inner] - rate[inner]) / scale) < 0.02  # a 10 ms grid's difference quotient
+
+
+def test_float_backstepping_equals_the_array_functions():
+    rng = np.random.RandomState(8)
+    for _ in range(50):
+        pose, ref_pose = rng.uniform(-3, 3, 3), rng.uniform(-3, 3, 3)
+        nu, ref_v, ref_a = rng.uniform(-1, 1, 2), rng.uniform(0, 1, 2), rng.uniform(-1, 1, 2)
+        gains = tuple(rng.uniform(0.5, 5, 3))
+        error, command, rate = backstepping_floats(pose, nu, ref_pose, ref_v, ref_a, gains)
+        e = tracking_error_unchecked(pose, ref_pose)
+        np.testing.assert_allclose(error, e, rtol=1e-13, atol=1e-14)
+        np.testing.assert_allclose(command, kanayama_command_unchecked(e, ref_v, gains), rtol=1e-13, atol=1e-14)
+        np.testing.assert_allclose(rate, kanayama_command_rate_unchecked(e, nu, ref_v, ref_a, gains), rtol=1e-12,
+                                   atol=1e-13)
+
+
+def test_robust_term_and_its_boundary_layer():
+    s = [0.3, -0.4]
+    assert robust_term(s, 2.0, 0.0) == pytest.approx([1.2, -1.6])  # d_max s/|s|: magnitude d_max
+    inside = robust_term([0.003, -0.004], 2.0, 0.05)
+    assert math.hypot(*inside) == pytest.approx(2.0 * 0.005 / 0.055)  # linear inside the layer: no chattering
+    assert robust_term([0.0, 0.0], 2.0, 0.05) == [0.0, 0.0]
+    total, feedback = sliding_mode_force([1.0, 2.0], s, [10.0, 20.0], 0.0, 0.05)
+    assert total == pytest.approx([4.0, -6.0]) and feedback == pytest.approx([3.0, -8.0])
+
+
+# --- the thesis's claims -----------------------------------------------------------------------
+
+@pytest.mark.parametrize("radius", [0.5, 1.0, 2.0])
+def test_c6_circle_errors_settle_below_1cm_and_001rad_with_disturbances(radius):
+    trace = circle_run(**dict(OFFSET, **{"reference.radius": radius}))
+    m = trace.metrics
+    assert not m["diverged"]
+    # settle_time: the first time after which |e| < 1 cm and |e3| < 0.01 rad for the rest of the run
+    assert m["settle_time"] is not None and m["settle_time"] < 10.0
+    after = trace.series["t"] > m["settle_time"]
+    assert np.max(np.hypot(*trace.series["error"][after, :2].T)) < 0.01
+    assert np.max(np.abs(trace.series["error"][after, 2])) < 0.01
+    assert load_file(CIRCLE).get("disturbance.amplitude") > 0.0  # the disturbances were on
+
+
+def test_c7_circle_completes_the_turn_to_the_stated_final_pose():
+    trace = circle_run()
+    s = trace.series
+    assert s["reference_pose"][-1, 2] == pytest.approx(6.5, abs=1e-9)  # thesis: final theta = 6.5 rad
+    assert s["pose"][-1, 2] == pytest.approx(6.5, abs=0.01)
+    # (0, 0) "about the origin": the reference at 6.5 rad is 0.22 m past it; the base is within 1 cm of it
+    assert np.hypot(*(s["pose"][-1, :2] - s["reference_pose"][-1, :2])) < 0.01
+    assert np.hypot(*s["pose"][-1, :2]) < 0.25
+
+
+def test_c8_spiral_errors_bounded_and_orientation_error_the_largest():
+    trace = run(load_file(SCENARIOS / "base_smc_cmac_spiral.yaml"))
+    m = trace.metrics
+    assert not m["diverged"]
+    ex, ey, etheta = m["world_error_max"]
+    assert max(ex, ey) < 0.03  # bounded: a few centimetres on a 2 m spiral
+    assert etheta > ex and etheta > ey  # m and rad as the thesis's figure 8.7 plots them
+    end = trace.series["pose"][-1, :2]
+    assert np.hypot(end[0] + 0.5, end[1] + 2.0) < 0.02  # it arrives at the stated (-0.5, -2)
+
+
+def test_c9_lap_error_does_not_grow_over_repeated_laps_while_the_cmac_learns():
+    trace = run(load_file(SCENARIOS / "base_smc_cmac_laps.yaml"))
+    laps = trace.metrics["lap_error_rms"]
+    assert len(laps) == 3
+    assert laps[1] <= laps[0] and laps[2] <= laps[1]
+    norm = trace.series["weight_norm"]
+    assert norm[-1] > 0.0 and trace.metrics["cmac_clipped_share"] == 0.0
+
+
+def test_c10_cmac_beats_sliding_mode_alone_and_the_kinematic_baseline():
+    scenario = load_file(CIRCLE)
+    assert scenario.get("plant.mass_scale") != 1.0 and scenario.get("disturbance.amplitude") > 0.0
+    with_cmac = run(scenario).metrics["tracking_error_rms"]
+    alone = circle_run(**{"controller.feedforward": "none"}).metrics["tracking_error_rms"]
+    kinematic = run(load_file(SCENARIOS / "base_kinematic_pd_circle.yaml")).metrics["tracking_error_rms"]
+    exact = circle_run(**{"controller.feedforward": "exact_model"}).metrics["tracking_error_rms"]
+    assert with_cmac < 0.95 * alone  # at least 5 % better
+    assert alone < 0.5 * kinematic
+    assert exact <= with_cmac  # the exact model is the best case
+
+
+def test_c16_lyapunov_decreases_wherever_s_is_outside_its_ultimate_bound():
+    scenario = load_file(CIRCLE, OFFSET)
+    trace = run(scenario)
+    s = trace.series
+    t = s["t"]
+    amplitude, frequency = scenario.get("disturbance.amplitude"), scenario.get("disturbance.angular_frequency")
+    r = preset(scenario.get("robot.preset")).wheel_radius
+    disturbance = np.stack((2.0 * amplitude * np.sin(frequency * t) / r, 0.0 * t), axis=-1)  # Ebar tau_d
+    # V_s_dot = s^T (f - f_hat - Ebar tau_d) - s^T K_s s - d_max |s|^2/(|s| + delta): negative beyond the bound
+    uncertainty = np.linalg.norm(s["f_true"] - s["feedforward"] - disturbance, axis=-1)
+    k_min = min(scenario.get("controller.feedback_gain.v"), scenario.get("controller.feedback_gain.omega"))
+    bound = np.array([ultimate_bound(u, k_min, scenario.get("controller.d_max"),
+                                     scenario.get("controller.boundary_layer")) for u in uncertainty])
+    size = np.linalg.norm(s["s"], axis=-1)
+    outside = size[:-1] > 1.2 * bound[:-1]
+    assert outside.sum() > 20  # the check bites: the start and the disturbance peaks
+    assert np.all(np.diff(s["lyapunov_surface"])[outside] < 0.0)
+
+
+def test_saturation_is_reported():
+    trace = circle_run(**dict(OFFSET, **{"controller.torque_limit": 1.0}))
+    m = trace.metrics
+    assert m["saturated_share"] > 0.0 and "torque limit clipped" in m["saturation_note"]
+    assert m["torque_max"] <= 1.0 + 1e-12
+
+
+def test_cmac_inputs_outside_their_ranges_are_counted():
+    trace = circle_run(**{"controller.cmac.input_range.speed": 0.1})
+    assert trace.metrics["cmac_clipped_share"] > 0.9  # v_c is about 0.25 m/s throughout
+
+
+# --- bad input ---------------------------------------------------------------------------------
+
+def problems_of(overrides, path=CIRCLE):
+    with pytest.raises(ScenarioError) as caught:
+        load_file(path, overrides)
+    return [(p.path, p.message) for p in caught.value.problems]
+
+
+def test_a_circle_reference_refuses_spiral_fields():
+    found = problems_of({"reference.pitch": 0.4})
+    assert ("reference.pitch", "not used by a circle reference; remove it") in found
+
+
+def test_the_cmac_section_is_needed_for_a_cmac_feedforward(tmp_path):
+    text = CIRCLE.read_text()
+    start = text.index("  cmac:\n")
+    end = text.index("  torque_limit:")
+    broken = tmp_path / "no_cmac.yaml"
+    broken.write_text(text[:start] + text[end:])
+    with pytest.raises(ScenarioError) as caught:
+        load_file(broken)
+    assert [p.path for p in caught.value.problems] == ["controller.cmac"]
+    assert "needed by a sliding_mode controller" in caught.value.problems[0].message
+
+
+def test_an_arm_with_mass_must_say_where_it_is_locked():
+    found = problems_of({"robot.preset": "thesis"})
+    assert found == [("locked_arm", "needed: the thesis preset's arm has mass, and where it is held changes the "
+                                    "base's inertia")]
+
+
+def test_stability_conditions_give_warnings():
+    scenario = load_file(CIRCLE, {"controller.feedback_gain.v": 5000.0, "controller.boundary_layer": 0.0})
+    paths = [w.path for w in scenario.warnings]
+    assert "controller.feedback_gain.v" in paths and "controller.boundary_layer" in paths
+    message = next(w.message for w in scenario.warnings if w.path == "controller.feedback_gain.v")
+    assert message.startswith("K dt / M = 1.00 with the control period 0.01 s and the nominal inertia 50")
+    assert not load_file(CIRCLE).warnings
