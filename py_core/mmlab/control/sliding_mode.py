@@ -32,14 +32,16 @@ import math
 SURFACES = ("integral", "plain")
 
 
-def sliding_surface(error_integral, error, slope, surface="integral"):
-    """s = Lambda e_int + e per channel (``integral``), or s = e (``plain``): a list.
+def sliding_surface(error, error_rate, slope, surface="integral"):
+    """s = Lambda e + e_dot per channel (7.12/7.36), or s = e_dot (``plain``): a list.
 
-    error_integral, error: per-channel sequences; slope: Lambda's diagonal [1/s].
+    error, error_rate: per-channel sequences (for the base's velocity loop, e is the integral
+    of the velocity error and e_dot the velocity error; for the MM, e is zeta_ref - zeta);
+    slope: Lambda's diagonal [1/s].
     """
     if surface == "plain":
-        return [float(e) for e in error]
-    return [lam * ei + e for lam, ei, e in zip(slope, error_integral, error)]
+        return [float(e) for e in error_rate]
+    return [lam * e + rate for lam, e, rate in zip(slope, error, error_rate)]
 
 
 def robust_term(s, d_max, boundary):

@@ -163,6 +163,17 @@ def _arm_angles(docs, labels, doc):
                     for name, text, label in zip(("q1", "q2", "q3"), docs, labels)}, doc)
 
 
+def _control_simulation(error, smallest_dt):
+    """The simulation section of the controller kinds: duration, control period, divergence bound."""
+    return Section({
+        "duration": Quantity("s", "Simulated time.", 0.0, 600.0, exclusive_minimum=True, label="duration"),
+        "dt": Quantity("s", "Control period and RK4 step: the torques are held over each step.", smallest_dt, 0.05,
+                       label="control period", step=0.0005),
+        "error_bound": Quantity("m", "A run whose {} exceeds this bound is stopped as diverged.".format(error),
+                                0.0, 1000.0, exclusive_minimum=True, label="divergence bound"),
+    }, "How the run is simulated.")
+
+
 def _pair(doc, names_units, low, high, label, exclusive=False, step=None):
     """A section of one quantity per channel, e.g. {v: (m/s), omega: (rad/s)}."""
     return Section({name: Quantity(unit, "{}: {} channel.".format(doc, name), low, high, exclusive_minimum=exclusive,
@@ -268,14 +279,117 @@ BASE_DYNAMIC = Section(dict(_header(
         "angular_frequency": Quantity("rad/s", "Its angular frequency (tau_d = a sin(w t), the same on both).",
                                       0.0, 100.0, label="disturbance frequency", step=0.01),
     }, "Disturbance torques at the sprockets (thesis 8.3: sinusoidal, values not given)."),
-    "simulation": Section({
-        "duration": Quantity("s", "Simulated time.", 0.0, 600.0, exclusive_minimum=True, label="duration"),
-        "dt": Quantity("s", "Control period and RK4 step: the torque is held over each step.", 0.0001, 0.05,
-                       label="control period", step=0.0005),
-        "error_bound": Quantity("m", "A run whose position error exceeds this bound is stopped as diverged.",
-                                0.0, 1000.0, exclusive_minimum=True, label="divergence bound"),
-    }, "How the run is simulated."),
+    "simulation": _control_simulation("position error", 0.0001),
 }), "A tracked base with dynamics under a tracking controller.", optional=("description", "locked_arm", "plant"))
+
+MM_CMAC_RANGE = Section({
+    "speed": Quantity("m/s", "Input v_ref spans +-this.", 0.0, 10.0, exclusive_minimum=True, label="CMAC range v"),
+    "yaw_rate": Quantity("rad/s", "Input omega_ref spans +-this.", 0.0, 20.0, exclusive_minimum=True,
+                         label="CMAC range omega"),
+    "joint_rate": Quantity("rad/s", "Inputs dq_ref span +-this.", 0.0, 20.0, exclusive_minimum=True,
+                           label="CMAC range joint rates"),
+    "acceleration": Quantity("m/s^2", "Input vdot_ref spans +-this (reference_rates inputs).", 0.0, 100.0,
+                             exclusive_minimum=True, label="CMAC range vdot"),
+    "yaw_acceleration": Quantity("rad/s^2", "Input omegadot_ref spans +-this (reference_rates inputs).", 0.0, 100.0,
+                                 exclusive_minimum=True, label="CMAC range omegadot"),
+    "joint_acceleration": Quantity("rad/s^2", "Inputs ddq_ref span +-this.", 0.0, 100.0, exclusive_minimum=True,
+                                   label="CMAC range joint accelerations"),
+}, "The CMAC's input ranges; samples outside are clipped and counted (the arm angles span +-pi).")
+
+
+def _mm_cmac_section():
+    section = cmac_section(MM_CMAC_RANGE)
+    fields = dict(section.fields, inputs=Choice(
+        ["reference_rates", "reference_rates_and_arm_angles"],
+        "The 10 inputs: nu_ref and its rate (option A of digest 4.2), or with the two base accelerations "
+        "replaced by q2 and q3 so the CMAC can represent gravity (the digest's suggested variant)."))
+    return Section(fields, section.doc, optional=section.optional)
+
+
+def _channels(doc, units, low, high, label, exclusive=False, step=None):
+    return _pair(doc, tuple(zip(("distance", "heading", "q1", "q2", "q3"), units)), low, high, label,
+                 exclusive=exclusive, step=step)
+
+
+def _vector3(doc, label, low, high, step=0.01):
+    return Section({axis: Quantity("m", "{}: {}.".format(doc, axis), low, high, label="{} {}".format(label, axis),
+                                   step=step) for axis in ("x", "y", "z")}, doc + ".")
+
+
+MM_TRACKING = Section(dict(_header(
+    "mm_tracking", "The mobile manipulator's end effector following a 3-D reference under sliding-mode control.",
+    robot=ROBOT_PRESET), **{
+    "plant": Section(dict(BASE_DYNAMIC.fields["plant"].fields, **{
+        "joint_viscous": Quantity("N m s/rad", "The real viscous friction at each arm joint.", 0.0, 100.0,
+                                  label="plant joint viscous friction", step=0.01),
+        "joint_coulomb": Quantity("N m", "The real Coulomb friction at each arm joint.", 0.0, 100.0,
+                                  label="plant joint Coulomb friction", step=0.01),
+    }), "How the real robot differs from the nominal one the controller assumes (the robot section).",
+        optional=("mass_scale", "inertia_scale", "track_viscous", "track_coulomb", "joint_viscous", "joint_coulomb")),
+    "initial": Section({"q": _joint_section("Initial configuration", ("m", "m", "rad", "rad", "rad", "rad"), -100.0,
+                                            100.0, "initial")}, "The configuration at t = 0 (at rest)."),
+    "reference": Section({
+        "type": Choice(["smooth_curve", "cornered_path"], "Case I's smooth curve, or Case II's cornered path "
+                                                          "(thesis 8.5; formulas digest 5.3)."),
+        "start": _vector3("Where the reference starts", "reference start", -100.0, 100.0),
+        "forward_speed": Quantity("m/s", "Smooth curve: speed along x.", -1.4, 1.4, label="forward speed", step=0.01),
+        "sway": Quantity("m", "Smooth curve: amplitude of the sideways sway.", 0.0, 2.0, label="sway", step=0.01),
+        "dip": Quantity("m", "Smooth curve: depth of the dip in z.", -1.0, 1.0, label="dip", step=0.01),
+        "period": Quantity("s", "Smooth curve: period of the sway and the dip.", 0.1, 600.0, label="period"),
+        "side": Quantity("m", "Cornered path: side of the square.", 0.01, 20.0, label="side", step=0.01),
+        "rise": Quantity("m", "Cornered path: how far z climbs over one side and falls over the next.", -2.0, 2.0,
+                         label="rise", step=0.01),
+        "leg_time": Quantity("s", "Cornered path: time per side.", 0.1, 600.0, label="time per side", step=0.1),
+    }, "The end-effector reference.", optional=("forward_speed", "sway", "dip", "period", "side", "rise",
+                                               "leg_time")),
+    "controller": Section({
+        "type": Choice(["sliding_mode"], "The five-channel sliding-mode law (thesis 7.3)."),
+        "redundancy": Choice(["pseudo_inverse", "manipulability_split"],
+                             "Damped pseudo-inverse of the task Jacobian, or the chapter-6 split by mu = w/w_max."),
+        "base_channels": Choice(["integrated", "backstepping"],
+                                "The base channels' references: the integrated rates (section 7.3), or Variant B "
+                                "(digest 3.4): Kanayama's law tracking the base's share as a pose."),
+        "ee_gain": Quantity("1/s", "K_p of the end-effector position correction.", 0.0, 100.0, label="K_p",
+                            step=0.1),
+        "damping": Quantity("m", "Damping mu_d of the least-squares inverse.", 0.0, 1.0, label="DLS damping",
+                            step=0.001),
+        "max_ee_speed": Quantity("m/s", "The position correction K_p (x_d - x_e) is held to +-this on each axis.",
+                                 0.0, 10.0, exclusive_minimum=True, label="correction speed limit", step=0.01),
+        "rate_filter": Quantity("s", "Time constant of the filter on the numerical derivative of nu_ref.", 0.0,
+                                10.0, label="rate filter", step=0.001),
+        "null_gain": Quantity("1/(m^3 s)", "Pseudo-inverse: gain k_m of the null-space motion up the manipulability "
+                                           "gradient (0: none).", 0.0, 1.0e4, label="null-space gain", step=1.0),
+        "gains": KANAYAMA_GAINS,
+        "slope": _channels("Surface slope Lambda", ("1/s",) * 5, 0.0, 100.0, "Lambda", step=0.1),
+        "feedback_gain": _channels("Sliding gain K_s", ("N s/m", "N m s/rad", "N m s/rad", "N m s/rad", "N m s/rad"),
+                                   0.0, 1.0e5, "K_s", exclusive=True, step=0.1),
+        "d_max": Quantity("N or N m", "Robust term's bound on the unlearned dynamics and disturbance.", 0.0, 1.0e4,
+                          label="d_max", step=0.1),
+        "boundary_layer": Quantity("", "Boundary layer delta of the robust term (0: discontinuous).", 0.0, 10.0,
+                                   label="boundary layer", step=0.001),
+        "feedforward": Choice(["cmac", "none", "exact_model"],
+                              "The feed-forward f_hat: the CMAC, none (sliding mode alone), or the real robot's "
+                              "exact model (computed torque, the best case)."),
+        "cmac": _mm_cmac_section(),
+        "torque_limit": Section({
+            "tracks": Quantity("N m", "Each sprocket's torque is clipped to +-this.", 0.0, 1.0e4,
+                               exclusive_minimum=True, label="track torque limit", step=0.1),
+            "joints": Quantity("N m", "Each joint's torque is clipped to +-this.", 0.0, 1.0e4,
+                               exclusive_minimum=True, label="joint torque limit", step=0.1),
+        }, "Actuator limits (saturation is reported)."),
+    }, "The controller.", optional=("gains", "cmac")),
+    "disturbance": Section({
+        "track_amplitude": Quantity("N m", "Sinusoidal torque on each sprocket: amplitude.", 0.0, 1.0e3,
+                                    label="track disturbance", step=0.01),
+        "track_frequency": Quantity("rad/s", "Its angular frequency.", 0.0, 100.0, label="track disturbance "
+                                                                                      "frequency", step=0.01),
+        "joint_amplitude": Quantity("N m", "Sinusoidal torque on each arm joint: amplitude.", 0.0, 1.0e3,
+                                    label="joint disturbance", step=0.01),
+        "joint_frequency": Quantity("rad/s", "Its angular frequency.", 0.0, 100.0, label="joint disturbance "
+                                                                                      "frequency", step=0.01),
+    }, "Disturbance torques on the actuators (thesis Fig. 8.8: on the joint actuators; values not given)."),
+    "simulation": _control_simulation("end-effector error", 0.0005),
+}), "The mobile manipulator tracking an end-effector reference.", optional=("description", "plant"))
 
 ARM_CONFIGURATION = Section(dict(_header(
     "arm_configuration", "One configuration of the arm: its kinematics and manipulability.", robot=ROBOT_PRESET), **{
@@ -303,6 +417,7 @@ MM_CONFIGURATION = Section(dict(_header(
 }), "A configuration of the whole robot.", optional=("description",))
 
 SCHEMAS = {"base_kinematic": BASE_KINEMATIC, "base_dynamic": BASE_DYNAMIC, "mm_dynamic": MM_DYNAMIC,
+           "mm_tracking": MM_TRACKING,
            "arm_configuration": ARM_CONFIGURATION,
            "mm_configuration": MM_CONFIGURATION}
 
@@ -482,7 +597,7 @@ def plant_params(values, provenance=None):
         changes.update({name: getattr(nominal, name) * mass_scale for name in ("m_base", "m1", "m2", "m3")})
     if inertia_scale != 1.0:
         changes.update({name: getattr(nominal, name) * inertia_scale for name in ("I_base", "I1", "I2", "I3")})
-    for name in ("track_viscous", "track_coulomb"):
+    for name in ("track_viscous", "track_coulomb", "joint_viscous", "joint_coulomb"):
         if name in plant:
             changes[name] = plant[name]
     if not changes:
@@ -501,8 +616,51 @@ def base_model(values, nominal):
     return locked_base(params, (arm.get("q1", 0.0), arm.get("q2", 0.0), arm.get("q3", 0.0)))
 
 
-CROSS_CHECKS = {"base_dynamic": cross_checks_base_dynamic, "base_kinematic": cross_checks_base_kinematic,
-                "mm_dynamic": cross_checks_mm_dynamic,
+EE_REFERENCE_FIELDS = {"smooth_curve": ("start", "forward_speed", "sway", "dip", "period"),
+                       "cornered_path": ("start", "side", "rise", "leg_time")}
+
+
+def cross_checks_mm_tracking(values):
+    """Fields that go together in an mm_tracking scenario; stability conditions and reach as warnings."""
+    problems, warnings = [], []
+    _step_count(values, problems)
+    ref = values["reference"]
+    _fields_match(ref, "reference", EE_REFERENCE_FIELDS[ref["type"]], "by a {} reference".format(ref["type"]),
+                  problems)
+    controller = values["controller"]
+    if controller["base_channels"] == "backstepping" and "gains" not in controller:
+        problems.append(Problem("controller.gains", None, "needed with base_channels: backstepping (Variant B)",
+                                missing=True))
+    if controller["feedforward"] == "cmac" and "cmac" not in controller:
+        problems.append(Problem("controller.cmac", None, "needed by the cmac feed-forward", missing=True))
+    _cmac_fields(controller.get("cmac"), "controller.cmac", problems)
+    try:
+        params = robot_params(values)
+        plant_params(values)
+    except ValueError as error:
+        problems.append(Problem("robot.parameters", None, str(error)))
+        return problems, warnings
+    if not params.has_arm:
+        problems.append(Problem("robot.preset", values["robot"]["preset"],
+                                "the end effector needs an arm with dynamics; use a preset whose arm has mass"))
+    if problems:
+        return problems, warnings
+    if controller["d_max"] > 0.0 and controller["boundary_layer"] == 0.0:
+        warnings.append(Problem("controller.boundary_layer", 0.0, (
+            "the robust term d_max s/|s| switches sign at every step near s = 0 (chattering at the control "
+            "rate); a small boundary layer smooths it")))
+    top = params.platform_height + params.l1 + params.l2 + params.l3
+    start = ref["start"]
+    if start["z"] > top or start["z"] < params.platform_height + params.l1 - params.l2 - params.l3:
+        warnings.append(Problem("reference.start.z", start["z"], (
+            "out of the arm's vertical reach ({:.3f} to {:.3f} m with this robot): the end effector cannot get "
+            "there, and the run shows how the controller copes (thesis Case II)").format(
+                params.platform_height + params.l1 - params.l2 - params.l3, top)))
+    return problems, warnings
+
+
+CROSS_CHECKS = {"base_kinematic": cross_checks_base_kinematic, "base_dynamic": cross_checks_base_dynamic,
+                "mm_dynamic": cross_checks_mm_dynamic, "mm_tracking": cross_checks_mm_tracking,
                 "arm_configuration": cross_checks_configuration, "mm_configuration": cross_checks_configuration}
 
 

@@ -30,6 +30,7 @@ from ..model.base_dynamics import base_bias, base_friction, closed_form_rate, sp
 from ..scenarios.schema import base_model
 from .reference import base_reference, time_grid
 from .runner import base_metrics
+from .integrate import rk4_step_floats
 from .trace import Trace
 
 CMAC_INPUTS = ("v_c", "omega_c", "vdot_c", "omegadot_c")
@@ -54,14 +55,6 @@ def unknown_dynamics(model, nu, command_rate, velocity_error, slope):
     h = base_bias(model, nu[0], nu[1])
     f = base_friction(model, nu[0], nu[1])
     return [m00 * a0 + m01 * a1 + h[0] + f[0], m10 * a0 + m11 * a1 + h[1] + f[1]]
-
-
-def _rk4(rate, t, x, dt, tau):
-    k1 = rate(t, x, tau)
-    k2 = rate(t + 0.5 * dt, [a + 0.5 * dt * b for a, b in zip(x, k1)], tau)
-    k3 = rate(t + 0.5 * dt, [a + 0.5 * dt * b for a, b in zip(x, k2)], tau)
-    k4 = rate(t + dt, [a + dt * b for a, b in zip(x, k3)], tau)
-    return [a + dt / 6.0 * (b + 2.0 * c + 2.0 * d + e) for a, b, c, d, e in zip(x, k1, k2, k3, k4)]
 
 
 class _Controller(object):
@@ -155,7 +148,7 @@ def _simulate(values, nominal, plant, cmac, steps, dt, ref, bound):
             norm = cmac.weight_norm()
         rows.append((state, tau, f_true, norm) + record)
         if k < steps:
-            state = _rk4(rate, k * dt, state, dt, tau)
+            state = rk4_step_floats(rate, k * dt, state, dt, tau)
     columns = ("state", "tau", "f_true", "weight_norm", "error", "command", "command_rate", "s", "feedforward",
                "feedback", "velocity_error", "saturated", "clipped")
     if not rows:

@@ -111,13 +111,15 @@ def base_metrics(t, error, status):
     }
 
 
-SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic")  # the other kinds are single configurations, evaluated by mmlab.viz
+SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking")  # the other kinds are single configurations, evaluated by mmlab.viz
 
 
 def run(scenario):
     """Run a validated scenario of a simulated kind (see SIMULATED); returns a Trace."""
     from .base_dynamic import run_base_dynamic
+    from .mm_tracking import run_mm_tracking
     from .mobile_manipulator import run_mm_dynamic
 
-    runners = {"base_kinematic": run_base_kinematic, "base_dynamic": run_base_dynamic, "mm_dynamic": run_mm_dynamic}
+    runners = {"base_kinematic": run_base_kinematic, "base_dynamic": run_base_dynamic, "mm_dynamic": run_mm_dynamic,
+               "mm_tracking": run_mm_tracking}
     return runners[scenario.kind](scenario)

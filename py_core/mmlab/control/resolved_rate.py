@@ -1,0 +1,113 @@
+"""Redundancy resolution for the mobile manipulator: from an end-effector velocity to the five rates nu.
+
+The thesis's section 7.3 never says how the 3-D end-effector reference becomes
+the 5-D joint reference (digest gap G13); chapters 3, 6 and 9 name the
+pseudo-inverse Jacobian and manipulability.  Two ways, both closed on the
+end-effector position (the correction K_p (x_d - x_e) keeps x-y from drifting,
+digest 3.4):
+
+* ``pseudo_inverse``: ``nu_ref = J^+ xdot_c + (I - J^+ J) z`` with J = J_v S
+  the 3x5 task Jacobian (DESIGN.md), J^+ its damped least-squares inverse
+  ``J^T (J J^T + mu_d^2 I)^-1`` (bounded near singularities), and z an optional
+  null-space motion ``k_m grad w`` that raises the arm's manipulability w;
+* ``manipulability_split`` (thesis chapter 6): mu = w / w_max shares the planar
+  velocity; the base takes (1 - mu) of it at the arm's mount point, the arm the
+  rest, and the arm alone the vertical (the base cannot lift the end effector).
+
+with ``xdot_c = xdot_d + K_p (x_d - x_e)``.  Floats throughout: these run once
+per control step.
+"""
+from __future__ import annotations
+
+import math
+
+MODES = ("pseudo_inverse", "manipulability_split")
+
+
+def task_kinematics_floats(q, params):
+    """End effector x_e (eq. 4.26) and task Jacobian J_v S (3 rows of 5) at q, in floats.
+
+    Columns for nu = [v, omega, dq1, dq2, dq3]: v moves along the heading; omega swings
+    the mount and the arm; the joints as in eq. 4.27.
+    """
+    x, y, theta, q1, q2, q3 = (float(v) for v in q)
+    d, l2, l3 = params.arm_offset, params.l2, params.l3
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(theta + q1), math.sin(theta + q1)
+    c23, s23 = math.cos(q2 + q3), math.sin(q2 + q3)
+    reach = l2 * math.cos(q2) + l3 * c23
+    height = l2 * math.sin(q2) + l3 * s23
+    ee = (x + d * ct + reach * cp, y + d * st + reach * sp, params.platform_height + params.l1 + height)
+    jac = ((ct, -d * st - reach * sp, -reach * sp, -height * cp, -l3 * s23 * cp),
+           (st, d * ct + reach * cp, reach * cp, -height * sp, -l3 * s23 * sp),
+           (0.0, 0.0, 0.0, reach, l3 * c23))
+    return ee, jac
+
+
+def _solve3(a, b):
+    """Solve the 3x3 system a x = b (Cramer's rule; a symmetric positive definite here)."""
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a
+    c00 = a11 * a22 - a12 * a21
+    c01 = a12 * a20 - a10 * a22
+    c02 = a10 * a21 - a11 * a20
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    inv = ((c00, a02 * a21 - a01 * a22, a01 * a12 - a02 * a11),
+           (c01, a00 * a22 - a02 * a20, a02 * a10 - a00 * a12),
+           (c02, a01 * a20 - a00 * a21, a00 * a11 - a01 * a10))
+    return tuple(sum(inv[i][j] * b[j] for j in range(3)) / det for i in range(3))
+
+
+def dls_rates(jac, velocity, damping):
+    """Damped least squares: ``J^T (J J^T + damping^2 I)^-1 velocity`` for J with 3 rows (a tuple)."""
+    rows = len(jac)
+    cols = len(jac[0])
+    gram = [[sum(jac[i][k] * jac[j][k] for k in range(cols)) + (damping * damping if i == j else 0.0)
+             for j in range(rows)] for i in range(rows)]
+    if rows != 3:
+        raise ValueError("jac: expected 3 rows, got {}".format(rows))
+    y = _solve3(gram, velocity)
+    return tuple(sum(jac[i][k] * y[i] for i in range(rows)) for k in range(cols))
+
+
+def null_space_motion(jac, z, damping):
+    """(I - J^+ J) z with J^+ the damped inverse: the part of z that (nearly) does not move the end effector."""
+    moved = tuple(sum(row[k] * z[k] for k in range(len(z))) for row in jac)
+    back = dls_rates(jac, moved, damping)
+    return tuple(zk - bk for zk, bk in zip(z, back))
+
+
+def manipulability_and_gradient(q2, q3, params):
+    """w = |l2 l3 sin q3 (l2 c2 + l3 c23)| [m^3] (section 4.5 corrected) and (dw/dq2, dw/dq3) [m^3/rad]."""
+    l2, l3 = params.l2, params.l3
+    reach = l2 * math.cos(q2) + l3 * math.cos(q2 + q3)
+    signed = l2 * l3 * math.sin(q3) * reach
+    d_q2 = l2 * l3 * math.sin(q3) * -(l2 * math.sin(q2) + l3 * math.sin(q2 + q3))
+    d_q3 = l2 * l3 * (math.cos(q3) * reach - math.sin(q3) * l3 * math.sin(q2 + q3))
+    sign = 1.0 if signed >= 0.0 else -1.0
+    return abs(signed), (sign * d_q2, sign * d_q3)
+
+
+def pseudo_inverse_rates(jac, velocity, damping, null_gain=0.0, gradient=(0.0, 0.0)):
+    """nu_ref = J^+ velocity + (I - J^+ J) k_m grad w (grad w in the dq2, dq3 slots)."""
+    rates = dls_rates(jac, velocity, damping)
+    if null_gain:
+        z = (0.0, 0.0, 0.0, null_gain * gradient[0], null_gain * gradient[1])
+        rates = tuple(r + n for r, n in zip(rates, null_space_motion(jac, z, damping)))
+    return rates
+
+
+def split_rates(q, jac, velocity, share, damping, arm_offset):
+    """The chapter-6 split: the base moves the arm's mount at (1 - share) of the planar velocity, the arm the rest.
+
+    The mount point (arm_offset ahead of the axle) moves at ``[[c, -d s], [s, d c]] [v, omega]``, which
+    is inverted for the base's (v, omega); the arm's rates solve ``J_arm qdot = velocity - J_base [v, omega]``
+    by damped least squares, so the end effector still gets the whole velocity, z included.
+    """
+    theta = float(q[2])
+    c, s = math.cos(theta), math.sin(theta)
+    ux, uy = (1.0 - share) * velocity[0], (1.0 - share) * velocity[1]
+    v = c * ux + s * uy
+    omega = (-s * ux + c * uy) / arm_offset
+    rest = tuple(velocity[i] - jac[i][0] * v - jac[i][1] * omega for i in range(3))
+    arm = dls_rates(tuple(row[2:] for row in jac), rest, damping)
+    return (v, omega) + arm

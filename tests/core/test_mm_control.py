@@ -1,0 +1,160 @@
+"""The mobile manipulator's tracking controller: redundancy resolution, and the thesis's claims C3, C11, C13, C14.
+
+Claims as in digest seed_thesis_control.md section 6; the bands are the lab's (the thesis reports no numbers).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from mmlab import kinematics
+from mmlab.control.resolved_rate import (dls_rates, manipulability_and_gradient, null_space_motion,
+                                         pseudo_inverse_rates, split_rates, task_kinematics_floats)
+from mmlab.model import arm
+from mmlab.params import preset
+from mmlab.scenarios import ScenarioError, load_file
+from mmlab.sim.ee_reference import cornered_path, smooth_curve
+from mmlab.sim.runner import run
+
+from conftest import SCENARIOS
+
+PARAMS = preset("thesis")
+CASE_I = SCENARIOS / "mm_case1_smooth.yaml"
+CASE_II = SCENARIOS / "mm_case2_corners.yaml"
+
+
+def random_q(rng):
+    return np.concatenate((rng.uniform(-2, 2, 2), rng.uniform(-math.pi, math.pi, 1), rng.uniform(-1, 1, 1),
+                           rng.uniform(0.2, 1.4, 1), rng.uniform(-2.5, -0.3, 1)))
+
+
+def test_float_task_kinematics_equal_the_model():
+    rng = np.random.RandomState(3)
+    for _ in range(30):
+        q = random_q(rng)
+        ee, jac = task_kinematics_floats(q, PARAMS)
+        np.testing.assert_allclose(ee, kinematics.ee_position(q, PARAMS), rtol=1e-13, atol=1e-14)
+        np.testing.assert_allclose(jac, kinematics.task_jacobian(q, PARAMS), rtol=1e-12, atol=1e-14)
+
+
+def test_least_squares_rates_produce_the_velocity_and_null_motion_does_not():
+    rng = np.random.RandomState(4)
+    for _ in range(20):
+        q = random_q(rng)
+        _, jac = task_kinematics_floats(q, PARAMS)
+        jac_array = np.array(jac)
+        wanted = rng.normal(size=3) * 0.1
+        np.testing.assert_allclose(jac_array @ dls_rates(jac, wanted, 0.0), wanted, atol=1e-12)
+        z = rng.normal(size=5)
+        np.testing.assert_allclose(jac_array @ null_space_motion(jac, z, 0.0), 0.0, atol=1e-12)
+        # damping bounds the rates: at most |v| / (2 damping) whatever the configuration
+        assert np.linalg.norm(dls_rates(jac, wanted, 0.05)) <= np.linalg.norm(wanted) / (2 * 0.05) + 1e-12
+
+
+def test_manipulability_gradient_is_the_derivative():
+    rng = np.random.RandomState(5)
+    for _ in range(20):
+        q2, q3 = rng.uniform(0.1, 1.4), rng.uniform(-2.5, -0.3)
+        w, (d2, d3) = manipulability_and_gradient(q2, q3, PARAMS)
+        assert w == pytest.approx(float(arm.arm_manipulability(np.array([0.0, q2, q3]), PARAMS)), rel=1e-12)
+        h = 1e-6
+        assert d2 == pytest.approx((manipulability_and_gradient(q2 + h, q3, PARAMS)[0]
+                                    - manipulability_and_gradient(q2 - h, q3, PARAMS)[0]) / (2 * h), rel=1e-6)
+        assert d3 == pytest.approx((manipulability_and_gradient(q2, q3 + h, PARAMS)[0]
+                                    - manipulability_and_gradient(q2, q3 - h, PARAMS)[0]) / (2 * h), rel=1e-6)
+    q = np.array([0, 0, 0, 0, 0.6, -1.0])
+    _, jac = task_kinematics_floats(q, PARAMS)
+    w, gradient = manipulability_and_gradient(q[4], q[5], PARAMS)
+    rates = pseudo_inverse_rates(jac, (0.0, 0.0, 0.0), 0.0, 1.0, gradient)
+    assert rates[3] * gradient[0] + rates[4] * gradient[1] > 0.0  # the null motion climbs the manipulability
+
+
+def test_the_chapter_6_split_gives_the_whole_velocity_and_leaves_z_to_the_arm():
+    rng = np.random.RandomState(6)
+    for share in (0.0, 0.3, 1.0):
+        q = random_q(rng)
+        _, jac = task_kinematics_floats(q, PARAMS)
+        wanted = (0.05, -0.03, 0.02)
+        rates = split_rates(q, jac, wanted, share, 0.0, PARAMS.arm_offset)
+        np.testing.assert_allclose(np.array(jac) @ rates, wanted, atol=1e-12)
+        # the base moves the arm's mount at (1 - share) of the planar velocity (C3: the base adds nothing in z)
+        v, omega, theta, d = rates[0], rates[1], q[2], PARAMS.arm_offset
+        mount = (v * math.cos(theta) - d * omega * math.sin(theta), v * math.sin(theta) + d * omega * math.cos(theta))
+        np.testing.assert_allclose(mount, [(1 - share) * wanted[0], (1 - share) * wanted[1]], atol=1e-12)
+        assert jac[2][0] == 0.0 and jac[2][1] == 0.0
+
+
+def test_reference_paths_velocities_are_their_derivatives():
+    t = np.linspace(0.0, 39.99, 40000)
+    for position, velocity in (smooth_curve(t, (1.0, 0.5, 1.0), 0.04, 0.25, 0.05, 30.0),
+                               cornered_path(t, (3.0, 3.0, 1.0), 1.0, -0.1, 10.0)):
+        numeric = np.gradient(position, t, axis=0)
+        smooth = np.all(np.abs(np.diff(velocity, axis=0)) < 1e-3, axis=1)  # away from the corners
+        inner = np.concatenate(([False], smooth[1:] & smooth[:-1], [False]))
+        np.testing.assert_allclose(numeric[inner], velocity[inner], atol=1e-6)
+    corners, _ = cornered_path(np.array([0.0, 10.0, 20.0, 30.0, 40.0]), (3.0, 3.0, 1.0), 1.0, -0.1, 10.0)
+    np.testing.assert_allclose(corners, [[3, 3, 1], [4, 3, 0.9], [4, 4, 1], [3, 4, 0.9], [3, 3, 1]], atol=1e-12)
+
+
+def test_c11_case_i_end_effector_tracks_the_smooth_curve():
+    trace = run(load_file(CASE_I))
+    m = trace.metrics
+    assert not m["diverged"] and m["saturated_share"] == 0.0
+    assert m["ee_error_rms_after_transient"] < 0.01  # below 1 cm after the first tenth of the run
+    assert m["ee_error_max"] < 0.02
+    assert m["ee_error_z_rms"] < 0.002
+    assert m["cmac_clipped_share"] == 0.0
+    # the CMAC helps: sliding mode alone does worse, the exact model (the best case) better
+    alone = run(load_file(CASE_I, {"controller.feedforward": "none"})).metrics["ee_error_rms"]
+    exact = run(load_file(CASE_I, {"controller.feedforward": "exact_model"})).metrics["ee_error_rms"]
+    assert exact < m["ee_error_rms"] < alone
+
+
+def test_c13_case_ii_z_error_is_far_below_the_xy_error():
+    m = run(load_file(CASE_II)).metrics
+    assert not m["diverged"]
+    assert m["ee_error_xy_rms"] < 0.02  # the corners cost centimetres at most
+    assert m["ee_error_z_rms"] < m["ee_error_xy_rms"] / 3.0  # the arm alone keeps the height
+
+
+def test_c14_an_unreachable_path_stays_bounded():
+    scenario = load_file(SCENARIOS / "mm_case2_infeasible.yaml")
+    assert [w.path for w in scenario.warnings] == ["reference.start.z"]
+    trace = run(scenario)
+    s, m = trace.series, trace.metrics
+    assert not m["diverged"]
+    assert all(np.all(np.isfinite(v)) for v in s.values())
+    limits = [20.0, 20.0, 30.0, 30.0, 30.0]
+    assert np.all(np.abs(s["tau"]) <= np.array(limits) + 1e-9)
+    assert m["saturated_share"] > 0.0 and "torque limits clipped" in m["saturation_note"]
+    norm = s["weight_norm"]
+    quarter = len(norm) // 4
+    assert np.max(norm[-quarter:]) <= 1.01 * np.max(norm[:quarter])  # the weights do not grow (e-modification)
+    # best effort: the arm reaches as high as it can, and x-y keeps within a fraction of the square
+    top = PARAMS.platform_height + PARAMS.l1 + PARAMS.l2 + PARAMS.l3
+    assert np.max(s["ee"][:, 2]) > top - 0.05
+    assert m["ee_error_xy_rms"] < 0.5
+
+
+def test_variant_b_backstepping_base_channels_track(tmp_path):
+    variant = tmp_path / "variant_b.yaml"
+    variant.write_text("extends: {}\ntitle: Variant B\nchanges:\n  controller.base_channels: backstepping\n"
+                       "  controller.gains:\n"
+                       "    K1: {{value: 2.0, source: assumed, why: test}}\n"
+                       "    K2: {{value: 4.0, source: assumed, why: test}}\n"
+                       "    K3: {{value: 4.0, source: assumed, why: test}}\n".format(CASE_I))
+    m = run(load_file(variant)).metrics
+    assert not m["diverged"] and m["ee_error_rms_after_transient"] < 0.01
+
+
+def test_mm_scenarios_refuse_what_does_not_fit():
+    with pytest.raises(ScenarioError) as caught:
+        load_file(CASE_I, {"reference.side": 1.0})
+    assert [(p.path, p.message) for p in caught.value.problems] == [
+        ("reference.side", "not used by a smooth_curve reference; remove it")]
+    with pytest.raises(ScenarioError) as caught:
+        load_file(CASE_I, {"controller.base_channels": "backstepping"})
+    assert caught.value.problems[0].path == "controller.gains"
+    with pytest.raises(ScenarioError) as caught:
+        load_file(CASE_I, {"robot.preset": "thesis-ugv"})
+    assert caught.value.problems[0].path == "robot.preset"
