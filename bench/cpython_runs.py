@@ -30,6 +30,10 @@ CASES = (
      {"simulation.duration": 20.0, "controller.cmac.pretraining": "none"}),
     ("base circle S8-1, 20 s, SMC alone", "base_smc_cmac_circle.yaml",
      {"simulation.duration": 20.0, "controller.feedforward": "none"}),
+    # issue 4: MM Case I (20 s) with the CMAC on
+    ("MM Case I, 20 s, SMC + CMAC (pretrained)", "mm_case1_smooth.yaml", {"simulation.duration": 20.0}),
+    ("MM Case I, 20 s, SMC + CMAC (cold start)", "mm_case1_smooth.yaml",
+     {"simulation.duration": 20.0, "controller.cmac.pretraining": "none"}),
 )
 
 

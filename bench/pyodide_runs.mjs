@@ -26,6 +26,9 @@ const CASES = [
     { "simulation.duration": 20, "controller.cmac.pretraining": "none" }],
   ["base circle S8-1, 20 s, SMC alone", "base_smc_cmac_circle.yaml",
     { "simulation.duration": 20, "controller.feedforward": "none" }],
+  ["MM Case I, 20 s, SMC + CMAC (pretrained)", "mm_case1_smooth.yaml", { "simulation.duration": 20 }],
+  ["MM Case I, 20 s, SMC + CMAC (cold start)", "mm_case1_smooth.yaml",
+    { "simulation.duration": 20, "controller.cmac.pretraining": "none" }],
 ];
 
 const median = (values) => {

@@ -250,3 +250,18 @@ def test_stability_conditions_give_warnings():
     message = next(w.message for w in scenario.warnings if w.path == "controller.feedback_gain.v")
     assert message.startswith("K dt / M = 1.00 with the control period 0.01 s and the nominal inertia 50")
     assert not load_file(CIRCLE).warnings
+
+
+def test_the_pretraining_cache_changes_nothing_but_the_time():
+    from mmlab.sim import pretraining
+
+    pretraining.clear()
+    circle_run()  # trains, and caches for the same designer's setup
+    cached = circle_run(**{"disturbance.amplitude": 1.0, "plant.mass_scale": 1.5}).metrics
+    pretraining.clear()
+    fresh = circle_run(**{"disturbance.amplitude": 1.0, "plant.mass_scale": 1.5}).metrics
+    assert cached == fresh
+    # a change the designer would see (the gains) trains again
+    retrained = circle_run(**{"controller.gains.K1": 1.0}).metrics
+    pretraining.clear()
+    assert retrained == circle_run(**{"controller.gains.K1": 1.0}).metrics

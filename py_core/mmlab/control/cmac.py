@@ -34,6 +34,7 @@ Pyodide (wasm32), whatever the NumPy version; Python's ``hash()`` is never used.
 """
 from __future__ import annotations
 
+import copy
 import io
 import json
 import math
@@ -262,6 +263,12 @@ class Cmac(object):
         """RMS of ``f_hat(x) - y`` over the pairs, all outputs together."""
         addresses, basis, _ = self.activate_batch(inputs)
         return self._rms(addresses, basis, np.asarray(targets, dtype=float))
+
+    def clone(self):
+        """A copy with its own weights (the tables are shared: they never change)."""
+        twin = copy.copy(self)
+        twin.weights = self.weights.copy()
+        return twin
 
     def weight_norm(self):
         """Frobenius norm of the weight memory."""

@@ -51,22 +51,26 @@ def _solve3(a, b):
     c01 = a12 * a20 - a10 * a22
     c02 = a10 * a21 - a11 * a20
     det = a00 * c00 + a01 * c01 + a02 * c02
-    inv = ((c00, a02 * a21 - a01 * a22, a01 * a12 - a02 * a11),
-           (c01, a00 * a22 - a02 * a20, a02 * a10 - a00 * a12),
-           (c02, a01 * a20 - a00 * a21, a00 * a11 - a01 * a10))
-    return tuple(sum(inv[i][j] * b[j] for j in range(3)) / det for i in range(3))
+    b0, b1, b2 = b
+    return ((c00 * b0 + (a02 * a21 - a01 * a22) * b1 + (a01 * a12 - a02 * a11) * b2) / det,
+            (c01 * b0 + (a00 * a22 - a02 * a20) * b1 + (a02 * a10 - a00 * a12) * b2) / det,
+            (c02 * b0 + (a01 * a20 - a00 * a21) * b1 + (a00 * a11 - a01 * a10) * b2) / det)
 
 
 def dls_rates(jac, velocity, damping):
     """Damped least squares: ``J^T (J J^T + damping^2 I)^-1 velocity`` for J with 3 rows (a tuple)."""
-    rows = len(jac)
-    cols = len(jac[0])
-    gram = [[sum(jac[i][k] * jac[j][k] for k in range(cols)) + (damping * damping if i == j else 0.0)
-             for j in range(rows)] for i in range(rows)]
-    if rows != 3:
-        raise ValueError("jac: expected 3 rows, got {}".format(rows))
-    y = _solve3(gram, velocity)
-    return tuple(sum(jac[i][k] * y[i] for i in range(rows)) for k in range(cols))
+    if len(jac) != 3:
+        raise ValueError("jac: expected 3 rows, got {}".format(len(jac)))
+    r0, r1, r2 = jac
+    d2 = damping * damping
+    g00 = sum(a * a for a in r0) + d2
+    g11 = sum(a * a for a in r1) + d2
+    g22 = sum(a * a for a in r2) + d2
+    g01 = sum(a * b for a, b in zip(r0, r1))
+    g02 = sum(a * b for a, b in zip(r0, r2))
+    g12 = sum(a * b for a, b in zip(r1, r2))
+    y0, y1, y2 = _solve3(((g00, g01, g02), (g01, g11, g12), (g02, g12, g22)), velocity)
+    return tuple(a * y0 + b * y1 + c * y2 for a, b, c in zip(r0, r1, r2))
 
 
 def null_space_motion(jac, z, damping):

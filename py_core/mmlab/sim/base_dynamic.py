@@ -31,6 +31,7 @@ from ..scenarios.schema import base_model
 from .reference import base_reference, time_grid
 from .runner import base_metrics
 from .integrate import rk4_step_floats
+from .pretraining import pretrained
 from .trace import Trace
 
 CMAC_INPUTS = ("v_c", "omega_c", "vdot_c", "omegadot_c")
@@ -189,7 +190,8 @@ def run_base_dynamic(scenario):
     cmac, pretraining = None, None
     if controller["type"] == "sliding_mode" and controller["feedforward"] == "cmac":
         if controller["cmac"]["pretraining"] == "nominal_model":
-            cmac, pretraining = _pretrained_cmac(values, nominal, steps, dt, ref, sim["error_bound"])
+            cmac, pretraining = pretrained("base_dynamic", values, lambda: _pretrained_cmac(
+                values, nominal, steps, dt, ref, sim["error_bound"]))
         else:
             cmac = make_cmac(controller["cmac"])
     recorded, reason = _simulate(values, nominal, plant, cmac, steps, dt, ref, sim["error_bound"])

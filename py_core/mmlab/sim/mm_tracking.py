@@ -38,6 +38,7 @@ from ..model.reduced_scalar import forward_floats, reduced_floats
 from .ee_reference import ee_reference
 from .reference import time_grid
 from .integrate import rk4_step_floats
+from .pretraining import pretrained
 from .trace import Trace
 
 CHANNELS = ("distance", "heading", "q1", "q2", "q3")
@@ -267,8 +268,8 @@ def run_mm_tracking(scenario):
     cmac, pretraining = None, None
     if spec["feedforward"] == "cmac":
         if spec["cmac"]["pretraining"] == "nominal_model":
-            cmac, pretraining = _pretrained_cmac(values, nominal, steps, dt, ee_ref, ee_ref_velocity,
-                                                 sim["error_bound"])
+            cmac, pretraining = pretrained("mm_tracking", values, lambda: _pretrained_cmac(
+                values, nominal, steps, dt, ee_ref, ee_ref_velocity, sim["error_bound"]))
         else:
             cmac = make_cmac(spec["cmac"])
     recorded, reason = _simulate(values, nominal, plant, cmac, steps, dt, ee_ref, ee_ref_velocity,
