@@ -2,11 +2,12 @@
 // Python floor is real, with the same metrics as CPython.
 
 import assert from "node:assert/strict";
+import { spawnSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 import { before, test } from "node:test";
 
-import { cpythonMetrics, openReadyChapter, SITE, siteAndBrowser } from "./helpers.mjs";
+import { cpythonMetrics, openReadyChapter, PYTHON, ROOT, SITE, siteAndBrowser } from "./helpers.mjs";
 
 const shared = siteAndBrowser();
 let page;
@@ -54,3 +55,49 @@ test("a refused scenario comes back from the worker as data, naming the field", 
   assert.equal(response.error.problems[0].path, "controller.gains.K2");
   assert.match(response.error.problems[0].message, /must be > 0 and <= 100 1\/m\^2/);
 });
+
+/** The scenario file as the build sends it to the worker (resolved by the core's own reader). */
+function rawScenario(file) {
+  const result = spawnSync(PYTHON, ["-c",
+    "import json, sys; from mmlab.scenarios.load import read_yaml; print(json.dumps(read_yaml(sys.argv[1])))",
+    path.join(ROOT, "scenarios", file)], { encoding: "utf8" });
+  if (result.status !== 0) throw new Error(`cannot read ${file}: ${result.stderr}`);
+  return JSON.parse(result.stdout);
+}
+
+/** Every number of two metric dicts equal to `relative` (plus 1e-12 absolute for rounding-noise zeros). */
+function assertMetricsClose(inPage, reference, relative, where = "metrics") {
+  if (typeof reference === "number") {
+    assert.equal(typeof inPage, "number", `${where}: ${inPage} vs ${reference}`);
+    const tolerance = relative * Math.abs(reference) + 1e-12;
+    assert.ok(Math.abs(inPage - reference) <= tolerance, `${where}: Pyodide ${inPage} vs CPython ${reference}`);
+  } else if (Array.isArray(reference)) {
+    assert.equal(inPage.length, reference.length, `${where}: lengths`);
+    reference.forEach((value, i) => assertMetricsClose(inPage[i], value, relative, `${where}[${i}]`));
+  } else if (reference && typeof reference === "object") {
+    assert.deepEqual(Object.keys(inPage).sort(), Object.keys(reference).sort(), `${where}: keys`);
+    for (const key of Object.keys(reference)) assertMetricsClose(inPage[key], reference[key], relative, `${where}.${key}`);
+  } else {
+    assert.equal(inPage, reference, where);
+  }
+}
+
+// The base's closed loop is well damped: the two interpreters (whose libm and summation orders differ
+// in the last bit) agree to 1e-6. The MM's is not: a 1e-15 relative change of the CMAC's output moves
+// its final end-effector error by 7e-7 relative within 4 s (measured in CPython), so 1e-4 there.
+for (const [file, overrides, relative] of [
+  ["base_smc_cmac_circle.yaml", { "simulation.duration": 8, "initial_offset.along": -0.2 }, 1e-6],
+  ["mm_case1_smooth.yaml", { "simulation.duration": 4, "controller.cmac.pretraining": "none" }, 1e-4],
+]) {
+  test(`a CMAC run in the bundled Pyodide gives CPython's metrics to ${relative} (${file})`, async () => {
+    const scenario = rawScenario(file);
+    const response = await page.evaluate(async ({ scenario, source, overrides }) => {
+      window.mmlabRuntime.runTimeLimitMs = 60000;
+      return (await window.mmlabRuntime.run({ scenario, source, controls: [], overrides })).response;
+    }, { scenario, source: file, overrides });
+    assert.ok(response.ok, JSON.stringify(response.error));
+    const reference = cpythonMetrics(file, overrides);
+    assert.ok(reference.cmac_weight_norm_final > 0, "the CMAC learned something");
+    assertMetricsClose(response.payload.metrics, reference, relative);
+  });
+}
