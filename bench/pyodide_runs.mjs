@@ -6,10 +6,7 @@
 // Prints, per case, the median of the worker's round trip (request in, JSON payload out)
 // and of the Python computation inside it (payload.timing.compute_s).
 
-import { spawnSync } from "node:child_process";
-import path from "node:path";
-
-import { launchBrowser, newPage, startSite, CHAPTER, PYTHON, ROOT, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
+import { launchBrowser, newPage, rawScenario, startSite, CHAPTER, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
 
 const arg = (name, fallback) => {
   const at = process.argv.indexOf(name);
@@ -36,15 +33,6 @@ const median = (values) => {
   const mid = sorted.length >> 1;
   return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
 };
-
-/** The scenario file as the build sends it (read by the core's own YAML reader). */
-function rawScenario(file) {
-  const result = spawnSync(PYTHON, ["-c",
-    "import json, sys; from mmlab.scenarios.load import read_yaml; print(json.dumps(read_yaml(sys.argv[1])))",
-    path.join(ROOT, "scenarios", file)], { encoding: "utf8" });
-  if (result.status !== 0) throw new Error(`cannot read ${file}: ${result.stderr}`);
-  return JSON.parse(result.stdout);
-}
 
 const site = await startSite();
 const browser = await launchBrowser();

@@ -64,6 +64,15 @@ export async function pixelStats(locator) {
   return { colours: colours.size, spread: Math.sqrt(Math.max(sumSq / n - mean * mean, 0)) };
 }
 
+/** A scenario file as the build sends it to the worker (read, variants resolved, by the core's own reader). */
+export function rawScenario(file) {
+  const result = spawnSync(PYTHON, ["-c",
+    "import json, sys; from mmlab.scenarios.load import read_yaml; print(json.dumps(read_yaml(sys.argv[1])))",
+    path.join(ROOT, "scenarios", file)], { encoding: "utf8" });
+  if (result.status !== 0) throw new Error(`cannot read ${file}: ${result.stderr}`);
+  return JSON.parse(result.stdout);
+}
+
 /** Metrics of a scenario computed by CPython: `python -m mmlab run ... --out`. */
 export function cpythonMetrics(scenario, overrides = {}) {
   const out = path.join(fs.mkdtempSync(path.join(ROOT, ".cache", "e2e-")), "trace.json");

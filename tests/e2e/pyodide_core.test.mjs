@@ -2,12 +2,11 @@
 // Python floor is real, with the same metrics as CPython.
 
 import assert from "node:assert/strict";
-import { spawnSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 import { before, test } from "node:test";
 
-import { cpythonMetrics, openReadyChapter, PYTHON, ROOT, SITE, siteAndBrowser } from "./helpers.mjs";
+import { cpythonMetrics, openReadyChapter, rawScenario, SITE, siteAndBrowser } from "./helpers.mjs";
 
 const shared = siteAndBrowser();
 let page;
@@ -55,15 +54,6 @@ test("a refused scenario comes back from the worker as data, naming the field", 
   assert.equal(response.error.problems[0].path, "controller.gains.K2");
   assert.match(response.error.problems[0].message, /must be > 0 and <= 100 1\/m\^2/);
 });
-
-/** The scenario file as the build sends it to the worker (resolved by the core's own reader). */
-function rawScenario(file) {
-  const result = spawnSync(PYTHON, ["-c",
-    "import json, sys; from mmlab.scenarios.load import read_yaml; print(json.dumps(read_yaml(sys.argv[1])))",
-    path.join(ROOT, "scenarios", file)], { encoding: "utf8" });
-  if (result.status !== 0) throw new Error(`cannot read ${file}: ${result.stderr}`);
-  return JSON.parse(result.stdout);
-}
 
 /** Every number of two metric dicts equal to `relative` (plus 1e-12 absolute for rounding-noise zeros). */
 function assertMetricsClose(inPage, reference, relative, where = "metrics") {
