@@ -50,6 +50,7 @@ export class ControlPanel {
   }
 
   addRow(spec) {
+    if (spec.type === "choice" || spec.type === "flag") return this.addChoiceRow(spec);
     const id = `ctl-${spec.path.replace(/\W/g, "-")}-${Math.random().toString(36).slice(2, 7)}`;
     const step = spec.step || (spec.maximum - spec.minimum) / 100;
     const sliderMin = spec.exclusive_minimum ? spec.minimum + step : spec.minimum;
@@ -88,6 +89,35 @@ export class ControlPanel {
     return { spec, number, slider, accept };
   }
 
+  /** A choice among the schema's options (a select), or a flag (a checkbox). */
+  addChoiceRow(spec) {
+    const id = `ctl-${spec.path.replace(/\W/g, "-")}-${Math.random().toString(36).slice(2, 7)}`;
+    const row = document.createElement("div");
+    row.className = "control choice";
+    row.dataset.path = spec.path;
+    const input = spec.type === "flag"
+      ? `<input id="${id}" class="flag" type="checkbox"${spec.value ? " checked" : ""}>`
+      : `<select id="${id}" class="choice">${spec.options.map((option) =>
+        `<option value="${escapeHtml(option)}"${option === spec.value ? " selected" : ""}>${escapeHtml(String(option).replace(/_/g, " "))}</option>`).join("")}</select>`;
+    row.innerHTML = `
+      <label for="${id}" title="${escapeHtml(spec.doc)}">${escapeHtml(spec.label)}</label>
+      ${input}
+      <span class="provenance">${escapeHtml(spec.doc)}</span>`;
+    this.root.appendChild(row);
+    const element = row.querySelector(spec.type === "flag" ? ".flag" : ".choice");
+    const accept = (raw) => {
+      const value = spec.type === "flag" ? raw === true || raw === "true" : String(raw);
+      if (spec.type === "flag") element.checked = value;
+      else element.value = value;
+      row.classList.toggle("changed", value !== spec.value);
+      if (this.values[spec.path] === value) return;
+      this.values[spec.path] = value;
+      this.onChange(this.overrides());
+    };
+    element.addEventListener("change", () => accept(spec.type === "flag" ? element.checked : element.value));
+    return { spec, number: element, slider: element, accept };
+  }
+
   /** The controls whose values differ from the scenario file's. */
   overrides() {
     const changed = {};
@@ -96,6 +126,6 @@ export class ControlPanel {
   }
 
   reset() {
-    for (const row of this.rows) row.accept(String(row.spec.value), null);
+    for (const row of this.rows) row.accept(row.spec.type === "number" || !row.spec.type ? String(row.spec.value) : row.spec.value, null);
   }
 }

@@ -66,6 +66,7 @@ export class ScenarioWidget {
     this.notice = this.root.querySelector(".widget-notice");
     const main = this.root.querySelector(".widget-main");
     const side = this.root.querySelector(".widget-side");
+    this.viewTypes = {};
     for (const name of order) {
       const spec = baked.views[name];
       const figure = document.createElement("figure");
@@ -73,6 +74,7 @@ export class ScenarioWidget {
       figure.dataset.view = name;
       (spec.type === "meshcat" ? main : side).appendChild(figure);
       this.views[name] = this.createView(figure, spec, baked);
+      this.viewTypes[name] = spec.type;
     }
     const controls = document.createElement("div");
     controls.className = "controls-host";
@@ -113,6 +115,16 @@ export class ScenarioWidget {
     this.current = payload;
     for (const name of payload.view_order) {
       const spec = payload.views[name];
+      if (spec.type !== this.viewTypes[name] && spec.type !== "meshcat" && this.viewTypes[name] !== "meshcat") {
+        // a control changed what the view can show (a line plot of the CMAC, or why there is none): rebuild it
+        const old = this.root.querySelector(`figure[data-view="${name}"]`);
+        const figure = document.createElement("figure");
+        figure.className = `view view-${spec.type}`;
+        figure.dataset.view = name;
+        old.replaceWith(figure);
+        this.views[name] = this.createView(figure, spec, payload);
+        this.viewTypes[name] = spec.type;
+      }
       const view = this.views[name];
       if (spec.type === "meshcat") view.show(payload.meshcat, { aimCamera });
       else if (spec.type === "line" || spec.type === "path") view.update(payload.series, spec);

@@ -124,3 +124,46 @@ export async function openReadyChapter(shared) {
   await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
   return page;
 }
+
+/** Choose an option of a choice control (a select), or set a flag, and commit it; `scope` a widget locator. */
+export async function setChoice(scope, fieldPath, value) {
+  const row = scope.locator(`.control[data-path="${fieldPath}"]`);
+  if (typeof value === "boolean") await row.locator(".flag").setChecked(value);
+  else await row.locator("select").selectOption(String(value));
+}
+
+/**
+ * A widget as a student meets it: the baked view (and a non-blank 3D view when it has one) before
+ * Python loads, then one control changed in the bundled runtime and a live result that `c.check`
+ * judges against the baked one; no console errors.  c: {page, step, widget, change: [path, value],
+ * metric, check(baked, live), threeD (default true)}; a string or boolean value is a choice or flag.
+ */
+export async function bakedThenLive(shared, c) {
+  await shared.start();
+  const page = await newPage(shared.browser);
+  let release;
+  const gate = new Promise((resolve) => { release = resolve; });
+  await page.context().route("**/pyodide/0.17.1/pyodide.asm.wasm", async (route) => { await gate; await route.continue(); });
+  await page.goto(`${shared.site.url}${c.page}?runtime=bundled#${c.step}`);
+  const widget = page.locator(`#widget-${c.widget}`);
+  await widget.locator(`[data-metric="${c.metric}"]`).waitFor();
+  if (await widget.getAttribute("data-origin") !== "baked") throw new Error("the widget did not show its baked run first");
+  if (await page.locator("#runtime-status").getAttribute("data-state") === "ready") throw new Error("Python was ready too soon");
+  if (c.threeD !== false) {
+    await page.waitForTimeout(300);
+    const view = await pixelStats(widget.locator(".meshcat-host canvas"));
+    if (!(view.colours > 50 && view.spread > 5)) throw new Error(`3D view looks blank: ${JSON.stringify(view)}`);
+  }
+  const baked = await metricText(widget, c.metric);
+  release();
+  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+  const [fieldPath, value] = c.change;
+  if (typeof value === "number") await setControl(widget, fieldPath, value);
+  else await setChoice(widget, fieldPath, value);
+  await page.waitForSelector(`#widget-${c.widget}[data-origin='live']`, { timeout: 90000 });
+  await c.check(baked, await metricText(widget, c.metric), widget);
+  const status = await widget.locator(".widget-status").textContent();
+  if (!/Live run in the page \(Pyodide, Python 3\.8/.test(status)) throw new Error(`status: ${status}`);
+  if (page.problems.length) throw new Error(`console problems: ${JSON.stringify(page.problems)}`);
+  await page.context().close();
+}

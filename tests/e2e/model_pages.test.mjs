@@ -5,7 +5,7 @@
 import assert from "node:assert/strict";
 import { test } from "node:test";
 
-import { metricText, newPage, pixelStats, RUNTIME_TIMEOUT, setControl, siteAndBrowser } from "./helpers.mjs";
+import { bakedThenLive, siteAndBrowser } from "./helpers.mjs";
 
 const shared = siteAndBrowser();
 
@@ -42,29 +42,4 @@ const CASES = [
   },
 ];
 
-for (const c of CASES) {
-  test(c.name, async () => {
-    const page = await newPage(shared.browser);
-    let release;
-    const gate = new Promise((resolve) => { release = resolve; });
-    await page.context().route("**/pyodide/0.17.1/pyodide.asm.wasm", async (route) => { await gate; await route.continue(); });
-    await page.goto(`${shared.site.url}${c.page}?runtime=bundled#${c.step}`);
-    const widget = page.locator(`#widget-${c.widget}`);
-    await widget.locator(`[data-metric="${c.metric}"]`).waitFor();
-    assert.equal(await widget.getAttribute("data-origin"), "baked");
-    assert.notEqual(await page.locator("#runtime-status").getAttribute("data-state"), "ready");
-    await page.waitForTimeout(300);
-    const view = await pixelStats(widget.locator(".meshcat-host canvas"));
-    assert.ok(view.colours > 50 && view.spread > 5, `3D view looks blank: ${JSON.stringify(view)}`);
-    const baked = await metricText(widget, c.metric);
-
-    release();
-    await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
-    await setControl(widget, c.change[0], c.change[1]);
-    await page.waitForSelector(`#widget-${c.widget}[data-origin='live']`, { timeout: 60000 });
-    c.check(baked, await metricText(widget, c.metric));
-    assert.match(await widget.locator(".widget-status").textContent(), /Live run in the page \(Pyodide, Python 3\.8/);
-    assert.deepEqual(page.problems, []);
-    await page.context().close();
-  });
-}
+for (const c of CASES) test(c.name, () => bakedThenLive(shared, c));

@@ -205,7 +205,7 @@ def run_base_dynamic(scenario):
     series = {
         "t": t[:n], "pose": pose, "nu": state[:, 3:], "reference_pose": ref.pose[:n],
         "reference_velocity": ref.velocity[:n], "error": recorded["error"], "world_error": world_error,
-        "command": recorded["command"], "s": s, "tau": recorded["tau"],
+        "command": recorded["command"], "command_rate": recorded["command_rate"], "s": s, "tau": recorded["tau"],
         "feedforward": recorded["feedforward"], "feedback": recorded["feedback"], "f_true": recorded["f_true"],
         "lyapunov_surface": np.array([lyapunov_surface(row, mass) for row in s]),
         "lyapunov_kinematic": kanayama_lyapunov(recorded["error"], tuple(controller["gains"][k] for k in ("K1", "K2", "K3"))),
@@ -219,6 +219,7 @@ def run_base_dynamic(scenario):
         "error": [("e1", "m"), ("e2", "m"), ("e3", "rad")],
         "world_error": [("e_x", "m"), ("e_y", "m"), ("e_theta", "rad")],
         "command": [("v_c", "m/s"), ("omega_c", "rad/s")],
+        "command_rate": [("vdot_c", "m/s^2"), ("omegadot_c", "rad/s^2")],
         "s": [("s_v", "m/s"), ("s_omega", "rad/s")],
         "tau": [("tau_R", "N m"), ("tau_L", "N m")],
         "feedforward": [("ff_force", "N"), ("ff_moment", "N m")],

@@ -61,10 +61,27 @@ def base_dynamic_payload(scenario):
              value_item("saturated_share", "share of steps at the torque limit", m["saturated_share"])]
     if learned:
         views["weights"] = line_view("CMAC weight norm ||W||", [curve("weight_norm", "||W||", "")])
+        # the cells the last input activates: one per layer, each with its basis value phi_j and address a_j
+        last = trace.series
+        active = trace.cmac.activate([last["command"][-1, 0], last["command"][-1, 1], last["command_rate"][-1, 0],
+                                      last["command_rate"][-1, 1]])
+        series.update({"layer": list(range(len(active.addresses))), "phi": [float("{:.6g}".format(v)) for v in
+                                                                              active.basis],
+                       "address": [int(a) for a in active.addresses]})
+        units.update({"layer": "", "phi": "", "address": ""})
+        views["cmac_cells"] = line_view("The active cells at the end of the run: basis phi_j and hashed address "
+                                        "a_j of each layer's one cell", [curve("phi", "phi_j", ""),
+                                                                          curve("address", "a_j", "", "right")],
+                                        x="layer", x_label="layer j", x_unit="", marker=None)
         items += [value_item("cmac_error_rms", "RMS of f - f_hat (what the CMAC misses)", m["cmac_error_rms"], "N, N m"),
                   value_item("cmac_clipped_share", "share of CMAC inputs clipped to its ranges",
                              m["cmac_clipped_share"]),
                   value_item("cmac_weight_norm_final", "final ||W||", m["cmac_weight_norm_final"])]
+    else:  # the CMAC's views stay, saying why they are empty, so a page can switch the feed-forward
+        for name, title in (("weights", "CMAC weight norm ||W||"), ("cmac_cells", "The CMAC's active cells")):
+            views[name] = {"type": "values", "title": title, "items": [value_item(
+                "no_cmac", "no CMAC in this run (feed-forward: {})".format(controller.get("feedforward", "PD loop")),
+                None)]}
     if m.get("lap_error_rms"):
         items += [value_item("lap_{}".format(i + 1), "RMS position error, lap {}".format(i + 1), v, "m")
                   for i, v in enumerate(m["lap_error_rms"])]
@@ -146,6 +163,10 @@ def mm_tracking_payload(scenario):
         views["weights"] = line_view("CMAC weight norm ||W||", [curve("weight_norm", "||W||", "")])
         items += [value_item("cmac_error_rms", "RMS of f - f_hat", m["cmac_error_rms"], "N, N m"),
                   value_item("cmac_clipped_share", "share of CMAC inputs clipped", m["cmac_clipped_share"])]
+    else:
+        views["weights"] = {"type": "values", "title": "CMAC weight norm ||W||", "items": [value_item(
+            "no_cmac", "no CMAC in this run (feed-forward: {})".format(scenario.values["controller"]["feedforward"]),
+            None)]}
     views["metrics"] = {"type": "values", "title": "Result", "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status,
             "meshcat": scene_to_meshcat(scene), "views": views, "default_views": ["3d", "metrics", "ee", "top"]}

@@ -17,7 +17,7 @@ import traceback
 
 import numpy as np
 
-from ..scenarios.fields import Quantity
+from ..scenarios.fields import Choice, Flag, Quantity
 from ..scenarios.load import ScenarioError, from_dict
 from .payloads import PAYLOADS
 
@@ -26,10 +26,16 @@ def control_specs(scenario, paths):
     specs = []
     for path in paths:
         field = scenario.schema_field(path)
-        if not isinstance(field, Quantity):
-            raise ValueError("control {}: not a number field of a {} scenario".format(path, scenario.kind))
-        spec = field.control_spec()
-        spec.update({"path": path, "value": scenario.get(path), "provenance": scenario.provenance[path]})
+        if isinstance(field, Quantity):
+            spec = dict(field.control_spec(), type="number")
+            spec.update({"path": path, "value": scenario.get(path), "provenance": scenario.provenance[path]})
+        elif isinstance(field, (Choice, Flag)):
+            spec = {"type": "choice" if isinstance(field, Choice) else "flag", "path": path, "doc": field.doc,
+                    "label": path.rsplit(".", 1)[-1].replace("_", " "), "value": scenario.get(path),
+                    "options": list(field.options) if isinstance(field, Choice) else [True, False]}
+        else:
+            raise ValueError("control {}: not a number, choice or flag field of a {} scenario".format(
+                path, scenario.kind))
         if spec["label"] is None:
             spec["label"] = path.rsplit(".", 1)[-1]
         specs.append(spec)
