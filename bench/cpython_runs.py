@@ -4,7 +4,10 @@
 
 For each case prints the median and spread of the simulation alone and of the whole
 widget payload (run + scene + series, what the build bakes and the worker returns).
-The cases are listed in CASES: (name, scenario file, overrides).
+The cases are listed in CASES: (name, scenario file, overrides).  Offline CMAC training is
+cached between runs of the same designer's setup (mmlab.sim.pretraining); the cache is cleared
+before every sample, so "pretrained" figures include the training, except in the cases marked
+"training cached" (what a page's second run of a changed disturbance costs).
 """
 import argparse
 import pathlib
@@ -14,6 +17,7 @@ import statistics
 import numpy
 
 from mmlab.scenarios import load_file
+from mmlab.sim import pretraining
 from mmlab.sim.runner import run
 from mmlab.viz.page import widget_payload
 from timing import samples
@@ -32,6 +36,8 @@ CASES = (
      {"simulation.duration": 20.0, "controller.feedforward": "none"}),
     # issue 4: MM Case I (20 s) with the CMAC on
     ("MM Case I, 20 s, SMC + CMAC (pretrained)", "mm_case1_smooth.yaml", {"simulation.duration": 20.0}),
+    ("MM Case I, 20 s, SMC + CMAC (pretrained, training cached)", "mm_case1_smooth.yaml",
+     {"simulation.duration": 20.0}),
     ("MM Case I, 20 s, SMC + CMAC (cold start)", "mm_case1_smooth.yaml",
      {"simulation.duration": 20.0, "controller.cmac.pretraining": "none"}),
 )
@@ -49,8 +55,19 @@ def main():
         scenario = load_file(SCENARIOS / file_name, overrides)
         steps = int(round(scenario.get("simulation.duration") / scenario.get("simulation.dt")))
         print("{} ({}, {} steps of {} s)".format(name, file_name, steps, scenario.get("simulation.dt")))
-        for label, function in (("simulation", lambda: run(scenario)),
-                                ("widget payload", lambda: widget_payload(scenario))):
+        cached = "training cached" in name
+        if cached:
+            run(scenario)  # trains once
+
+        def fresh(function):
+            def call():
+                if not cached:
+                    pretraining.clear()
+                return function()
+            return call
+
+        for label, function in (("simulation", fresh(lambda: run(scenario))),
+                                ("widget payload", fresh(lambda: widget_payload(scenario)))):
             times = samples(function, args.repeat)
             print("  {:<16} median {:.3f} s  (min {:.3f}, max {:.3f}, n={})".format(
                 label, statistics.median(times), min(times), max(times), len(times)))

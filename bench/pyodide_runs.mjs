@@ -3,8 +3,10 @@
 //
 //   node bench/pyodide_runs.mjs [--repeat 3] [--only TEXT]      (after npm run build)
 //
-// Prints, per case, the median of the worker's round trip (request in, JSON payload out)
-// and of the Python computation inside it (payload.timing.compute_s).
+// Prints, per case, the worker's round trip (request in, JSON payload out) and the Python
+// computation inside it (payload.timing.compute_s): for the first run, and the median of the
+// repeats (which reuse the worker's cached offline CMAC training, as a page's re-runs do when
+// only the disturbance or the real robot changes).
 
 import { launchBrowser, newPage, rawScenario, startSite, CHAPTER, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
 
@@ -59,8 +61,12 @@ try {
       computes.push(result.compute * 1000);
     }
     console.log(`${name} (${file}${Object.keys(overrides).length ? ", " + JSON.stringify(overrides) : ""})`);
-    console.log(`  worker round trip  median ${(median(trips) / 1000).toFixed(3)} s  (min ${(Math.min(...trips) / 1000).toFixed(3)}, max ${(Math.max(...trips) / 1000).toFixed(3)}, n=${REPEAT})`);
-    console.log(`  Python compute     median ${(median(computes) / 1000).toFixed(3)} s`);
+    const s = (ms) => `${(ms / 1000).toFixed(3)} s`;
+    console.log(`  first run      round trip ${s(trips[0])}, Python ${s(computes[0])}`);
+    if (REPEAT > 1) {
+      console.log(`  repeats        round trip median ${s(median(trips.slice(1)))}, Python median ${s(median(computes.slice(1)))}` +
+        ` (n=${REPEAT - 1})`);
+    }
   }
   if (page.problems?.length) console.log("page problems:", page.problems);
 } finally {
