@@ -23,18 +23,38 @@ from __future__ import annotations
 import math
 
 
-def _add_mass(mbar, hbar, mass, b, acc):
-    """mbar += mass B^T B, hbar += mass B^T acc, for B given as 5 column 3-vectors."""
-    for i in range(5):
-        bi = b[i]
-        if bi is None:
-            continue
-        hbar[i] += mass * (bi[0] * acc[0] + bi[1] * acc[1] + bi[2] * acc[2])
-        row = mbar[i]
-        for j in range(i, 5):
-            bj = b[j]
-            if bj is not None:
-                row[j] += mass * (bi[0] * bj[0] + bi[1] * bj[1] + bi[2] * bj[2])
+def _add_link(mbar, hbar, mass, b_omega, b_q1, b_q2, b_q3, acc):
+    """mbar += mass B^T B, hbar += mass B^T acc for one link's point mass, unrolled.
+
+    B's columns: v -> (1, 0, 0); omega -> (bx, by, 0); q1 -> (bx, by, 0) (both horizontal);
+    q2, q3 -> 3-vectors (a zero vector when the joint does not move the mass).
+    """
+    ax, ay, az = acc
+    wx, wy = b_omega
+    ux, uy = b_q1
+    x3, y3, z3 = b_q2
+    x4, y4, z4 = b_q3
+    row0, row1, row2, row3, row4 = mbar
+    row0[0] += mass
+    row0[1] += mass * wx
+    row0[2] += mass * ux
+    row0[3] += mass * x3
+    row0[4] += mass * x4
+    row1[1] += mass * (wx * wx + wy * wy)
+    row1[2] += mass * (wx * ux + wy * uy)
+    row1[3] += mass * (wx * x3 + wy * y3)
+    row1[4] += mass * (wx * x4 + wy * y4)
+    row2[2] += mass * (ux * ux + uy * uy)
+    row2[3] += mass * (ux * x3 + uy * y3)
+    row2[4] += mass * (ux * x4 + uy * y4)
+    row3[3] += mass * (x3 * x3 + y3 * y3 + z3 * z3)
+    row3[4] += mass * (x3 * x4 + y3 * y4 + z3 * z4)
+    row4[4] += mass * (x4 * x4 + y4 * y4 + z4 * z4)
+    hbar[0] += mass * ax
+    hbar[1] += mass * (wx * ax + wy * ay)
+    hbar[2] += mass * (ux * ax + uy * ay)
+    hbar[3] += mass * (x3 * ax + y3 * ay + z3 * az)
+    hbar[4] += mass * (x4 * ax + y4 * ay + z4 * az)
 
 
 def reduced_floats(q, nu, params):
@@ -53,9 +73,12 @@ def reduced_floats(q, nu, params):
     hbar = [0.0] * 5
 
     # the base and link 1: at the arm base, r = (d, 0, const)
+    # (its columns: v -> (1, 0, 0), omega -> (0, d, 0); it does not move with the joints)
     m_mount = p.m_base + p.m1
-    _add_mass(mbar, hbar, m_mount, ((1.0, 0.0, 0.0), (0.0, d, 0.0), None, None, None),
-              (-omega * omega * d, v * omega, g))
+    mbar[0][0] += m_mount
+    mbar[1][1] += m_mount * d * d
+    hbar[0] += m_mount * (-omega * omega * d)
+    hbar[1] += m_mount * d * (v * omega)
 
     # link 2 at the elbow and link 3 at the end effector:
     # (mass, rho, z_2 (= dz/dq2), rho_2, rho_3, z_3, rho_dot, z_dot, rho_ddot, z_ddot)
@@ -76,9 +99,8 @@ def reduced_floats(q, nu, params):
         acc = (-omega * omega * rx - 2.0 * omega * rdot_y + rddot_x,
                v * omega - omega * omega * ry + 2.0 * omega * rdot_x + rddot_y,
                z_ddot + g)
-        b = ((1.0, 0.0, 0.0), (-ry, rx, 0.0), (-ry, rho * c1, 0.0),
-             (rho_2 * c1, rho_2 * s1, z_2), (rho_3 * c1, rho_3 * s1, z_3) if (rho_3 or z_3) else None)
-        _add_mass(mbar, hbar, mass, b, acc)
+        _add_link(mbar, hbar, mass, (-ry, rx), (-ry, rho * c1), (rho_2 * c1, rho_2 * s1, z_2),
+                  (rho_3 * c1, rho_3 * s1, z_3), acc)
 
     i_arm = p.I1 + p.I2 + p.I3
     mbar[1][1] += p.I_base + i_arm
@@ -124,6 +146,47 @@ def _solve(matrix, rhs, n):
     return y
 
 
+def _solve5(m, b):
+    """Solve the 5x5 symmetric positive definite system m x = b by Cholesky, unrolled (m: nested lists)."""
+    sqrt = math.sqrt
+    m0 = m[0]
+    m1 = m[1]
+    m2 = m[2]
+    m3 = m[3]
+    m4 = m[4]
+    l00 = sqrt(m0[0])
+    inv0 = 1.0 / l00
+    l10 = m1[0] * inv0
+    l20 = m2[0] * inv0
+    l30 = m3[0] * inv0
+    l40 = m4[0] * inv0
+    l11 = sqrt(m1[1] - l10 * l10)
+    inv1 = 1.0 / l11
+    l21 = (m2[1] - l20 * l10) * inv1
+    l31 = (m3[1] - l30 * l10) * inv1
+    l41 = (m4[1] - l40 * l10) * inv1
+    l22 = sqrt(m2[2] - l20 * l20 - l21 * l21)
+    inv2 = 1.0 / l22
+    l32 = (m3[2] - l30 * l20 - l31 * l21) * inv2
+    l42 = (m4[2] - l40 * l20 - l41 * l21) * inv2
+    l33 = sqrt(m3[3] - l30 * l30 - l31 * l31 - l32 * l32)
+    inv3 = 1.0 / l33
+    l43 = (m4[3] - l40 * l30 - l41 * l31 - l42 * l32) * inv3
+    l44 = sqrt(m4[4] - l40 * l40 - l41 * l41 - l42 * l42 - l43 * l43)
+    inv4 = 1.0 / l44
+    y0 = b[0] * inv0
+    y1 = (b[1] - l10 * y0) * inv1
+    y2 = (b[2] - l20 * y0 - l21 * y1) * inv2
+    y3 = (b[3] - l30 * y0 - l31 * y1 - l32 * y2) * inv3
+    y4 = (b[4] - l40 * y0 - l41 * y1 - l42 * y2 - l43 * y3) * inv4
+    x4 = y4 * inv4
+    x3 = (y3 - l43 * x4) * inv3
+    x2 = (y2 - l32 * x3 - l42 * x4) * inv2
+    x1 = (y1 - l21 * x2 - l31 * x3 - l41 * x4) * inv1
+    x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3 - l40 * x4) * inv0
+    return [x0, x1, x2, x3, x4]
+
+
 def forward_floats(q, nu, tau, params):
     """nu_dot at one state as a list of 5 floats; the same as :func:`mmlab.model.dynamics.forward`."""
     p = params
@@ -140,4 +203,4 @@ def forward_floats(q, nu, tau, params):
            drive[2] - hbar[2], drive[3] - hbar[3], drive[4] - hbar[4]]
     if not p.has_arm:  # a massless arm has no dynamics: it is held still
         return _solve(mbar, rhs, 2) + [0.0, 0.0, 0.0]
-    return _solve(mbar, rhs, 5)
+    return _solve5(mbar, rhs)
