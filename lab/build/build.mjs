@@ -104,6 +104,31 @@ function bakeWidget(options, out, page, widget) {
   return `data/${name}`;
 }
 
+/** Measure a results widget's table under CPython (mmlab results) and render it as static HTML. */
+function resultsTable(options, out, page, widget) {
+  const where = `${page.file}:${widget.line}: widget "${widget.id}"`;
+  for (const run of widget.runs) {
+    if (!fs.existsSync(path.join(ROOT, "scenarios", run.scenario))) throw new Error(`${where}: no scenario file scenarios/${run.scenario}`);
+  }
+  const spec = path.join(out, "data", `${page.slug}--${widget.id}.spec.json`);
+  const result = path.join(out, "data", `${page.slug}--${widget.id}.json`);
+  fs.writeFileSync(spec, JSON.stringify({ runs: widget.runs, metrics: widget.metrics }));
+  python(options, ["results", spec, "--out", result], where);
+  fs.rmSync(spec);
+  const table = JSON.parse(fs.readFileSync(result, "utf8"));
+  const escape = (text) => String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
+  const head = table.columns.map(([key, label, unit]) =>
+    `<th scope="col" data-metric="${escape(key)}">${escape(label)}${unit ? ` [${escape(unit)}]` : ""}</th>`).join("");
+  const rows = table.rows.map((row) => {
+    const changes = Object.entries(row.set).map(([k, v]) => `${k} = ${v}`).join(", ");
+    return `<tr${row.diverged ? ' class="diverged"' : ""}><th scope="row">${escape(row.label)}<br><code>${escape(row.scenario)}</code>` +
+      `${changes ? `<br><small>${escape(changes)}</small>` : ""}</th>${row.cells.map((c) => `<td>${escape(c)}</td>`).join("")}</tr>`;
+  }).join("\n");
+  return `<div class="results-table" id="widget-${widget.id}"><table><thead><tr><th scope="col">run</th>${head}</tr></thead>` +
+    `<tbody>${rows}</tbody></table><p class="results-note">Measured when this site was built, by running each scenario ` +
+    `(<code>python -m mmlab results</code>); the thesis reports no numbers to set beside them.</p></div>`;
+}
+
 function readChapters(md) {
   const dir = path.join(ROOT, "pages");
   const files = fs.readdirSync(dir).filter((f) => f.endsWith(".md")).sort();
@@ -152,18 +177,24 @@ export function build(argv = []) {
       if (ids.has(widget.id)) throw new PageError(chapter.file, widget.line, `two widgets share the id "${widget.id}"`);
       ids.add(widget.id);
       const t0 = Date.now();
+      if (widget.type === "results") {
+        widget.html = resultsTable(options, options.out, chapter, widget);
+        log(`measured ${chapter.file} results "${widget.id}" over ${widget.runs.length} runs (${Date.now() - t0} ms)`);
+        continue;
+      }
       widget.payload = bakeWidget(options, options.out, chapter, widget);
       log(`baked ${chapter.file} widget "${widget.id}" from scenarios/${widget.scenario} (${Date.now() - t0} ms)`);
     }
     for (const step of chapter.htmlSteps) {
       step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
         const w = widgets[Number(k)];
+        if (w.type === "results") return w.html + (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
         return `<div class="widget" data-widget="${w.type}" data-payload="${w.payload}" id="widget-${w.id}">` +
           `<p class="widget-loading">Loading the baked run of <code>scenarios/${w.scenario}</code>…</p></div>` +
           (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
       });
     }
-    chapter.hasWidgets = widgets.length > 0;
+    chapter.hasWidgets = widgets.some((w) => w.type === "scenario");
     const html = chapterPage({ chapter, index, chapters, config });
     fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), html);
   });

@@ -23,8 +23,11 @@ export class PageError extends Error {
   }
 }
 
-const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", views: "array", controls: "array", caption: "string" };
-export const WIDGET_TYPES = ["scenario"];
+const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", views: "array", controls: "array", caption: "string",
+  runs: "array", metrics: "array" };
+// scenario: one live simulation; results: a table measured by the build over several runs (static)
+export const WIDGET_TYPES = ["scenario", "results"];
+const WIDGET_NEEDS = { scenario: ["type", "id", "scenario"], results: ["type", "id", "runs", "metrics"] };
 const FRONT_KEYS = { title: "string", order: "number", summary: "string", slug: "string" };
 
 function checkKeys(object, allowed, where, file, line) {
@@ -166,9 +169,16 @@ export function createRenderer() {
       throw new PageError(env.file, line, `widget block is not valid YAML: ${error.message}`);
     }
     checkKeys(spec, WIDGET_KEYS, "widget", env.file, line);
-    for (const key of ["type", "id", "scenario"]) if (!spec[key]) throw new PageError(env.file, line, `widget needs "${key}"`);
     if (!WIDGET_TYPES.includes(spec.type)) {
       throw new PageError(env.file, line, `widget type "${spec.type}" is unknown; allowed: ${WIDGET_TYPES.join(", ")}`);
+    }
+    for (const key of WIDGET_NEEDS[spec.type]) if (!spec[key]) throw new PageError(env.file, line, `a ${spec.type} widget needs "${key}"`);
+    if (spec.type === "results") {
+      spec.runs.forEach((run, i) => {
+        if (!run || typeof run.label !== "string" || typeof run.scenario !== "string") {
+          throw new PageError(env.file, line, `runs[${i}] needs "label" and "scenario" (text), and may have "set"`);
+        }
+      });
     }
     spec.line = line;
     env.widgets.push(spec);

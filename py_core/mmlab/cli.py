@@ -48,6 +48,11 @@ def _parser():
     bake.add_argument("--view", action="append", default=[], metavar="NAME",
                       help="a view to show, in order (repeatable; default: the kind's own views)")
     bake.add_argument("--out", required=True)
+
+    results = commands.add_parser("results", help="measure a table of runs (the results chapter)")
+    results.add_argument("spec", help='a JSON file: {"runs": [{"label", "scenario", "set"}], "metrics": [...]}')
+    results.add_argument("--scenarios", default="scenarios", help="where the scenario files are")
+    results.add_argument("--out", required=True)
     return parser
 
 
@@ -142,7 +147,17 @@ def cmd_bake(args):
     return 0
 
 
-COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake}
+def cmd_results(args):
+    from .viz.results import results_table
+
+    with open(args.spec, encoding="utf-8") as handle:
+        spec = json.load(handle)
+    _write_json(args.out, results_table(spec, args.scenarios))
+    return 0
+
+
+COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
+            "results": cmd_results}
 
 
 def main(argv=None):

@@ -4,7 +4,7 @@
 import assert from "node:assert/strict";
 import { test } from "node:test";
 
-import { bakedThenLive, siteAndBrowser } from "./helpers.mjs";
+import { bakedThenLive, newPage, siteAndBrowser } from "./helpers.mjs";
 
 const shared = siteAndBrowser();
 
@@ -33,3 +33,21 @@ const CASES = [
 ];
 
 for (const c of CASES) test(c.name, () => bakedThenLive(shared, c));
+
+test("the results page shows the measured tables and the thesis runs' widgets", async () => {
+  await shared.start();
+  const page = await newPage(shared.browser);
+  await page.goto(`${shared.site.url}results.html?runtime=bundled#the-measured-errors-the-base`);
+  const rows = page.locator("#widget-base_table tbody tr");
+  assert.ok(await rows.count() >= 10);
+  const first = await rows.nth(0).locator("td").first().textContent();
+  assert.ok(Number(first) > 0 && Number(first) < 0.02, `S8-1's RMS error ${first}`);
+  const kinematic = await page.locator("#widget-base_table tr", { hasText: "kinematic backstepping" }).locator("td").first().textContent();
+  assert.ok(Number(kinematic) > 2 * Number(first), `the baseline ${kinematic} against ${first}`);
+  const printed = page.locator("#widget-mm_table tr", { hasText: "as printed" });
+  assert.ok(Number(await printed.locator("td").nth(3).textContent()) > 1.0, "the z error of the out-of-reach Case II");
+  await page.goto(`${shared.site.url}results.html?runtime=bundled#s8-3-case-i-the-end-effector-on-a-smooth-curve-figs-8-9-8-15`);
+  await page.locator('#widget-s83 [data-metric="ee_error_rms"]').waitFor();
+  assert.deepEqual(page.problems, []);
+  await page.context().close();
+});
