@@ -158,3 +158,10 @@ def test_mm_scenarios_refuse_what_does_not_fit():
     with pytest.raises(ScenarioError) as caught:
         load_file(CASE_I, {"robot.preset": "thesis-ugv"})
     assert caught.value.problems[0].path == "robot.preset"
+
+
+def test_a_sliding_gain_past_the_sampled_loop_limit_is_warned():
+    scenario = load_file(CASE_I, {"controller.feedback_gain.q3": 20.0})
+    message = next(w.message for w in scenario.warnings if w.path == "controller.feedback_gain.q3")
+    assert message.startswith("K dt / M = 2.3")  # 20 N m s/rad x 0.01 s over the elbow's 0.087 kg m^2
+    assert not load_file(CASE_I).warnings

@@ -649,6 +649,13 @@ def cross_checks_mm_tracking(values):
         warnings.append(Problem("controller.boundary_layer", 0.0, (
             "the robust term d_max s/|s| switches sign at every step near s = 0 (chattering at the control "
             "rate); a small boundary layer smooths it")))
+    from ..model.reduced_scalar import reduced_floats
+
+    q0 = [values["initial"]["q"][k] for k in ("x", "y", "theta", "q1", "q2", "q3")]
+    mbar, _ = reduced_floats(q0, [0.0] * 5, params)
+    _discrete_loop_warnings(controller["feedback_gain"], [mbar[i][i] for i in range(5)],
+                            values["simulation"]["dt"], "controller.feedback_gain",
+                            ("distance", "heading", "q1", "q2", "q3"), warnings)
     top = params.platform_height + params.l1 + params.l2 + params.l3
     start = ref["start"]
     if start["z"] > top or start["z"] < params.platform_height + params.l1 - params.l2 - params.l3:
