@@ -163,5 +163,16 @@ def test_mm_scenarios_refuse_what_does_not_fit():
 def test_a_sliding_gain_past_the_sampled_loop_limit_is_warned():
     scenario = load_file(CASE_I, {"controller.feedback_gain.q3": 20.0})
     message = next(w.message for w in scenario.warnings if w.path == "controller.feedback_gain.q3")
-    assert message.startswith("K dt / M = 2.3")  # 20 N m s/rad x 0.01 s over the elbow's 0.087 kg m^2
+    # (20 N m s/rad + the robust slope 2/1) x 0.01 s over the elbow's 0.087 kg m^2
+    assert message.startswith("K dt / M = 2.54 (with the robust term's slope d_max/delta = 2)")
     assert not load_file(CASE_I).warnings
+
+
+def test_c12_case_i_joint_motion_is_smooth_without_chattering():
+    m = run(load_file(CASE_I)).metrics
+    assert m["joint_rate_roughness"] < 0.05 and "chattering_note" not in m
+    # the digest's boundary layer (0.05) makes the elbow's sampled loop chatter, and the warning says so
+    thin = load_file(CASE_I, {"controller.boundary_layer": 0.05})
+    assert any(w.path == "controller.feedback_gain.q3" and "d_max/delta = 40" in w.message for w in thin.warnings)
+    chattering = run(thin).metrics
+    assert chattering["joint_rate_roughness"] > 2.0 and "chatters" in chattering["chattering_note"]

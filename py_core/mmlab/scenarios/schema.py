@@ -520,14 +520,26 @@ def _cmac_fields(cmac, path, problems):
                                 missing=True))
 
 
-def _discrete_loop_warnings(gains, inertias, dt, path, names, warnings):
-    """A velocity loop sampled every dt with gain K on inertia M is stable only for K dt / M < 2."""
+def _discrete_loop_warnings(gains, inertias, dt, path, names, warnings, robust_slope=0.0):
+    """A velocity loop sampled every dt with gain K on inertia M is stable only for K dt / M < 2.
+
+    Near s = 0 the robust term d_max s/(|s| + delta) adds the slope d_max/delta to every channel's K.
+    """
     for name, inertia in zip(names, inertias):
-        if name in gains and inertia > 0.0 and gains[name] * dt / inertia >= 1.0:
+        if name not in gains or inertia <= 0.0:
+            continue
+        ratio = (gains[name] + robust_slope) * dt / inertia
+        if ratio >= 1.0:
+            extra = " (with the robust term's slope d_max/delta = {:.3g})".format(robust_slope) if robust_slope else ""
             warnings.append(Problem("{}.{}".format(path, name), gains[name], (
-                "K dt / M = {:.2f} with the control period {:g} s and the nominal inertia {:.3g}: the sampled "
-                "loop is stable only below 2 and rings above 1; lower the gain or the period").format(
-                    gains[name] * dt / inertia, dt, inertia)))
+                "K dt / M = {:.2f}{} with the control period {:g} s and the nominal inertia {:.3g}: the sampled "
+                "loop is stable only below 2 and rings above 1; lower the gain, d_max/delta or the period").format(
+                    ratio, extra, dt, inertia)))
+
+
+def _robust_slope(controller):
+    """d_max / delta: the robust term's gain inside its boundary layer (0 without a layer: then it switches)."""
+    return controller["d_max"] / controller["boundary_layer"] if controller.get("boundary_layer") else 0.0
 
 
 def cross_checks_base_dynamic(values):
@@ -561,7 +573,8 @@ def cross_checks_base_dynamic(values):
     inertias = (base.mass_matrix[0][0], base.mass_matrix[1][1])
     for key in ("feedback_gain", "kp"):
         if key in controller:
-            _discrete_loop_warnings(controller[key], inertias, dt, "controller." + key, ("v", "omega"), warnings)
+            _discrete_loop_warnings(controller[key], inertias, dt, "controller." + key, ("v", "omega"), warnings,
+                                    _robust_slope(controller) if key == "feedback_gain" else 0.0)
     if controller["type"] == "sliding_mode" and controller["d_max"] > 0.0 and controller["boundary_layer"] == 0.0:
         warnings.append(Problem("controller.boundary_layer", 0.0, (
             "the robust term d_max s/|s| switches sign at every step near s = 0 (chattering at the control "
@@ -655,7 +668,7 @@ def cross_checks_mm_tracking(values):
     mbar, _ = reduced_floats(q0, [0.0] * 5, params)
     _discrete_loop_warnings(controller["feedback_gain"], [mbar[i][i] for i in range(5)],
                             values["simulation"]["dt"], "controller.feedback_gain",
-                            ("distance", "heading", "q1", "q2", "q3"), warnings)
+                            ("distance", "heading", "q1", "q2", "q3"), warnings, _robust_slope(controller))
     top = params.platform_height + params.l1 + params.l2 + params.l3
     start = ref["start"]
     if start["z"] > top or start["z"] < params.platform_height + params.l1 - params.l2 - params.l3:

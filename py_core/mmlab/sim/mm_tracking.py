@@ -316,6 +316,18 @@ def run_mm_tracking(scenario):
     return trace
 
 
+def joint_rate_roughness(rates):
+    """RMS of the second difference of each joint rate over its RMS, the largest over the joints.
+
+    About 0 for smooth rates; about 4 when a rate flips sign at every step (chattering, claim C12).
+    """
+    if len(rates) < 3:
+        return 0.0
+    second = np.sqrt(np.mean(np.diff(rates, 2, axis=0) ** 2, axis=0))
+    size = np.sqrt(np.mean(rates ** 2, axis=0))
+    return float(np.max(second / np.maximum(size, 1e-12)))
+
+
 def mm_tracking_metrics(trace, recorded, spec, pretraining):
     """End-effector errors (all, x-y, z; after the first tenth of the run too), torques, the CMAC, mu."""
     s = trace.series
@@ -344,6 +356,10 @@ def mm_tracking_metrics(trace, recorded, spec, pretraining):
     if metrics["saturated_share"] > 0.0:
         metrics["saturation_note"] = "the torque limits clipped {:.1f} % of the control steps".format(
             100.0 * metrics["saturated_share"])
+    metrics["joint_rate_roughness"] = joint_rate_roughness(s["nu"][late, 2:])
+    if metrics["joint_rate_roughness"] > 0.5:
+        metrics["chattering_note"] = ("the joint rates alternate at the control rate (roughness {:.2f}): the loop "
+                                      "chatters").format(metrics["joint_rate_roughness"])
     if spec["feedforward"] == "cmac":
         metrics.update({
             "cmac_clipped_share": float(np.mean(recorded["clipped"])),

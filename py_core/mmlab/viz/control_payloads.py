@@ -158,7 +158,9 @@ def mm_tracking_payload(scenario):
              value_item("ee_error_final", "final end-effector error", m["ee_error_final"], "m"),
              value_item("manipulability_min", "lowest manipulability", m["manipulability_min"], "m^3"),
              value_item("mu_mean", "mean share mu", m["mu_mean"]),
-             value_item("saturated_share", "share of steps at a torque limit", m["saturated_share"])]
+             value_item("saturated_share", "share of steps at a torque limit", m["saturated_share"]),
+             value_item("joint_rate_roughness", "joint-rate roughness (0 smooth, about 4 chattering)",
+                        m["joint_rate_roughness"])]
     if learned:
         views["weights"] = line_view("CMAC weight norm ||W||", [curve("weight_norm", "||W||", "")])
         items += [value_item("cmac_error_rms", "RMS of f - f_hat", m["cmac_error_rms"], "N, N m"),

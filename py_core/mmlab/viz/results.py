@@ -25,6 +25,7 @@ METRICS = {
     "ee_error_z_rms": ("RMS error in z", "m"),
     "ee_error_max": ("largest end-effector error", "m"),
     "saturated_share": ("share of steps at a torque limit", ""),
+    "joint_rate_roughness": ("joint-rate roughness (0 smooth, 4 chattering)", ""),
     "cmac_weight_norm_final": ("final CMAC weight norm", ""),
 }
 
