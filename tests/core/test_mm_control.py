@@ -176,3 +176,14 @@ def test_c12_case_i_joint_motion_is_smooth_without_chattering():
     assert any(w.path == "controller.feedback_gain.q3" and "d_max/delta = 40" in w.message for w in thin.warnings)
     chattering = run(thin).metrics
     assert chattering["joint_rate_roughness"] > 2.0 and "chatters" in chattering["chattering_note"]
+
+
+def test_float_friction_equals_the_model():
+    from mmlab import dynamics
+    from mmlab.sim.mm_tracking import friction_force
+
+    params = PARAMS.replace(track_viscous=0.02, track_coulomb=0.3, joint_viscous=0.05, joint_coulomb=0.1)
+    nu = np.random.RandomState(1).normal(size=(30, 5))
+    ebar = dynamics.reduced_input_matrix(params)
+    expected = dynamics.actuator_friction(nu @ ebar, params) @ ebar.T
+    np.testing.assert_allclose([friction_force(row, params) for row in nu], expected, rtol=1e-13, atol=1e-15)

@@ -104,8 +104,24 @@ def splitmix64(state):
     return state, z ^ (z >> 31)
 
 
+_TABLES = {}  # (n_inputs, layers, divisions, seed) -> tables: a page re-running a scenario reuses them
+
+
 def tables(config):
-    """The seeded offsets (n_inputs, L) in [0, 1) and hash table (n_inputs, L, Q) of int64 in [0, 2^31)."""
+    """The seeded offsets (n_inputs, L) in [0, 1) and hash table (n_inputs, L, Q) of int64 in [0, 2^31).
+
+    Built once per (n_inputs, layers, divisions, seed) and shared, read-only.
+    """
+    key = (config.n_inputs, config.layers, config.divisions, config.seed)
+    if key not in _TABLES:
+        offsets, table = _build_tables(config)
+        offsets.setflags(write=False)
+        table.setflags(write=False)
+        _TABLES[key] = (offsets, table)
+    return _TABLES[key]
+
+
+def _build_tables(config):
     n, layers, q = config.n_inputs, config.layers, config.divisions
     state = (config.seed * 0xD1B54A32D192ED03) & MASK64
     offsets = []
@@ -166,7 +182,8 @@ class Cmac(object):
             ui = (float(value) - low) / span
             clipped.append(ui < 0.0 or ui > 1.0)
             u.append(0.0 if ui < 0.0 else 1.0 if ui > 1.0 else ui)
-        position = self.offsets + np.array([[v * scale] for v in u])
+        # (in the bundled Pyodide's NumPy every call costs microseconds: flat arrays, ufunc reduces, dots)
+        position = self.offsets + np.array([v * scale for v in u]).reshape(-1, 1)
         cell = position.astype(np.intp)  # floor: position >= 0
         # sum over the inputs of H[i, j, c_ij] as one product with ones (exact: the entries are
         # integers below 2^31 held in float64, so their sums stay far below 2^53)
@@ -174,12 +191,12 @@ class Cmac(object):
         addresses = (total % config.hash_size).astype(np.intp)
         if config.field == "spline":
             h = position - cell
-            g = np.prod(h - h * h, axis=0)
+            g = np.multiply.reduce(h - h * h, axis=0)
             g = (16.0 ** config.n_inputs) * g * g  # prod_i 16 h^2 (1 - h)^2
         else:
             g = self._ones
         if config.normalised:
-            total_g = float(g.sum())
+            total_g = float(np.dot(g, self._ones))
             # the sum is 0 only if every layer's cell edge falls exactly on x (measure zero): share equally
             g = g / total_g if total_g > 0.0 else self._ones / config.layers
         return Activation(addresses, g, clipped)

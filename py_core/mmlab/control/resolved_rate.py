@@ -57,18 +57,25 @@ def _solve3(a, b):
             (c02 * b0 + (a01 * a20 - a00 * a21) * b1 + (a00 * a11 - a01 * a10) * b2) / det)
 
 
+def _dot(a, b):
+    total = 0.0
+    for x, y in zip(a, b):
+        total += x * y
+    return total
+
+
 def dls_rates(jac, velocity, damping):
     """Damped least squares: ``J^T (J J^T + damping^2 I)^-1 velocity`` for J with 3 rows (a tuple)."""
     if len(jac) != 3:
         raise ValueError("jac: expected 3 rows, got {}".format(len(jac)))
     r0, r1, r2 = jac
     d2 = damping * damping
-    g00 = sum(a * a for a in r0) + d2
-    g11 = sum(a * a for a in r1) + d2
-    g22 = sum(a * a for a in r2) + d2
-    g01 = sum(a * b for a, b in zip(r0, r1))
-    g02 = sum(a * b for a, b in zip(r0, r2))
-    g12 = sum(a * b for a, b in zip(r1, r2))
+    g00 = _dot(r0, r0) + d2
+    g11 = _dot(r1, r1) + d2
+    g22 = _dot(r2, r2) + d2
+    g01 = _dot(r0, r1)
+    g02 = _dot(r0, r2)
+    g12 = _dot(r1, r2)
     y0, y1, y2 = _solve3(((g00, g01, g02), (g01, g11, g12), (g02, g12, g22)), velocity)
     return tuple(a * y0 + b * y1 + c * y2 for a, b, c in zip(r0, r1, r2))
 

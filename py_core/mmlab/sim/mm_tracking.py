@@ -43,7 +43,7 @@ from .trace import Trace
 
 CHANNELS = ("distance", "heading", "q1", "q2", "q3")
 Q_NAMES = ("x", "y", "theta", "q1", "q2", "q3")
-NORM_PERIOD = 0.1  # s: how often the trace samples the CMAC's weight norm
+NORM_PERIOD = 0.25  # s: how often the trace samples the CMAC's weight norm (2 MB of weights)
 PRETRAINING_PAIRS = 1000
 
 
@@ -286,7 +286,8 @@ def run_mm_tracking(scenario):
     mbar, hbar, _ = dynamics.reduced_unchecked(q, nu, plant)
     slope = np.array([spec["slope"][k] for k in CHANNELS])
     mbar_rate = np.gradient(mbar, t[:n], axis=0) if n > 1 else np.zeros_like(mbar)
-    friction = np.array([friction_force(row, plant) for row in nu])
+    ebar = dynamics.reduced_input_matrix(plant)
+    friction = dynamics.actuator_friction(nu @ ebar, plant) @ ebar.T  # Fbar = Ebar tau_f(Ebar^T nu)
     s = recorded["s"]
     accel = recorded["nu_ref_rate"] + slope * recorded["rate_error"]
     series["f_true"] = (np.einsum("nij,nj->ni", mbar, accel) + hbar + friction
