@@ -171,3 +171,13 @@ def test_batch_activation_equals_one_at_a_time():
             np.testing.assert_allclose(basis[k], one.basis, rtol=1e-12, atol=1e-300)
             assert clipped[k].tolist() == one.clipped
             np.testing.assert_allclose(outputs[k], net.output(one), rtol=1e-12)
+
+
+def test_each_layer_addresses_its_own_rows():
+    net = Cmac(thesis_config(4, 2, 5000, [-1] * 4, [1] * 4))
+    rows = 5000 // 150
+    for x in np.random.RandomState(9).uniform(-1, 1, (20, 4)):
+        addresses = net.activate(x).addresses
+        assert np.array_equal(addresses // rows, np.arange(150))  # layer j within [j R, (j + 1) R)
+    with pytest.raises(ValueError, match="cmac.hash_size: expected at least one row per layer"):
+        thesis_config(2, 1, 100, [-1, -1], [1, 1])

@@ -11,14 +11,17 @@ rate 0.001, 4 -> 2 and 10 -> 5 inputs -> outputs.  Its internals follow digest
 * layer j shifts the grid by ``o_ij`` in [0, 1): ``p_ij = u_i (Q - 1) + o_ij``,
   cell ``c_ij = floor(p_ij)``, position in the cell ``h_ij = p_ij - c_ij``;
 * the active cell of layer j has the hashed address
-  ``a_j = (sum_i H[i, j, c_ij]) mod hash_size``;
+  ``a_j = j R + (sum_i H[i, j, c_ij]) mod R`` with ``R = hash_size // L``: each layer hashes into
+  its own R rows of the memory (Albus's separate layer memories; the digest's 4.2 shares one
+  table, which puts the same load on each row on average but lets two active cells collide,
+  and then every update needs a scatter-add, slow in the page's NumPy);
 * its receptive field is ``g_j = prod_i 16 h_ij^2 (1 - h_ij)^2`` (spline, peak 1
   in the middle of the cell, continuous output) or ``g_j = 1`` (binary, Albus);
   the basis is ``phi_j = g_j / sum_k g_k`` when normalised, else ``g_j``;
 * the output is ``f_hat = sum_j phi_j W[a_j]`` (eq. 7.21, ``f_hat = phi^T w_hat``).
 
 Online adaptation (eq. 7.26/7.49 with the decay rate read as e-modification,
-digest decision G7), once per control step for the L active cells:
+digest decision G7), once per control step for the L active cells (distinct rows):
 
     W[a_j] += learning_rate * (phi_j s - decay ||s|| W[a_j])
 
@@ -81,6 +84,9 @@ def check_config(config):
         value = getattr(config, name)
         if not (isinstance(value, (int, float)) and np.isfinite(value) and value >= 0):
             raise ValueError("cmac.{}: expected a finite number >= 0, got {!r}".format(name, value))
+    if config.hash_size < config.layers:
+        raise ValueError("cmac.hash_size: expected at least one row per layer ({}), got {}".format(
+            config.layers, config.hash_size))
     if config.field not in FIELDS:
         raise ValueError("cmac.field: expected one of {}, got {!r}".format(", ".join(FIELDS), config.field))
     low = tuple(float(v) for v in config.input_low)
@@ -157,6 +163,10 @@ class Cmac(object):
         # flat index of H[i, j, 0]: H[i, j, c] is _flat_hash[_cell_base[i, j] + c]
         self._flat_hash = self.hash_table.ravel().astype(float)
         self._ones_inputs = np.ones(self.config.n_inputs)
+        # layer j owns rows [j R, (j + 1) R) of the memory, R = hash_size // layers (Albus's separate layer
+        # memories): the L active cells never share a row, so an update is one indexed add
+        self._rows_per_layer = self.config.hash_size // self.config.layers
+        self._layer_start = np.arange(self.config.layers, dtype=np.intp) * self._rows_per_layer
         # (np.intp: on wasm32 NumPy indexes with int32; take() refuses int64 indices there)
         self._cell_base = ((np.arange(self.config.n_inputs)[:, None] * self.config.layers
                             + np.arange(self.config.layers)[None, :]) * self.config.divisions).astype(np.intp)
@@ -188,7 +198,7 @@ class Cmac(object):
         # sum over the inputs of H[i, j, c_ij] as one product with ones (exact: the entries are
         # integers below 2^31 held in float64, so their sums stay far below 2^53)
         total = np.dot(self._ones_inputs, self._flat_hash.take(self._cell_base + cell))
-        addresses = (total % config.hash_size).astype(np.intp)
+        addresses = (total % self._rows_per_layer).astype(np.intp) + self._layer_start
         if config.field == "spline":
             h = position - cell
             g = np.multiply.reduce(h - h * h, axis=0)
@@ -213,7 +223,7 @@ class Cmac(object):
         if config.decay:
             leak = config.learning_rate * config.decay * math.sqrt(sum(v * v for v in s))
             change -= leak * self.weights.take(activation.addresses, axis=0)
-        np.add.at(self.weights, activation.addresses, change)
+        self.weights[activation.addresses] += change  # distinct rows: see __init__
 
     def activate_batch(self, inputs):
         """:meth:`activate` for many inputs (N, n_inputs) at once: addresses (N, L), basis (N, L), clipped (N, n)."""
@@ -225,7 +235,7 @@ class Cmac(object):
         position = self.offsets[np.newaxis] + u[:, :, np.newaxis] * (config.divisions - 1)
         cell = position.astype(np.intp)
         total = np.einsum("i,nij->nj", self._ones_inputs, self._flat_hash.take(self._cell_base[np.newaxis] + cell))
-        addresses = (total % config.hash_size).astype(np.intp)
+        addresses = (total % self._rows_per_layer).astype(np.intp) + self._layer_start
         if config.field == "spline":
             h = position - cell
             g = np.prod(h - h * h, axis=1)
@@ -269,7 +279,7 @@ class Cmac(object):
             for k in order.tolist():
                 rows, phi = addresses[k], basis[k]
                 error = targets[k] - np.dot(phi, weights.take(rows, axis=0))
-                np.add.at(weights, rows, (steps[k] * phi).reshape(-1, 1) * error)
+                weights[rows] += (steps[k] * phi).reshape(-1, 1) * error
             history.append(self._rms(addresses, basis, targets))
         return history
 
