@@ -61,7 +61,7 @@ def reduced_floats(q, nu, params):
     """(Mbar 5x5 as nested lists, hbar as a list) at one state; see the module docstring."""
     p = params
     q1, q2, q3 = float(q[3]), float(q[4]), float(q[5])
-    v, omega, dq1, dq2, dq3 = (float(x) for x in nu)
+    v, omega, dq1, dq2, dq3 = float(nu[0]), float(nu[1]), float(nu[2]), float(nu[3]), float(nu[4])
     c1, s1 = math.cos(q1), math.sin(q1)
     c2, s2 = math.cos(q2), math.sin(q2)
     c23, s23 = math.cos(q2 + q3), math.sin(q2 + q3)
@@ -193,12 +193,16 @@ def forward_floats(q, nu, tau, params):
     mbar, hbar = reduced_floats(q, nu, p)
     r, w = p.wheel_radius, p.track_width
     v, omega = float(nu[0]), float(nu[1])
-    rates = ((v + 0.5 * w * omega) / r, (v - 0.5 * w * omega) / r, float(nu[2]), float(nu[3]), float(nu[4]))
-    drive = [float(x) for x in tau]
-    for k in range(5):
-        viscous, coulomb = (p.track_viscous, p.track_coulomb) if k < 2 else (p.joint_viscous, p.joint_coulomb)
-        if viscous or coulomb:
-            drive[k] -= viscous * rates[k] + coulomb * math.tanh(rates[k] / p.coulomb_smoothing)
+    drive = [float(tau[0]), float(tau[1]), float(tau[2]), float(tau[3]), float(tau[4])]
+    viscous, coulomb = p.track_viscous, p.track_coulomb
+    if viscous or coulomb:
+        for k, rate in ((0, (v + 0.5 * w * omega) / r), (1, (v - 0.5 * w * omega) / r)):
+            drive[k] -= viscous * rate + coulomb * math.tanh(rate / p.coulomb_smoothing)
+    viscous, coulomb = p.joint_viscous, p.joint_coulomb
+    if viscous or coulomb:
+        for k in (2, 3, 4):
+            rate = float(nu[k])
+            drive[k] -= viscous * rate + coulomb * math.tanh(rate / p.coulomb_smoothing)
     rhs = [(drive[0] + drive[1]) / r - hbar[0], 0.5 * w * (drive[0] - drive[1]) / r - hbar[1],
            drive[2] - hbar[2], drive[3] - hbar[3], drive[4] - hbar[4]]
     if not p.has_arm:  # a massless arm has no dynamics: it is held still
