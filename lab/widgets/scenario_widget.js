@@ -78,7 +78,8 @@ export class ScenarioWidget {
     }
     const controls = document.createElement("div");
     controls.className = "controls-host";
-    (has3d ? main : side).appendChild(controls);
+    // the controls sit in the main column: under the 3D view, or (without one) beside the plots they change
+    main.appendChild(controls);
     this.controls = new ControlPanel(controls, baked.controls, { onChange: (overrides) => this.schedule(overrides) });
     this.stopButton = this.root.querySelector(".stop-run");
     this.stopButton.addEventListener("click", () => {
