@@ -187,3 +187,11 @@ def test_float_friction_equals_the_model():
     ebar = dynamics.reduced_input_matrix(params)
     expected = dynamics.actuator_friction(nu @ ebar, params) @ ebar.T
     np.testing.assert_allclose([friction_force(row, params) for row in nu], expected, rtol=1e-13, atol=1e-15)
+
+
+def test_case_ii_chattering_is_reported_and_comes_from_the_online_adaptation():
+    adapting = run(load_file(CASE_II)).metrics
+    frozen = run(load_file(CASE_II, {"controller.cmac.online": False})).metrics
+    # the trace says when the loop chatters (the results chapter shows it; not yet explained)
+    assert adapting["joint_rate_roughness"] > 2.0 and "chatters" in adapting["chattering_note"]
+    assert frozen["joint_rate_roughness"] < 0.5 and "chattering_note" not in frozen
