@@ -140,7 +140,9 @@ export class ScenarioWidget {
     const warnings = (payload.scenario.warnings || []).map((w) => ` Warning: ${w.path}: ${w.message}.`).join("");
     this.shownStatus = where + warnings;
     this.setStatus(this.shownStatus);
-    this.setNotice(payload.status.reason && !payload.status.diverged ? payload.status.reason : "");
+    const notes = (payload.notes || []).map((note) => `${note[0].toUpperCase()}${note.slice(1)}.`);
+    if (payload.status.reason && !payload.status.diverged) notes.unshift(payload.status.reason);
+    this.setNotice(notes.join(" "));
     this.root.dataset.origin = origin;
   }
 

@@ -30,6 +30,17 @@ const CASES = [
     change: ["controller.redundancy", "manipulability_split"], metric: "mu_mean",
     check: (baked, live) => assert.ok(Number(live) < Number(baked), `${baked} -> ${live}`),
   },
+  {
+    name: "the MM page, Case II out of reach: the run says the torques saturate and the height is unreachable",
+    page: "mm-control.html", step: "case-ii-sharp-corners-and-a-path-out-of-reach", widget: "case2",
+    change: ["reference.start.z", 3], metric: "saturated_share",
+    check: async (baked, live, widget) => {
+      assert.equal(baked, "0");
+      assert.ok(Number(live) > 0.5, live);
+      assert.match(await widget.locator(".widget-notice").textContent(), /The torque limits clipped \d+\.\d % of the control steps/);
+      assert.match(await widget.locator(".widget-status").textContent(), /out of the arm's vertical reach/);
+    },
+  },
 ];
 
 for (const c of CASES) test(c.name, () => bakedThenLive(shared, c));

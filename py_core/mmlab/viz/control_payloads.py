@@ -13,6 +13,16 @@ from .views import SERIES_DECIMALS, curve, line_view, value_item
 BASE_PATH_COLORS = {"reference": "#d1495b", "robot": "#00798c"}
 
 
+def run_notes(metrics):
+    """What a student should be told about a run that finished: saturation, chattering, clipped CMAC inputs."""
+    notes = [metrics[key] for key in ("saturation_note", "chattering_note") if metrics.get(key)]
+    clipped = metrics.get("cmac_clipped_share") or 0.0
+    if clipped > 0.0:
+        notes.append("{:.1f} % of the CMAC's inputs fell outside its input ranges and were clipped".format(
+            100.0 * clipped))
+    return notes
+
+
 def base_dynamic_payload(scenario):
     """A base run under a torque-level controller: the thesis's Figs. 8.2-8.7 and the controller's insides."""
     trace = run(scenario)
@@ -86,7 +96,7 @@ def base_dynamic_payload(scenario):
         items += [value_item("lap_{}".format(i + 1), "RMS position error, lap {}".format(i + 1), v, "m")
                   for i, v in enumerate(m["lap_error_rms"])]
     views["metrics"] = {"type": "values", "title": "Result", "items": items}
-    return {"series": series, "units": units, "metrics": m, "status": trace.status,
+    return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
             "meshcat": scene_to_meshcat(base_tracking_scene(robot, trace)),
             "views": views, "default_views": ["3d", "metrics", "errors", "path"]}
 
@@ -170,7 +180,7 @@ def mm_tracking_payload(scenario):
             "no_cmac", "no CMAC in this run (feed-forward: {})".format(scenario.values["controller"]["feedforward"]),
             None)]}
     views["metrics"] = {"type": "values", "title": "Result", "items": items}
-    return {"series": series, "units": units, "metrics": m, "status": trace.status,
+    return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
             "meshcat": scene_to_meshcat(scene), "views": views, "default_views": ["3d", "metrics", "ee", "top"]}
 
 
