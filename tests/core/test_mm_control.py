@@ -195,3 +195,11 @@ def test_case_ii_chattering_is_reported_and_comes_from_the_online_adaptation():
     # the trace says when the loop chatters (the results chapter shows it; not yet explained)
     assert adapting["joint_rate_roughness"] > 2.0 and "chatters" in adapting["chattering_note"]
     assert frozen["joint_rate_roughness"] < 0.5 and "chattering_note" not in frozen
+
+
+@pytest.mark.parametrize("name", ["mm_case1_smooth_offset.yaml", "mm_case2_corners_offset.yaml"])
+def test_from_an_offset_start_the_end_effector_converges(name):
+    trace = run(load_file(SCENARIOS / name))
+    error = np.linalg.norm(trace.series["ee_error"], axis=-1)
+    assert error[0] > 0.1  # it starts well off the reference
+    assert trace.metrics["ee_error_rms_after_transient"] < 0.01 and error[-1] < 0.015
