@@ -57,7 +57,7 @@ controller:
     q2: {value: 10.0, source: assumed, why: "not in the thesis; about 25 1/s times the shoulder inertia of 0.41 kg m^2: the digest's 5 1/s cannot hold the arm's 3-8 N m of gravity while the CMAC is wrong"}
     q3: {value: 3.0, source: assumed, why: "not in the thesis; about 35 1/s times the elbow inertia of 0.087 kg m^2, for the same reason"}
   d_max: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
-  boundary_layer: {value: 1.0, source: assumed, why: "not in the thesis; the digest's 0.05 makes the robust term's slope d_max/delta = 40 (N m s/rad), which the 0.087 kg m^2 elbow cannot take at 100 Hz: its joint rates chattered"}
+  boundary_layer: {value: 2.0, source: assumed, why: "not in the thesis; the digest's 0.05 makes the robust term's slope d_max/delta = 40 N m s/rad, which the light, coupled elbow cannot take at 100 Hz (its rates chatter); 2.0 keeps dt M^-1 K below 2 along Cases I and II"}
   feedforward: cmac
   cmac:
     layers: {value: 150, source: thesis, ref: "Table 7.2 (no. of layers)"}

@@ -244,11 +244,13 @@ def test_an_arm_with_mass_must_say_where_it_is_locked():
 
 
 def test_stability_conditions_give_warnings():
-    scenario = load_file(CIRCLE, {"controller.feedback_gain.v": 5000.0, "controller.boundary_layer": 0.0})
+    scenario = load_file(CIRCLE, {"controller.feedback_gain.v": 12000.0, "controller.boundary_layer": 0.0})
     paths = [w.path for w in scenario.warnings]
     assert "controller.feedback_gain.v" in paths and "controller.boundary_layer" in paths
     message = next(w.message for w in scenario.warnings if w.path == "controller.feedback_gain.v")
-    assert message.startswith("K dt / M = 1.00 with the control period 0.01 s and the nominal inertia 50")
+    # 12000 N s/m x 0.01 s over the nominal 50 kg
+    assert message.startswith("the sampled loop's gain dt M^-1 K reaches 2.40 with the control period 0.01 s, "
+                              "mostly in the v channel")
     assert not load_file(CIRCLE).warnings
 
 

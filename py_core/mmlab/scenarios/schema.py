@@ -520,21 +520,32 @@ def _cmac_fields(cmac, path, problems):
                                 missing=True))
 
 
-def _discrete_loop_warnings(gains, inertias, dt, path, names, warnings, robust_slope=0.0):
-    """A velocity loop sampled every dt with gain K on inertia M is stable only for K dt / M < 2.
+def _discrete_loop_warnings(gains, mass_matrix, dt, path, names, warnings, robust_slope=0.0):
+    """The sampled velocity loop ``M nu_dot = -(K + d_max/delta) s`` is stable only while every eigenvalue of
+    ``dt M^-1 (K + d_max/delta I)`` stays below 2 (beyond, the rates flip sign at every step: chattering).
 
-    Near s = 0 the robust term d_max s/(|s| + delta) adds the slope d_max/delta to every channel's K.
+    M is the nominal inertia at the start (the coupled matrix: the arm's light, coupled joints make its
+    smallest eigen-inertia well below its diagonal); near s = 0 the robust term adds its slope d_max/delta
+    to every channel.  Warns with the channel that dominates the worst mode.
     """
-    for name, inertia in zip(names, inertias):
-        if name not in gains or inertia <= 0.0:
-            continue
-        ratio = (gains[name] + robust_slope) * dt / inertia
-        if ratio >= 1.0:
-            extra = " (with the robust term's slope d_max/delta = {:.3g})".format(robust_slope) if robust_slope else ""
-            warnings.append(Problem("{}.{}".format(path, name), gains[name], (
-                "K dt / M = {:.2f}{} with the control period {:g} s and the nominal inertia {:.3g}: the sampled "
-                "loop is stable only below 2 and rings above 1; lower the gain, d_max/delta or the period").format(
-                    ratio, extra, dt, inertia)))
+    import numpy as np
+
+    present = [i for i, name in enumerate(names) if name in gains]
+    if not present:
+        return
+    mass = np.array([[mass_matrix[i][j] for j in present] for i in present], dtype=float)
+    gain = np.diag([gains[names[i]] + robust_slope for i in present])
+    values, vectors = np.linalg.eig(dt * np.linalg.solve(mass, gain))
+    worst = int(np.argmax(values.real))
+    ratio = float(values.real[worst])
+    if ratio < 2.0:
+        return
+    channel = names[present[int(np.argmax(np.abs(vectors[:, worst])))]]
+    extra = " (with the robust term's slope d_max/delta = {:.3g})".format(robust_slope) if robust_slope else ""
+    warnings.append(Problem("{}.{}".format(path, channel), gains[channel], (
+        "the sampled loop's gain dt M^-1 K reaches {:.2f}{} with the control period {:g} s, mostly in the "
+        "{} channel: above 2 the loop is unstable and the rates chatter; lower the gains, d_max/delta or "
+        "the period").format(ratio, extra, dt, channel)))
 
 
 def _robust_slope(controller):
@@ -570,11 +581,10 @@ def cross_checks_base_dynamic(values):
         return problems, warnings
     dt = values["simulation"]["dt"]
     base = base_model(values, nominal=True)
-    inertias = (base.mass_matrix[0][0], base.mass_matrix[1][1])
     for key in ("feedback_gain", "kp"):
         if key in controller:
-            _discrete_loop_warnings(controller[key], inertias, dt, "controller." + key, ("v", "omega"), warnings,
-                                    _robust_slope(controller) if key == "feedback_gain" else 0.0)
+            _discrete_loop_warnings(controller[key], base.mass_matrix, dt, "controller." + key, ("v", "omega"),
+                                    warnings, _robust_slope(controller) if key == "feedback_gain" else 0.0)
     if controller["type"] == "sliding_mode" and controller["d_max"] > 0.0 and controller["boundary_layer"] == 0.0:
         warnings.append(Problem("controller.boundary_layer", 0.0, (
             "the robust term d_max s/|s| switches sign at every step near s = 0 (chattering at the control "
@@ -666,8 +676,7 @@ def cross_checks_mm_tracking(values):
 
     q0 = [values["initial"]["q"][k] for k in ("x", "y", "theta", "q1", "q2", "q3")]
     mbar, _ = reduced_floats(q0, [0.0] * 5, params)
-    _discrete_loop_warnings(controller["feedback_gain"], [mbar[i][i] for i in range(5)],
-                            values["simulation"]["dt"], "controller.feedback_gain",
+    _discrete_loop_warnings(controller["feedback_gain"], mbar, values["simulation"]["dt"], "controller.feedback_gain",
                             ("distance", "heading", "q1", "q2", "q3"), warnings, _robust_slope(controller))
     top = params.platform_height + params.l1 + params.l2 + params.l3
     start = ref["start"]
