@@ -34,6 +34,8 @@ def _parser():
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                      help="override a field, e.g. --set controller.gains.K1=3 (repeatable)")
     run.add_argument("--out", help="write the trace (time series, metrics, status) to this JSON file")
+    run.add_argument("--save-cmac", metavar="FILE", help="write the CMAC's final configuration and weights "
+                                                          "to this .npz file (runs with a CMAC feed-forward)")
 
     validate = commands.add_parser("validate", help="check scenario files")
     validate.add_argument("files", nargs="+", help="scenario YAML files")
@@ -108,6 +110,12 @@ def cmd_run(args):
                                             "kind": scenario.kind, "overrides": scenario.overrides},
                                "metrics": metrics, "status": trace.status, "series": series, "units": units})
         print("trace written to {}".format(args.out))
+    if args.save_cmac:
+        cmac = getattr(trace, "cmac", None)
+        if cmac is None:
+            raise ValueError("--save-cmac: this run has no CMAC (its feed-forward is not cmac)")
+        cmac.save(args.save_cmac)
+        print("CMAC weights written to {} (load them with mmlab.control.cmac.Cmac.load)".format(args.save_cmac))
     return 0
 
 

@@ -181,3 +181,18 @@ def test_each_layer_addresses_its_own_rows():
         assert np.array_equal(addresses // rows, np.arange(150))  # layer j within [j R, (j + 1) R)
     with pytest.raises(ValueError, match="cmac.hash_size: expected at least one row per layer"):
         thesis_config(2, 1, 100, [-1, -1], [1, 1])
+
+
+def test_the_cli_saves_a_runs_learned_weights(tmp_path):
+    from conftest import ROOT
+
+    out = tmp_path / "weights.npz"
+    scenario = str(ROOT / "scenarios" / "base_smc_cmac_circle.yaml")
+    done = subprocess.run([sys.executable, "-m", "mmlab", "run", scenario, "--set", "simulation.duration=2",
+                           "--save-cmac", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    net = Cmac.load(str(out))
+    assert net.config.hash_size == 5000 and net.weight_norm() > 0.0
+    refused = subprocess.run([sys.executable, "-m", "mmlab", "run", scenario, "--set", "controller.feedforward=none",
+                              "--set", "simulation.duration=1", "--save-cmac", str(out)], capture_output=True, text=True)
+    assert refused.returncode == 1 and "this run has no CMAC" in refused.stderr
