@@ -6,15 +6,10 @@
 //   node bench/page_timing.mjs [--runs 5]      (after npm run build)
 
 import { launchBrowser, newPage, startSite, CHAPTER, WIDGET_STEP, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
+import { median } from "./stats.mjs";
 
 const runsArg = process.argv.indexOf("--runs");
 const RUNS = runsArg >= 0 ? Number(process.argv[runsArg + 1]) : 5;
-
-const median = (values) => {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
-};
 
 const site = await startSite();
 const browser = await launchBrowser();

@@ -9,6 +9,7 @@
 // only the disturbance or the real robot changes).
 
 import { launchBrowser, newPage, rawScenario, startSite, CHAPTER, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
+import { median } from "./stats.mjs";
 
 const arg = (name, fallback) => {
   const at = process.argv.indexOf(name);
@@ -29,12 +30,6 @@ const CASES = [
   ["MM Case I, 20 s, SMC + CMAC (cold start)", "mm_case1_smooth.yaml",
     { "simulation.duration": 20, "controller.cmac.pretraining": "none" }],
 ];
-
-const median = (values) => {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
-};
 
 const site = await startSite();
 const browser = await launchBrowser();

@@ -181,6 +181,12 @@ def _pair(doc, names_units, low, high, label, exclusive=False, step=None):
                     for name, unit in names_units}, doc + ".")
 
 
+def _span(unit, inputs, largest, label):
+    """A CMAC input range: the inputs span +-this (> 0)."""
+    verb = "spans" if inputs.startswith("Input ") else "span"
+    return Quantity(unit, "{} {} +-this.".format(inputs, verb), 0.0, largest, exclusive_minimum=True, label=label)
+
+
 def cmac_section(what):
     """The CMAC's parameters (mmlab.control.cmac; Tables 7.1 and 7.2)."""
     return Section({
@@ -207,13 +213,10 @@ def cmac_section(what):
 
 
 BASE_CMAC_RANGE = Section({
-    "speed": Quantity("m/s", "Inputs v_c span +-this.", 0.0, 10.0, exclusive_minimum=True, label="CMAC range v_c"),
-    "yaw_rate": Quantity("rad/s", "Inputs omega_c span +-this.", 0.0, 20.0, exclusive_minimum=True,
-                         label="CMAC range omega_c"),
-    "acceleration": Quantity("m/s^2", "Inputs vdot_c span +-this.", 0.0, 100.0, exclusive_minimum=True,
-                             label="CMAC range vdot_c"),
-    "yaw_acceleration": Quantity("rad/s^2", "Inputs omegadot_c span +-this.", 0.0, 100.0, exclusive_minimum=True,
-                                 label="CMAC range omegadot_c"),
+    "speed": _span("m/s", "Inputs v_c", 10.0, "CMAC range v_c"),
+    "yaw_rate": _span("rad/s", "Inputs omega_c", 20.0, "CMAC range omega_c"),
+    "acceleration": _span("m/s^2", "Inputs vdot_c", 100.0, "CMAC range vdot_c"),
+    "yaw_acceleration": _span("rad/s^2", "Inputs omegadot_c", 100.0, "CMAC range omegadot_c"),
 }, "The CMAC's input ranges (option A of digest 4.2: the commanded velocities and their rates); samples "
    "outside are clipped and counted.")
 
@@ -283,17 +286,12 @@ BASE_DYNAMIC = Section(dict(_header(
 }), "A tracked base with dynamics under a tracking controller.", optional=("description", "locked_arm", "plant"))
 
 MM_CMAC_RANGE = Section({
-    "speed": Quantity("m/s", "Input v_ref spans +-this.", 0.0, 10.0, exclusive_minimum=True, label="CMAC range v"),
-    "yaw_rate": Quantity("rad/s", "Input omega_ref spans +-this.", 0.0, 20.0, exclusive_minimum=True,
-                         label="CMAC range omega"),
-    "joint_rate": Quantity("rad/s", "Inputs dq_ref span +-this.", 0.0, 20.0, exclusive_minimum=True,
-                           label="CMAC range joint rates"),
-    "acceleration": Quantity("m/s^2", "Input vdot_ref spans +-this (reference_rates inputs).", 0.0, 100.0,
-                             exclusive_minimum=True, label="CMAC range vdot"),
-    "yaw_acceleration": Quantity("rad/s^2", "Input omegadot_ref spans +-this (reference_rates inputs).", 0.0, 100.0,
-                                 exclusive_minimum=True, label="CMAC range omegadot"),
-    "joint_acceleration": Quantity("rad/s^2", "Inputs ddq_ref span +-this.", 0.0, 100.0, exclusive_minimum=True,
-                                   label="CMAC range joint accelerations"),
+    "speed": _span("m/s", "Input v_ref", 10.0, "CMAC range v"),
+    "yaw_rate": _span("rad/s", "Input omega_ref", 20.0, "CMAC range omega"),
+    "joint_rate": _span("rad/s", "Inputs dq_ref", 20.0, "CMAC range joint rates"),
+    "acceleration": _span("m/s^2", "Input vdot_ref (reference_rates inputs)", 100.0, "CMAC range vdot"),
+    "yaw_acceleration": _span("rad/s^2", "Input omegadot_ref (reference_rates inputs)", 100.0, "CMAC range omegadot"),
+    "joint_acceleration": _span("rad/s^2", "Inputs ddq_ref", 100.0, "CMAC range joint accelerations"),
 }, "The CMAC's input ranges; samples outside are clipped and counted (the arm angles span +-pi).")
 
 

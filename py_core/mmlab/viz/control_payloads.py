@@ -13,6 +13,13 @@ from .views import SERIES_DECIMALS, curve, line_view, value_item
 BASE_PATH_COLORS = {"reference": "#d1495b", "robot": "#00798c"}
 
 
+def feedforward_view(what, channel, unit):
+    """One channel's unknown dynamics f (from the real robot), the feed-forward f_hat and the feedback."""
+    return line_view("{}: the unknown dynamics f, the feed-forward, the feedback".format(what), [
+        curve("f_" + channel, "f (true)", unit), curve("ff_" + channel, "feed-forward", unit),
+        curve("fb_" + channel, "feedback K_s s + robust", unit)])
+
+
 def run_notes(metrics):
     """What a student should be told about a run that finished: saturation, chattering, clipped CMAC inputs."""
     notes = [metrics[key] for key in ("saturation_note", "chattering_note") if metrics.get(key)]
@@ -56,12 +63,8 @@ def base_dynamic_payload(scenario):
         "lyapunov": line_view("Lyapunov: V_s = s^T Mbar s / 2 (the computable part of 7.14)",
                               [curve("lyapunov_surface", "V_s", "J")], log=True),
         "torques": line_view("Sprocket torques", [curve("tau_R", "tau_R", "N m"), curve("tau_L", "tau_L", "N m")]),
-        "feedforward": line_view("Force along the heading: the unknown dynamics f, the feed-forward, the feedback", [
-            curve("f_force", "f (true)", "N"), curve("ff_force", "feed-forward", "N"),
-            curve("fb_force", "feedback K_s s + robust", "N")]),
-        "feedforward_moment": line_view("Yaw moment: the unknown dynamics f, the feed-forward, the feedback", [
-            curve("f_moment", "f (true)", "N m"), curve("ff_moment", "feed-forward", "N m"),
-            curve("fb_moment", "feedback K_s s + robust", "N m")]),
+        "feedforward": feedforward_view("Force along the heading", "force", "N"),
+        "feedforward_moment": feedforward_view("Yaw moment", "moment", "N m"),
     }
     items = [value_item("tracking_error_rms", "RMS position error", m["tracking_error_rms"], "m"),
              value_item("tracking_error_final", "final position error", m["tracking_error_final"], "m"),
@@ -158,9 +161,7 @@ def mm_tracking_payload(scenario):
         "lyapunov": line_view("Lyapunov: V_s = s^T Mbar s / 2", [curve("lyapunov_surface", "V_s", "J")], log=True),
         "torques": line_view("Actuator torques", [curve(k, k, "N m") for k in ("tau_R", "tau_L", "tau1", "tau2",
                                                                                 "tau3")]),
-        "feedforward": line_view("Shoulder: the unknown dynamics f, the feed-forward and the feedback", [
-            curve("f_q2", "f (true)", "N m"), curve("ff_q2", "feed-forward", "N m"),
-            curve("fb_q2", "feedback K_s s + robust", "N m")]),
+        "feedforward": feedforward_view("Shoulder", "q2", "N m"),
     }
     items = [value_item("ee_error_rms", "RMS end-effector error", m["ee_error_rms"], "m"),
              value_item("ee_error_xy_rms", "RMS error in x-y", m["ee_error_xy_rms"], "m"),
