@@ -160,16 +160,22 @@ class Cmac(object):
         self.offsets, self.hash_table = tables(self.config)
         self._span_list = [high - low for low, high in zip(self.config.input_low, self.config.input_high)]
         self._ones = np.ones(self.config.layers)
-        # flat index of H[i, j, 0]: H[i, j, c] is _flat_hash[_cell_base[i, j] + c]
-        self._flat_hash = self.hash_table.ravel().astype(float)
-        self._ones_inputs = np.ones(self.config.n_inputs)
         # layer j owns rows [j R, (j + 1) R) of the memory, R = hash_size // layers (Albus's separate layer
-        # memories): the L active cells never share a row, so an update is one indexed add
-        self._rows_per_layer = self.config.hash_size // self.config.layers
-        self._layer_start = np.arange(self.config.layers, dtype=np.intp) * self._rows_per_layer
+        # memories): the L active cells never share a row, so an update is one indexed write
+        rows = self.config.hash_size // self.config.layers
+        self._rows_per_layer = rows
+        self._layer_start = np.arange(self.config.layers, dtype=np.intp) * rows
+        # flat index of H[i, j, 0]: H[i, j, c] is at _cell_base[i, j] + c.  The table is kept modulo R:
+        # (sum_i H) mod R = (sum_i (H mod R)) mod R, the sums stay below n R (exact in float64), and the
+        # last mod is a lookup in _residue (a float mod per cell is slow in the bundled Pyodide)
         # (np.intp: on wasm32 NumPy indexes with int32; take() refuses int64 indices there)
+        self._flat_hash = (self.hash_table.ravel() % rows).astype(float)
+        self._residue = np.arange(self.config.n_inputs * rows, dtype=np.intp) % rows
+        self._ones_inputs = np.ones(self.config.n_inputs)
         self._cell_base = ((np.arange(self.config.n_inputs)[:, None] * self.config.layers
                             + np.arange(self.config.layers)[None, :]) * self.config.divisions).astype(np.intp)
+        self._column = np.empty((self.config.n_inputs, 1))  # scratch for the scaled input
+        self._row = np.empty(self.config.n_outputs)  # scratch for rate * s
         shape = (self.config.hash_size, self.config.n_outputs)
         if weights is None:
             self.weights = np.zeros(shape)
@@ -193,37 +199,58 @@ class Cmac(object):
             clipped.append(ui < 0.0 or ui > 1.0)
             u.append(0.0 if ui < 0.0 else 1.0 if ui > 1.0 else ui)
         # (in the bundled Pyodide's NumPy every call costs microseconds: flat arrays, ufunc reduces, dots)
-        position = self.offsets + np.array([v * scale for v in u]).reshape(-1, 1)
+        column = self._column
+        column[:, 0] = [v * scale for v in u]  # (filling a scratch array is faster than np.array(list))
+        position = self.offsets + column
         cell = position.astype(np.intp)  # floor: position >= 0
-        # sum over the inputs of H[i, j, c_ij] as one product with ones (exact: the entries are
-        # integers below 2^31 held in float64, so their sums stay far below 2^53)
+        # sum over the inputs of H[i, j, c_ij] mod R as one product with ones (exact integers in float64)
         total = np.dot(self._ones_inputs, self._flat_hash.take(self._cell_base + cell))
-        addresses = (total % self._rows_per_layer).astype(np.intp) + self._layer_start
+        addresses = self._residue.take(total.astype(np.intp)) + self._layer_start
         if config.field == "spline":
             h = position - cell
             g = np.multiply.reduce(h - h * h, axis=0)
-            g = (16.0 ** config.n_inputs) * g * g  # prod_i 16 h^2 (1 - h)^2
+            g = g * g
+            if not config.normalised:  # prod_i 16 h^2 (1 - h)^2; the factor cancels when normalised
+                g *= 16.0 ** config.n_inputs
         else:
             g = self._ones
         if config.normalised:
-            total_g = float(np.dot(g, self._ones))
+            total_g = float(g.sum())
             # the sum is 0 only if every layer's cell edge falls exactly on x (measure zero): share equally
             g = g / total_g if total_g > 0.0 else self._ones / config.layers
         return Activation(addresses, g, clipped)
 
-    def output(self, activation):
-        """``f_hat = sum_j phi_j W[a_j]``: (n_outputs,)."""
-        return np.dot(activation.basis, self.weights.take(activation.addresses, axis=0))
+    def active_rows(self, activation):
+        """The weight rows of the active cells, W[a_j]: (L, n_outputs), a copy."""
+        return self.weights.take(activation.addresses, axis=0)
 
-    def adapt(self, activation, s):
-        """One online step: ``W[a_j] += rate (phi_j s - decay ||s|| W[a_j])`` (cells hit twice add twice)."""
+    def output(self, activation, rows=None):
+        """``f_hat = sum_j phi_j W[a_j]``: (n_outputs,).
+
+        rows: :meth:`active_rows` of this activation when the caller has them (saves a gather).
+        """
+        if rows is None:
+            rows = self.active_rows(activation)
+        return np.dot(activation.basis, rows)
+
+    def adapt(self, activation, s, rows=None):
+        """One online step: ``W[a_j] += rate (phi_j s - decay ||s|| W[a_j])``.
+
+        rows: :meth:`active_rows` taken since the last change of the weights (as for :meth:`output`);
+        the L rows are distinct (see ``__init__``), so the update is one indexed write.
+        """
         config = self.config
         s = [float(v) for v in s]
-        change = activation.basis.reshape(-1, 1) * np.array([config.learning_rate * v for v in s])
+        if rows is None:
+            rows = self.active_rows(activation)
+        row = self._row
+        row[:] = [config.learning_rate * v for v in s]
+        change = activation.basis.reshape(-1, 1) * row
         if config.decay:
             leak = config.learning_rate * config.decay * math.sqrt(sum(v * v for v in s))
-            change -= leak * self.weights.take(activation.addresses, axis=0)
-        self.weights[activation.addresses] += change  # distinct rows: see __init__
+            self.weights[activation.addresses] = rows * (1.0 - leak) + change
+        else:
+            self.weights[activation.addresses] = rows + change
 
     def activate_batch(self, inputs):
         """:meth:`activate` for many inputs (N, n_inputs) at once: addresses (N, L), basis (N, L), clipped (N, n)."""

@@ -23,42 +23,13 @@ from __future__ import annotations
 import math
 
 
-def _add_link(mbar, hbar, mass, b_omega, b_q1, b_q2, b_q3, acc):
-    """mbar += mass B^T B, hbar += mass B^T acc for one link's point mass, unrolled.
-
-    B's columns: v -> (1, 0, 0); omega -> (bx, by, 0); q1 -> (bx, by, 0) (both horizontal);
-    q2, q3 -> 3-vectors (a zero vector when the joint does not move the mass).
-    """
-    ax, ay, az = acc
-    wx, wy = b_omega
-    ux, uy = b_q1
-    x3, y3, z3 = b_q2
-    x4, y4, z4 = b_q3
-    row0, row1, row2, row3, row4 = mbar
-    row0[0] += mass
-    row0[1] += mass * wx
-    row0[2] += mass * ux
-    row0[3] += mass * x3
-    row0[4] += mass * x4
-    row1[1] += mass * (wx * wx + wy * wy)
-    row1[2] += mass * (wx * ux + wy * uy)
-    row1[3] += mass * (wx * x3 + wy * y3)
-    row1[4] += mass * (wx * x4 + wy * y4)
-    row2[2] += mass * (ux * ux + uy * uy)
-    row2[3] += mass * (ux * x3 + uy * y3)
-    row2[4] += mass * (ux * x4 + uy * y4)
-    row3[3] += mass * (x3 * x3 + y3 * y3 + z3 * z3)
-    row3[4] += mass * (x3 * x4 + y3 * y4 + z3 * z4)
-    row4[4] += mass * (x4 * x4 + y4 * y4 + z4 * z4)
-    hbar[0] += mass * ax
-    hbar[1] += mass * (wx * ax + wy * ay)
-    hbar[2] += mass * (ux * ax + uy * ay)
-    hbar[3] += mass * (x3 * ax + y3 * ay + z3 * az)
-    hbar[4] += mass * (x4 * ax + y4 * ay + z4 * az)
-
-
 def reduced_floats(q, nu, params):
-    """(Mbar 5x5 as nested lists, hbar as a list) at one state; see the module docstring."""
+    """(Mbar 5x5 as nested lists, hbar as a list) at one state; see the module docstring.
+
+    The sums over the point masses are accumulated in local floats (mIJ the upper triangle of
+    Mbar, hI of hbar) and the lists built once: in the bundled Pyodide list item updates cost
+    more than the arithmetic.
+    """
     p = params
     q1, q2, q3 = float(q[3]), float(q[4]), float(q[5])
     v, omega, dq1, dq2, dq3 = float(nu[0]), float(nu[1]), float(nu[2]), float(nu[3]), float(nu[4])
@@ -69,16 +40,17 @@ def reduced_floats(q, nu, params):
     rho2, zeta2 = p.l2 * c2, p.l2 * s2
     sigma, kappa = p.l3 * s23, p.l3 * c23
     dq23 = dq2 + dq3
-    mbar = [[0.0] * 5 for _ in range(5)]
-    hbar = [0.0] * 5
+    omega2 = omega * omega
 
     # the base and link 1: at the arm base, r = (d, 0, const)
     # (its columns: v -> (1, 0, 0), omega -> (0, d, 0); it does not move with the joints)
     m_mount = p.m_base + p.m1
-    mbar[0][0] += m_mount
-    mbar[1][1] += m_mount * d * d
-    hbar[0] += m_mount * (-omega * omega * d)
-    hbar[1] += m_mount * d * (v * omega)
+    m00 = m_mount
+    m11 = m_mount * d * d
+    m01 = m02 = m03 = m04 = m12 = m13 = m14 = m22 = m23 = m24 = m33 = m34 = m44 = 0.0
+    h0 = m_mount * (-omega2 * d)
+    h1 = m_mount * d * (v * omega)
+    h2 = h3 = h4 = 0.0
 
     # link 2 at the elbow and link 3 at the end effector:
     # (mass, rho, z_2 (= dz/dq2), rho_2, rho_3, z_3, rho_dot, z_dot, rho_ddot, z_ddot)
@@ -96,23 +68,49 @@ def reduced_floats(q, nu, params):
         rdot_y = rho_dot * s1 + rho * c1 * dq1
         rddot_x = rho_ddot * c1 - 2.0 * rho_dot * s1 * dq1 - rho * c1 * dq1 * dq1
         rddot_y = rho_ddot * s1 + 2.0 * rho_dot * c1 * dq1 - rho * s1 * dq1 * dq1
-        acc = (-omega * omega * rx - 2.0 * omega * rdot_y + rddot_x,
-               v * omega - omega * omega * ry + 2.0 * omega * rdot_x + rddot_y,
-               z_ddot + g)
-        _add_link(mbar, hbar, mass, (-ry, rx), (-ry, rho * c1), (rho_2 * c1, rho_2 * s1, z_2),
-                  (rho_3 * c1, rho_3 * s1, z_3), acc)
+        ax = -omega2 * rx - 2.0 * omega * rdot_y + rddot_x
+        ay = v * omega - omega2 * ry + 2.0 * omega * rdot_x + rddot_y
+        az = z_ddot + g
+        # B's columns: v -> (1, 0, 0); omega -> (wx, wy, 0); q1 -> (ux, uy, 0); q2 -> (x3, y3, z3);
+        # q3 -> (x4, y4, z4); mbar += mass B^T B, hbar += mass B^T a
+        wx, wy = -ry, rx
+        ux, uy = -ry, rho * c1
+        x3, y3, z3 = rho_2 * c1, rho_2 * s1, z_2
+        x4, y4, z4 = rho_3 * c1, rho_3 * s1, z_3
+        m00 += mass
+        m01 += mass * wx
+        m02 += mass * ux
+        m03 += mass * x3
+        m04 += mass * x4
+        m11 += mass * (wx * wx + wy * wy)
+        m12 += mass * (wx * ux + wy * uy)
+        m13 += mass * (wx * x3 + wy * y3)
+        m14 += mass * (wx * x4 + wy * y4)
+        m22 += mass * (ux * ux + uy * uy)
+        m23 += mass * (ux * x3 + uy * y3)
+        m24 += mass * (ux * x4 + uy * y4)
+        m33 += mass * (x3 * x3 + y3 * y3 + z3 * z3)
+        m34 += mass * (x3 * x4 + y3 * y4 + z3 * z4)
+        m44 += mass * (x4 * x4 + y4 * y4 + z4 * z4)
+        h0 += mass * ax
+        h1 += mass * (wx * ax + wy * ay)
+        h2 += mass * (ux * ax + uy * ay)
+        h3 += mass * (x3 * ax + y3 * ay + z3 * az)
+        h4 += mass * (x4 * ax + y4 * ay + z4 * az)
 
     i_arm = p.I1 + p.I2 + p.I3
-    mbar[1][1] += p.I_base + i_arm
-    mbar[1][2] += i_arm
-    mbar[2][2] += i_arm
-    mbar[3][3] += p.I2 + p.I3
-    mbar[3][4] += p.I3
-    mbar[4][4] += p.I3
-    for i in range(5):
-        for j in range(i):
-            mbar[i][j] = mbar[j][i]
-    return mbar, hbar
+    m11 += p.I_base + i_arm
+    m12 += i_arm
+    m22 += i_arm
+    m33 += p.I2 + p.I3
+    m34 += p.I3
+    m44 += p.I3
+    mbar = [[m00, m01, m02, m03, m04],
+            [m01, m11, m12, m13, m14],
+            [m02, m12, m22, m23, m24],
+            [m03, m13, m23, m33, m34],
+            [m04, m14, m24, m34, m44]]
+    return mbar, [h0, h1, h2, h3, h4]
 
 
 def _solve(matrix, rhs, n):

@@ -91,7 +91,8 @@ class _Controller(object):
             s = sliding_surface(self.integral, velocity_error, self.slope, self.surface)
             if self.feedforward == "cmac":
                 active = self.cmac.activate((command[0], command[1], command_rate[0], command_rate[1]))
-                feedforward = self.cmac.output(active).tolist()
+                rows = self.cmac.active_rows(active)
+                feedforward = self.cmac.output(active, rows).tolist()
                 clipped = any(active.clipped)
             elif self.feedforward == "exact_model":
                 feedforward = unknown_dynamics(self.plant, nu, command_rate, velocity_error, self.slope)
@@ -100,7 +101,7 @@ class _Controller(object):
             force, feedback = sliding_mode_force(feedforward, s, self.ks, self.spec["d_max"],
                                                  self.spec["boundary_layer"])
             if self.feedforward == "cmac" and self.online:
-                self.cmac.adapt(active, s)
+                self.cmac.adapt(active, s, rows)
         else:
             s = list(velocity_error)
             rate = (0.0, 0.0) if self.previous_error is None else (
@@ -156,7 +157,7 @@ def _simulate(values, nominal, plant, cmac, steps, dt, ref, bound):
         widths = {"state": 5, "error": 3, "weight_norm": None, "saturated": None, "clipped": None}
         return {name: np.zeros((0,) if widths.get(name, 2) is None else (0, widths.get(name, 2)))
                 for name in columns}, reason
-    recorded = {name: np.array([row[i] for row in rows]) for i, name in enumerate(columns)}
+    recorded = {name: np.array(column) for name, column in zip(columns, zip(*rows))}
     return recorded, reason
 
 

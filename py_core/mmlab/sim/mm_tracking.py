@@ -167,7 +167,8 @@ class _Controller(object):
         clipped = False
         if spec["feedforward"] == "cmac":
             active = self.cmac.activate(_cmac_input(spec["cmac"], nu_ref, nu_ref_rate, q))
-            feedforward = self.cmac.output(active).tolist()
+            rows = self.cmac.active_rows(active)
+            feedforward = self.cmac.output(active, rows).tolist()
             clipped = any(active.clipped)
         elif spec["feedforward"] == "exact_model":
             feedforward = unknown_dynamics_floats(q, nu, nu_ref_rate, rate_error, s, self.slope, self.plant)
@@ -175,7 +176,7 @@ class _Controller(object):
             feedforward = [0.0] * 5
         force, feedback = sliding_mode_force(feedforward, s, self.ks, spec["d_max"], spec["boundary_layer"])
         if self.online:
-            self.cmac.adapt(active, s)
+            self.cmac.adapt(active, s, rows)
         self.zeta_ref = [z + dt * r for z, r in zip(self.zeta_ref, nu_ref)]
         raw = actuator_torques(force, self.nominal)
         tau = [min(max(x, -limit), limit) for x, limit in zip(raw, self.limits)]
@@ -215,7 +216,7 @@ def _simulate(values, nominal, plant, cmac, steps, dt, ee_ref, ee_ref_velocity, 
     norm = cmac.weight_norm() if cmac is not None else 0.0
     rows, reason = [], None
     for k in range(steps + 1):
-        if not all(math.isfinite(x) for x in state):
+        if not math.isfinite(sum(state)):  # a NaN or an infinity anywhere makes the sum non-finite
             reason = "the state became non-finite"
             break
         q, nu = state[:6], state[6:11]
@@ -231,7 +232,7 @@ def _simulate(values, nominal, plant, cmac, steps, dt, ee_ref, ee_ref_velocity, 
             state = rk4_step_floats(rate, k * dt, state, dt, tau)
     if not rows:
         return None, reason or "the first step failed"
-    return {name: np.array([row[i] for row in rows]) for i, name in enumerate(RECORD)}, reason
+    return {name: np.array(column) for name, column in zip(RECORD, zip(*rows))}, reason
 
 
 def _controller_params(values):
