@@ -326,7 +326,8 @@ class Cmac(object):
 
     def weight_norm(self):
         """Frobenius norm of the weight memory."""
-        return float(np.sqrt(np.sum(self.weights ** 2)))
+        flat = self.weights.ravel()
+        return math.sqrt(float(np.dot(flat, flat)))  # (one pass, no temporary copy of the memory)
 
     def save(self, file):
         """Write the config and weights as an .npz file (a path or a binary file object)."""

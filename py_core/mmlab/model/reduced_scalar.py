@@ -191,18 +191,21 @@ def forward_floats(q, nu, tau, params):
     mbar, hbar = reduced_floats(q, nu, p)
     r, w = p.wheel_radius, p.track_width
     v, omega = float(nu[0]), float(nu[1])
-    drive = [float(tau[0]), float(tau[1]), float(tau[2]), float(tau[3]), float(tau[4])]
+    tau_r, tau_l, tau1, tau2, tau3 = float(tau[0]), float(tau[1]), float(tau[2]), float(tau[3]), float(tau[4])
+    tanh, smoothing = math.tanh, p.coulomb_smoothing
     viscous, coulomb = p.track_viscous, p.track_coulomb
     if viscous or coulomb:
-        for k, rate in ((0, (v + 0.5 * w * omega) / r), (1, (v - 0.5 * w * omega) / r)):
-            drive[k] -= viscous * rate + coulomb * math.tanh(rate / p.coulomb_smoothing)
+        rate_r, rate_l = (v + 0.5 * w * omega) / r, (v - 0.5 * w * omega) / r
+        tau_r -= viscous * rate_r + coulomb * tanh(rate_r / smoothing)
+        tau_l -= viscous * rate_l + coulomb * tanh(rate_l / smoothing)
     viscous, coulomb = p.joint_viscous, p.joint_coulomb
     if viscous or coulomb:
-        for k in (2, 3, 4):
-            rate = float(nu[k])
-            drive[k] -= viscous * rate + coulomb * math.tanh(rate / p.coulomb_smoothing)
-    rhs = [(drive[0] + drive[1]) / r - hbar[0], 0.5 * w * (drive[0] - drive[1]) / r - hbar[1],
-           drive[2] - hbar[2], drive[3] - hbar[3], drive[4] - hbar[4]]
+        dq1, dq2, dq3 = float(nu[2]), float(nu[3]), float(nu[4])
+        tau1 -= viscous * dq1 + coulomb * tanh(dq1 / smoothing)
+        tau2 -= viscous * dq2 + coulomb * tanh(dq2 / smoothing)
+        tau3 -= viscous * dq3 + coulomb * tanh(dq3 / smoothing)
+    rhs = [(tau_r + tau_l) / r - hbar[0], 0.5 * w * (tau_r - tau_l) / r - hbar[1],
+           tau1 - hbar[2], tau2 - hbar[3], tau3 - hbar[4]]
     if not p.has_arm:  # a massless arm has no dynamics: it is held still
         return _solve(mbar, rhs, 2) + [0.0, 0.0, 0.0]
     return _solve5(mbar, rhs)
