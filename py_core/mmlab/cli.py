@@ -8,16 +8,25 @@
       print or write the JSON Schema of scenario files.
   bake SCENARIO.yaml [--control path ...] --out payload.json
       the data a page widget shows before Python loads in the browser.
+  grade EXERCISE SUBMISSION.py [--hidden DIR] [--json results.json]
+      run an exercise's checks on a submission (in a sandboxed process); Gradescope results.
+  grade-all SUBMISSIONS_DIR [--hidden DIR] --json results.json
+      grade SUBMISSIONS_DIR/STUDENT/EXERCISE.py for every student and exercise.
+  exercises [--json FILE]
+      list the exercises (or write what the pages need of them).
 
-Exit codes: 0 success, 2 a scenario (or the command line) is invalid,
+Exit codes: 0 success (for grade and grade-all: grading completed, whatever the scores),
+2 a scenario, an exercise (or the command line) is invalid,
 1 an unexpected internal error (reported in one line, never a traceback).
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
+from .grading.exercise import ExerciseError
 from .scenarios.load import ScenarioError, load_file, parse_override
 from .scenarios.schema import export_json_schema
 
@@ -55,6 +64,23 @@ def _parser():
     results.add_argument("spec", help='a JSON file: {"runs": [{"label", "scenario", "set"}], "metrics": [...]}')
     results.add_argument("--scenarios", default="scenarios", help="where the scenario files are")
     results.add_argument("--out", required=True)
+
+    limits = argparse.ArgumentParser(add_help=False)
+    limits.add_argument("--hidden", metavar="DIR", help="hidden checks: DIR/EXERCISE/checks.py (CI only)")
+    limits.add_argument("--exercises", metavar="DIR", help="the exercises folder (default: the lab's exercises/)")
+    limits.add_argument("--memory-mb", type=int, default=1024, help="memory limit of a submission [MiB] (1024)")
+    limits.add_argument("--load-time", type=float, default=10.0,
+                        help="time a submission may take to load [s] (10); each check has its own limit")
+    grade = commands.add_parser("grade", parents=[limits], help="grade one submission file")
+    grade.add_argument("exercise", help="an exercise name (a folder of exercises/) or an exercise folder")
+    grade.add_argument("submission", help="the student's .py file")
+    grade.add_argument("--json", metavar="FILE", help="write Gradescope's results.json here")
+    grade_all = commands.add_parser("grade-all", parents=[limits], help="grade a folder of submissions")
+    grade_all.add_argument("submissions", help="SUBMISSIONS_DIR/STUDENT/EXERCISE.py")
+    grade_all.add_argument("--json", metavar="FILE", required=True, help="write the combined results here")
+    exercises = commands.add_parser("exercises", help="list the exercises")
+    exercises.add_argument("--exercises", metavar="DIR", help="the exercises folder (default: the lab's exercises/)")
+    exercises.add_argument("--json", metavar="FILE", help="write the pages' data (statement, starter, checks)")
     return parser
 
 
@@ -164,8 +190,82 @@ def cmd_results(args):
     return 0
 
 
+def _limits(args):
+    from .grading.sandbox import Limits
+
+    if args.memory_mb < 64:
+        raise ValueError("--memory-mb: at least 64 MiB (Python and NumPy need about 40), got {}".format(args.memory_mb))
+    if not 0 < args.load_time <= 600:
+        raise ValueError("--load-time: in (0, 600] s, got {}".format(args.load_time))
+    if args.hidden and not os.path.isdir(args.hidden):
+        raise ValueError("--hidden {}: not a folder (it holds HIDDEN/EXERCISE/checks.py)".format(args.hidden))
+    return Limits(load_time=args.load_time, memory_mb=args.memory_mb)
+
+
+def _print_results(record):
+    for test in record["tests"]:
+        mark = "PASS" if test["status"] == "passed" else "FAIL"
+        print("  {} {:>4g}/{:<4g} {}".format(mark, test["score"], test["max_score"], test["name"]))
+        if test["status"] != "passed":
+            for line in test["output"].splitlines()[:12]:
+                print("             " + line)
+
+
+def cmd_grade(args):
+    from .grading.exercise import load_exercise
+    from .grading.grade import grade_file
+
+    limits = _limits(args)
+    exercise = load_exercise(args.exercise, args.exercises, args.hidden)
+    if not os.path.isfile(args.submission):
+        raise ValueError("{}: no such submission file".format(args.submission))
+    record = grade_file(exercise, args.submission, limits, [args.hidden] if args.hidden else [])
+    print("{} ({}): {:g}/{:g} points".format(exercise.title, args.submission, record["score"], record["max_score"]))
+    _print_results(record)
+    if args.json:
+        _write_json(args.json, record)
+        print("results written to {}".format(args.json))
+    return 0
+
+
+def cmd_grade_all(args):
+    from .grading.grade import grade_folder
+
+    limits = _limits(args)
+
+    def progress(done, total, record):
+        print("[{}/{}] {}: {:g}/{:g} points ({:.2f} s)".format(done, total, record["file"], record["score"],
+                                                               record["max_score"], record["execution_time"]),
+              file=sys.stderr)
+
+    combined = grade_folder(args.submissions, args.exercises, args.hidden, limits, progress)
+    for name in combined["ignored"]:
+        print("ignored: {} (not STUDENT/EXERCISE.py with a known exercise)".format(name), file=sys.stderr)
+    for student, total in sorted(combined["students"].items()):
+        print("{}: {:g}/{:g} points over {} exercise(s)".format(student, total["score"], total["max_score"],
+                                                              total["exercises"]))
+    _write_json(args.json, combined)
+    print("{} submission(s) graded in {:.1f} s; results written to {}".format(
+        len(combined["submissions"]), combined["execution_time"], args.json))
+    return 0
+
+
+def cmd_exercises(args):
+    from .grading.exercise import list_exercises, load_exercise
+
+    exercises = [load_exercise(name, args.exercises) for name in list_exercises(args.exercises)]
+    if args.json:
+        data = {e.name: dict(e.page_data(), statement=e.statement) for e in exercises}
+        with open(args.json, "w", encoding="utf-8") as handle:
+            json.dump(data, handle, indent=1)
+    for e in exercises:
+        print("{:<24} {} ({} checks, {:g} points)".format(e.name, e.title, len(e.checks),
+                                                         sum(c.points for c in e.checks)))
+    return 0
+
+
 COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
-            "results": cmd_results}
+            "results": cmd_results, "grade": cmd_grade, "grade-all": cmd_grade_all, "exercises": cmd_exercises}
 
 
 def main(argv=None):
@@ -174,6 +274,9 @@ def main(argv=None):
         return COMMANDS[args.command](args)
     except ScenarioError as error:
         _report(error)
+        return EXIT_INVALID
+    except ExerciseError as error:
+        print("mmlab {}: {}".format(args.command, error), file=sys.stderr)
         return EXIT_INVALID
     except (OSError, ValueError) as error:
         print("mmlab {}: {}".format(args.command, error), file=sys.stderr)

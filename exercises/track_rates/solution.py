@@ -1,0 +1,18 @@
+"""Reference solution: track rates and the pose rate (thesis section 4.2, corrected as in the digest)."""
+import math
+
+
+def body_velocity(rate_right, rate_left, wheel_radius, track_width):
+    v = 0.5 * wheel_radius * (rate_right + rate_left)
+    omega = wheel_radius * (rate_right - rate_left) / track_width
+    return [v, omega]
+
+
+def track_rates(v, omega, wheel_radius, track_width):
+    half = 0.5 * track_width
+    return [(v + half * omega) / wheel_radius, (v - half * omega) / wheel_radius]
+
+
+def pose_rate(pose, v, omega):
+    theta = pose[2]
+    return [v * math.cos(theta), v * math.sin(theta), omega]

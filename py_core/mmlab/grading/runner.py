@@ -1,0 +1,82 @@
+"""Running checks against a student and reporting in Gradescope's results.json format.
+
+Gradescope's format: ``{"score", "max_score", "execution_time", "output", "tests": [{"name",
+"score", "max_score", "output", "visibility", "status"}]}``; the same record feeds the page.
+"""
+from __future__ import annotations
+
+import time
+import traceback
+
+from .checks import CheckFailed, StudentError
+
+STATUS_PASSED, STATUS_FAILED = "passed", "failed"
+
+
+class CheckResult(object):
+    """One check's outcome: score out of points, its message and how long it took [s]."""
+
+    __slots__ = ("name", "points", "score", "passed", "message", "hint", "visibility", "seconds", "kind")
+
+    def __init__(self, check, passed, message, seconds, kind=None):
+        self.name, self.points, self.hint, self.visibility = check.name, check.points, check.hint, check.visibility
+        self.passed, self.message, self.seconds, self.kind = passed, message, seconds, kind
+        self.score = check.points if passed else 0.0
+
+    def output(self):
+        """The text the student reads: the verdict, then the hint when it failed."""
+        text = self.message
+        if not self.passed and self.hint:
+            text += "\nHint: " + self.hint
+        return text
+
+    def as_test(self):
+        return {"name": self.name, "score": self.score, "max_score": self.points, "output": self.output(),
+                "visibility": self.visibility, "status": STATUS_PASSED if self.passed else STATUS_FAILED}
+
+
+def run_check(check, student):
+    """Run one check; never raises for anything the student's code did."""
+    started = time.perf_counter()
+    student._begin_check(check)
+    try:
+        message = check.function(student)
+        passed, kind = True, None
+        message = message if isinstance(message, str) and message else "passed"
+    except CheckFailed as failure:
+        passed, message, kind = False, str(failure), "wrong"
+    except StudentError as error:
+        passed, message, kind = False, str(error), error.kind
+    except Exception as error:  # the check could not judge what came back: no points, and say so
+        passed, kind = False, "check_error"
+        message = "the check could not judge your answer ({}: {})".format(type(error).__name__, error)
+        frames = traceback.extract_tb(error.__traceback__)
+        if frames:
+            message += " [{} line {}]".format(frames[-1].filename, frames[-1].lineno)
+    return CheckResult(check, passed, message, time.perf_counter() - started, kind)
+
+
+def run_checks(checks, student, progress=None):
+    """Run ``checks`` in order against ``student``; a list of CheckResult.  progress(i, n, name) before each."""
+    results = []
+    try:
+        for index, check in enumerate(checks):
+            if progress is not None:
+                progress(index, len(checks), check.name)
+            results.append(run_check(check, student))
+    finally:
+        student._close()
+    return results
+
+
+def results_json(results, seconds, output=""):
+    """Gradescope's results.json for one submission."""
+    return {"score": sum(r.score for r in results), "max_score": sum(r.points for r in results),
+            "execution_time": round(seconds, 3), "output": output, "tests": [r.as_test() for r in results]}
+
+
+def summary_line(results):
+    """``7/10 points, 3 of 4 checks passed``."""
+    score, total = sum(r.score for r in results), sum(r.points for r in results)
+    return "{:g}/{:g} points, {} of {} checks passed".format(score, total, sum(r.passed for r in results),
+                                                             len(results))

@@ -1,0 +1,109 @@
+"""The student's functions as the checks see them: ``student.NAME(...)``.
+
+:class:`LocalStudent` loads the submission's source into a fresh module in this interpreter: the
+page's worker uses it (the worker is the sandbox there: the page terminates it past the time
+limit), and so do the tests of the exercises.  :class:`mmlab.grading.sandbox.SandboxedStudent`
+runs the submission in a child process with limits, for CI.  Both pass copies through
+:mod:`mmlab.grading.protocol`, so a function behaves the same in both.
+"""
+from __future__ import annotations
+
+import traceback
+import types
+
+from .checks import StudentError
+from .protocol import Unreadable, round_trip
+
+SUBMISSION_FILE = "submission.py"
+
+
+class Student(object):
+    """The calls a check makes; subclasses define ``_call(name, args, kwargs)``."""
+
+    def __getattr__(self, name):
+        if name.startswith("_"):
+            raise AttributeError(name)
+
+        def call(*args, **kwargs):
+            return self._call(name, args, kwargs)
+        call.__name__ = name
+        return call
+
+    def _begin_check(self, check):
+        """A new check starts (its time limit applies from here)."""
+
+    def _close(self):
+        """Release what the student holds (a process)."""
+
+
+def student_traceback(error, file_name=SUBMISSION_FILE, limit=6):
+    """The last frames of ``error`` that lie in the student's file, then the error line."""
+    frames = [frame for frame in traceback.extract_tb(error.__traceback__) if frame.filename == file_name]
+    lines = ["  {} line {}, in {}: {}".format(file_name, f.lineno, f.name, (f.line or "").strip())
+             for f in frames[-limit:]]
+    return "\n".join(lines + ["{}: {}".format(type(error).__name__, error)])
+
+
+def describe_raise(name, error, file_name=SUBMISSION_FILE):
+    """(kind, message) for an exception the student's function ``name`` raised."""
+    if isinstance(error, NotImplementedError):
+        return "not_written", "{} is not written yet (it raised NotImplementedError)".format(name)
+    if isinstance(error, SystemExit):
+        return "raised", "{} called sys.exit({!r}); a graded function must return its answer".format(name, error.code)
+    if isinstance(error, KeyboardInterrupt):
+        return "raised", "{} raised KeyboardInterrupt".format(name)
+    return "raised", "{} raised {}:\n{}".format(name, type(error).__name__, student_traceback(error, file_name))
+
+
+def load_source(source, file_name=SUBMISSION_FILE):
+    """The student's file as a fresh module, or StudentError(load) saying what went wrong where."""
+    module = types.ModuleType("submission")
+    module.__file__ = file_name
+    try:
+        code = compile(source, file_name, "exec")
+    except SyntaxError as error:
+        raise StudentError("load", "your file has a syntax error at line {}: {}".format(error.lineno, error.msg))
+    try:
+        exec(code, module.__dict__)
+    except BaseException as error:  # SystemExit and KeyboardInterrupt too: the file must load
+        if isinstance(error, SystemExit):
+            raise StudentError("load", "your file called sys.exit({!r}) while loading".format(error.code))
+        raise StudentError("load", "your file raised {} while loading:\n{}".format(
+            type(error).__name__, student_traceback(error, file_name)))
+    return module
+
+
+def call_function(module, name, args, kwargs, file_name=SUBMISSION_FILE):
+    """Call ``module.name`` and return its result; StudentError for a missing function or a raise."""
+    function = getattr(module, name, None)
+    if function is None:
+        raise StudentError("missing", "your file has no function {}".format(name))
+    if not callable(function):
+        raise StudentError("missing", "{} in your file is a {}, not a function".format(name, type(function).__name__))
+    try:
+        return function(*args, **kwargs)
+    except BaseException as error:
+        kind, message = describe_raise(name, error, file_name)
+        raise StudentError(kind, message)
+
+
+class LocalStudent(Student):
+    """The submission's source loaded in this interpreter (the page's worker, and tests)."""
+
+    def __init__(self, source, file_name=SUBMISSION_FILE):
+        self._file_name = file_name
+        try:
+            self._module, self._load_error = load_source(source, file_name), None
+        except StudentError as error:
+            self._module, self._load_error = None, error
+
+    def _call(self, name, args, kwargs):
+        if self._load_error is not None:
+            raise self._load_error
+        args, kwargs = round_trip(list(args)), round_trip(dict(kwargs))
+        result = call_function(self._module, name, args, kwargs, self._file_name)
+        try:
+            return round_trip(result)
+        except Unreadable as error:
+            raise StudentError("unreadable", "{} returned {}; return numbers, lists or NumPy arrays".format(
+                name, error))
