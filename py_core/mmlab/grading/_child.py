@@ -1,6 +1,6 @@
 """The sandbox's child process: loads one submission and answers calls to its functions.
 
-Run by :mod:`mmlab.grading.sandbox` as ``python -I -B _child.py CONFIG_JSON``; never imported by
+Run by :mod:`mmlab.grading.sandbox` as ``python -I -B -u _child.py CONFIG_JSON``; never imported by
 mmlab.  It loads the grading package's data code under another name (it never imports mmlab,
 whose reference implementations the submission must not reach), reads the submission, then
 installs an import blocker and an audit hook (PEP 578, which Python code cannot remove) that

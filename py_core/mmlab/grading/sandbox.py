@@ -103,9 +103,8 @@ def _describe_end(status, limits):
             return "your code printed more than the {} KiB of output allowed".format(limits.output_bytes // 1024)
         if number == signal.SIGXCPU:
             return "your code used more CPU time than allowed"
-        if number in (signal.SIGKILL, signal.SIGSEGV, signal.SIGBUS, signal.SIGABRT):
-            return "your code was stopped by signal {} (often: memory over the {} MiB limit)".format(
-                signal.Signals(number).name, limits.memory_mb)
+        if number == signal.SIGKILL:
+            return "your code was killed (SIGKILL; often: memory over the {} MiB limit)".format(limits.memory_mb)
         return "your code was stopped by signal {}".format(signal.Signals(number).name)
     return "your code ended the grading process (exit code {})".format(status)
 
@@ -169,7 +168,7 @@ class SandboxedStudent(Student):
         cpu = int(max(self._limits.load_time, 1.0) + 600)
         with open(output_path, "wb") as output:
             self._process = subprocess.Popen(
-                [sys.executable, "-I", "-B", CHILD, json.dumps(config)], stdin=subprocess.DEVNULL, stdout=output,
+                [sys.executable, "-I", "-B", "-u", CHILD, json.dumps(config)], stdin=subprocess.DEVNULL, stdout=output,
                 stderr=subprocess.STDOUT, pass_fds=(to_child_r, from_child_w), env=env, cwd=self._scratch,
                 start_new_session=True, preexec_fn=lambda: self._preexec(cpu))
         os.close(to_child_r)

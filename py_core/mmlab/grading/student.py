@@ -8,6 +8,7 @@ runs the submission in a child process with limits, for CI.  Both pass copies th
 """
 from __future__ import annotations
 
+import errno
 import traceback
 import types
 
@@ -50,6 +51,8 @@ def describe_raise(name, error, file_name=SUBMISSION_FILE):
         return "not_written", "{} is not written yet (it raised NotImplementedError)".format(name)
     if isinstance(error, SystemExit):
         return "raised", "{} called sys.exit({!r}); a graded function must return its answer".format(name, error.code)
+    if isinstance(error, OSError) and error.errno == errno.EFBIG:  # RLIMIT_FSIZE on the output file (CI)
+        return "raised", "{} printed more output than the grader keeps (the limit is about 1 MiB)".format(name)
     if isinstance(error, KeyboardInterrupt):
         return "raised", "{} raised KeyboardInterrupt".format(name)
     return "raised", "{} raised {}:\n{}".format(name, type(error).__name__, student_traceback(error, file_name))

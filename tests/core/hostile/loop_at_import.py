@@ -1,0 +1,3 @@
+# exercise: tiny
+while True:
+    pass
