@@ -11,6 +11,7 @@ const steps = [
   [process.execPath, [path.join("lab", "build", "build.mjs")]],
   [VENV_PYTHON, [path.join("bench", "cpython_runs.py")]],
   [VENV_PYTHON, [path.join("bench", "dynamics_vs_mujoco.py")]],
+  [VENV_PYTHON, [path.join("bench", "grading.py")]],
   [process.execPath, [path.join("bench", "pyodide_runs.mjs")]],
   [process.execPath, [path.join("bench", "page_timing.mjs"), ...process.argv.slice(2)]],
 ];
