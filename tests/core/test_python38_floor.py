@@ -18,6 +18,12 @@ def test_core_needs_nothing_newer_than_python_3_8():
     assert result.returncode == 0, result.stdout + result.stderr
 
 
+def test_exercises_need_nothing_newer_than_python_3_8():
+    """Checks, starters and solutions run in the page's worker too."""
+    result = vermin(ROOT / "exercises")
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
 def test_the_check_catches_newer_code(tmp_path):
     newer = tmp_path / "newer.py"
     newer.write_text("import zoneinfo\nfrom functools import cache\n")
