@@ -111,11 +111,12 @@ def expect_close(got, want, call, rtol=1e-9, atol=1e-9):
     if np.all(error <= allowed):
         return got
     worst = int(np.argmax(error - allowed)) if error.ndim else 0
-    where = " (largest difference {:.3g} at index {})".format(
-        float(error.flat[worst]), np.unravel_index(worst, error.shape) if error.ndim > 1 else worst) \
+    index = tuple(int(i) for i in np.unravel_index(worst, error.shape)) if error.ndim > 1 else worst
+    where = " (largest difference {:.3g} at index {}: {:.6g} where {:.6g} is expected)".format(
+        float(error.flat[worst]), index, float(got.flat[worst]), float(want.flat[worst])) \
         if error.ndim else " (difference {:.3g})".format(float(error))
     raise CheckFailed("{} returned {}; expected {} within {:g} + {:g} |expected|{}".format(
-        call, short(got), short(want), atol, rtol, where))
+        call, short(got, 600), short(want, 600), atol, rtol, where))
 
 
 def expect(condition, message):
@@ -126,7 +127,7 @@ def expect(condition, message):
 
 def call_text(name, *args, **kwargs):
     """``name(arg, ..., key=value)`` with short renderings of the values, for messages."""
-    parts = [short(a, 60) for a in args] + ["{}={}".format(k, short(v, 60)) for k, v in kwargs.items()]
+    parts = [short(a, 160) for a in args] + ["{}={}".format(k, short(v, 160)) for k, v in kwargs.items()]
     return "{}({})".format(name, ", ".join(parts))
 
 

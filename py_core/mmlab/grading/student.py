@@ -11,6 +11,7 @@ from __future__ import annotations
 import errno
 import traceback
 import types
+import warnings
 
 from .checks import StudentError
 from .protocol import Unreadable, round_trip
@@ -84,7 +85,9 @@ def call_function(module, name, args, kwargs, file_name=SUBMISSION_FILE):
     if not callable(function):
         raise StudentError("missing", "{} in your file is a {}, not a function".format(name, type(function).__name__))
     try:
-        return function(*args, **kwargs)
+        with warnings.catch_warnings():  # the student's RuntimeWarnings are not the grader's to print
+            warnings.simplefilter("ignore")
+            return function(*args, **kwargs)
     except BaseException as error:
         kind, message = describe_raise(name, error, file_name)
         raise StudentError(kind, message)

@@ -1,0 +1,145 @@
+"""Checks of the exercise "arm forward kinematics and Jacobian" against mmlab.model.arm."""
+import math
+
+import numpy as np
+
+from mmlab.grading import CheckFailed, as_array, check, expect_close, random_inputs
+from mmlab.grading.protocol import short
+from mmlab.model import arm
+from mmlab.params import preset
+
+TITLE = "Arm forward kinematics and Jacobian"
+FUNCTIONS = ("dh_transform", "arm_position", "arm_jacobian")
+
+THESIS = preset("thesis")  # l1 = 0.06 m, l2 = l3 = 0.2 m (thesis Table 8.1)
+LENGTHS = [THESIS.l1, THESIS.l2, THESIS.l3]
+PI = math.pi
+
+# Named poses [q1, q2, q3]: stretched, turned, raised, elbow bent, folded, the digest's test pose,
+# a pose where cos(q3) and cos(q2 + q3) differ, the wrist on the waist axis (shoulder singularity).
+POSES = [[0.0, 0.0, 0.0], [PI / 2, 0.0, 0.0], [0.0, PI / 2, 0.0], [0.0, 0.0, PI / 2], [0.3, 0.2, PI],
+         [PI / 4, PI / 6, -PI / 3], [0.0, PI / 3, PI / 3], [-0.7, PI / 4, PI / 2]]
+FD_STEP = 1e-6  # rad, central differences
+P_ROWS, Q_COLUMNS, DH_INDEX = ("p_x", "p_y", "p_z"), ("q1", "q2", "q3"), ("0", "1", "2", "3")
+
+
+def _close_matrix(got, want, call, rows, columns, rtol=1e-9, atol=1e-9):
+    """expect_close for a matrix; a failure also names the worst entry by its row and column."""
+    try:
+        return expect_close(got, want, call, rtol=rtol, atol=atol)
+    except CheckFailed as failure:
+        mine, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
+        if mine.shape != want.shape or not np.all(np.isfinite(mine)):
+            raise
+        i, j = np.unravel_index(int(np.argmax(np.abs(mine - want) - rtol * np.abs(want))), want.shape)
+        raise CheckFailed("{}\nThe worst entry is row {}, column {}: {:.9g} where {:.9g} is expected.".format(
+            failure, rows[i], columns[j], mine[i, j], want[i, j]))
+
+
+def _call(name, *args):
+    """How a function was called, for messages: like call_text, without cutting the arguments short."""
+    return "{}({})".format(name, ", ".join(short(a, 300) for a in args))
+
+
+def _params(lengths):
+    """A parameter set with these link lengths [l1, l2, l3], for the reference functions."""
+    return THESIS.replace(l1=lengths[0], l2=lengths[1], l3=lengths[2])
+
+
+def _random_cases(seed, count):
+    """(joint angles, link lengths) pairs: angles in [-pi, pi], l1 in [0, 0.3] m, l2 and l3 in [0.05, 0.6] m."""
+    angles = np.round(random_inputs(seed, count, [-PI] * 3, [PI] * 3), 4)  # rounded: readable in messages
+    lengths = np.round(random_inputs(seed + 1, count, [0.0, 0.05, 0.05], [0.3, 0.6, 0.6]), 4)
+    return [(a.tolist(), l.tolist()) for a, l in zip(angles, lengths)]
+
+
+@check("dh_transform: identity, the four elementary motions, Table 4.2 row 1 and 20 random parameter sets",
+       points=2, hint="Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha): the origin is (a cos theta, a sin theta, d) "
+                      "and the twist alpha rotates the second and third columns about the new x axis")
+
+
+def dh_transform_values(student):
+    cases = [(0.0, 0.0, 0.0, 0.0), (PI / 2, 0.0, 0.0, 0.0), (0.0, 0.3, 0.0, 0.0), (0.0, 0.0, 0.2, 0.0),
+             (0.0, 0.0, 0.0, PI / 2), (0.4, THESIS.l1, 0.0, PI / 2)]
+    draws = np.round(random_inputs(21, 20, [-PI, -0.5, -0.5, -PI], [PI, 0.5, 0.5, PI]), 4)
+    cases += [tuple(float(x) for x in row) for row in draws]
+    for theta, d, a, alpha in cases:
+        _close_matrix(student.dh_transform(theta, d, a, alpha), arm.dh_transform(theta, d, a, alpha),
+                      _call("dh_transform", theta, d, a, alpha), DH_INDEX, DH_INDEX)
+
+
+@check("arm_position: stretched, turned, raised, bent, folded and the digest's test pose (thesis lengths)",
+       points=2, hint="the forearm's angle to the horizontal is q2 + q3: px = cos q1 (l2 cos q2 + l3 cos(q2 + q3)) "
+                      "(eq. 4.20 prints cos q3 there); pz starts at the shoulder height l1")
+
+
+def arm_position_fixed(student):
+    for pose in POSES:
+        expect_close(student.arm_position(pose, LENGTHS), arm.arm_position(pose, THESIS),
+                     _call("arm_position", pose, LENGTHS))
+
+
+@check("arm_position: 30 random configurations and link lengths", points=1,
+       hint="use the link_lengths you are given, all three: l1 only shifts pz, l2 and l3 set the reach")
+
+
+def arm_position_random(student):
+    for angles, lengths in _random_cases(31, 30):
+        expect_close(student.arm_position(angles, lengths), arm.arm_position(angles, _params(lengths)),
+                     _call("arm_position", angles, lengths))
+
+
+@check("the origin of your DH chain 0T1 1T2 2T3 (Table 4.2) is your arm_position", points=1,
+       hint="row 1 of Table 4.2 is (alpha, a, d, theta) = (pi/2, 0, l1, q1), rows 2 and 3 are (0, l2, 0, q2) and "
+            "(0, l3, 0, q3); the last column of the product is the end-effector position")
+
+
+def dh_chain_matches_position(student):
+    cases = [(pose, LENGTHS) for pose in POSES[3:6]] + _random_cases(41, 5)
+    for angles, lengths in cases:
+        (q1, q2, q3), (l1, l2, l3) = angles, lengths
+        rows = [(q1, l1, 0.0, PI / 2), (q2, 0.0, l2, 0.0), (q3, 0.0, l3, 0.0)]
+        chain = np.eye(4)
+        for theta, d, a, alpha in rows:
+            call = _call("dh_transform", theta, d, a, alpha)
+            chain = chain @ as_array(student.dh_transform(theta, d, a, alpha), (4, 4), call)
+        mine = as_array(student.arm_position(angles, lengths), (3,), _call("arm_position", angles, lengths))
+        want = arm.arm_position(angles, _params(lengths))
+        expect_close(chain[:3, 3], mine,
+                     "the origin of your chain dh_transform(row 1) @ dh_transform(row 2) @ dh_transform(row 3) at "
+                     "joint_angles={}, link_lengths={}, compared with your arm_position (the lab's position is {}),"
+                     .format(angles, lengths, np.round(want, 9).tolist()))
+
+
+@check("arm_jacobian: the fixed poses (stretched, shoulder-singular ...) and 20 random cases",
+       points=2, hint="column 1 is d/dq1 = (-py, px, 0); column 2 is (-cos q1 zeta, -sin q1 zeta, rho) with "
+                      "zeta = l2 sin q2 + l3 sin(q2 + q3), a plus sign where eq. 4.22 prints a minus")
+
+
+def arm_jacobian_values(student):
+    cases = [(pose, LENGTHS) for pose in POSES] + _random_cases(51, 20)
+    for angles, lengths in cases:
+        _close_matrix(student.arm_jacobian(angles, lengths), arm.arm_jacobian(angles, _params(lengths)),
+                      _call("arm_jacobian", angles, lengths), P_ROWS, Q_COLUMNS)
+
+
+@check("arm_jacobian agrees with central differences of your own arm_position", points=2,
+       hint="J[i][j] = d p_i / d q_j: row i is a coordinate of the position, column j a joint; compare "
+            "(arm_position(q + h e_j) - arm_position(q - h e_j)) / 2h with column j")
+
+
+def jacobian_is_derivative(student):
+    cases = [(POSES[5], LENGTHS), (POSES[6], LENGTHS)] + _random_cases(61, 6)
+    for angles, lengths in cases:
+        columns = []
+        for j in range(3):
+            plus, minus = list(angles), list(angles)
+            plus[j] += FD_STEP
+            minus[j] -= FD_STEP
+            p_plus = as_array(student.arm_position(plus, lengths), (3,), _call("arm_position", plus, lengths))
+            p_minus = as_array(student.arm_position(minus, lengths), (3,), _call("arm_position", minus, lengths))
+            columns.append((p_plus - p_minus) / (2.0 * FD_STEP))
+        numeric = np.stack(columns, axis=-1)
+        _close_matrix(student.arm_jacobian(angles, lengths), numeric,
+                     "{}, compared with central differences of your arm_position (step {:g} rad),".format(
+                         _call("arm_jacobian", angles, lengths), FD_STEP), P_ROWS, Q_COLUMNS, rtol=0.0, atol=1e-6)

@@ -1,0 +1,150 @@
+"""Checks of the exercise "the mobile manipulator's end effector and task Jacobian" against mmlab.model."""
+import math
+
+import numpy as np
+
+from mmlab.grading import CheckFailed, as_array, check, expect, expect_close, random_inputs
+from mmlab.grading.protocol import short
+from mmlab.model import dynamics, kinematics
+from mmlab.params import preset
+
+TITLE = "The mobile manipulator's end effector and task Jacobian"
+FUNCTIONS = ("ee_position", "ee_jacobian", "task_jacobian")
+
+THESIS = preset("thesis")  # d = 0.2 m, l1..l3 from Table 8.1; platform height 0.6 m assumed by the lab
+KEYS = ("arm_offset", "platform_height", "l1", "l2", "l3")
+GEOMETRY = {k: getattr(THESIS, k) for k in KEYS}
+PI = math.pi
+STEP = 1e-6  # central differences: rad or m in q, s along a motion
+ROWS = ("x_e", "y_e", "z_e")
+Q_COLUMNS = ("x", "y", "theta", "q1", "q2", "q3")
+NU_COLUMNS = ("v", "omega", "dq1", "dq2", "dq3")
+
+# Named configurations: home (arm stretched forward), the base turned, the arm turned back to world +x,
+# the arm raised, the digest's test configuration, the shoulder singularity, the arm folded behind.
+POSES = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, PI / 2, 0.0, 0.0, 0.0], [1.0, 2.0, PI / 2, -PI / 2, 0.0, 0.0],
+         [0.0, 0.0, 0.0, 0.0, PI / 2, 0.0], [1.0, 2.0, PI / 2, PI / 4, PI / 6, -PI / 3],
+         [-0.5, 0.3, 2.0, 0.7, PI / 4, PI / 2], [0.2, -1.0, -0.6, PI, 0.4, -2.5]]
+
+
+def _close_matrix(got, want, call, rows, columns, rtol=1e-9, atol=1e-9):
+    """expect_close for a matrix; a failure also names the worst entry by its row and column."""
+    try:
+        return expect_close(got, want, call, rtol=rtol, atol=atol)
+    except CheckFailed as failure:
+        mine, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
+        if mine.shape != want.shape or not np.all(np.isfinite(mine)):
+            raise
+        i, j = np.unravel_index(int(np.argmax(np.abs(mine - want) - rtol * np.abs(want))), want.shape)
+        raise CheckFailed("{}\nThe worst entry is row {}, column {}: {:.9g} where {:.9g} is expected.".format(
+            failure, rows[i], columns[j], mine[i, j], want[i, j]))
+
+
+def _call(name, *args):
+    """How a function was called, for messages: like call_text, without cutting the arguments short."""
+    return "{}({})".format(name, ", ".join(short(a, 300) for a in args))
+
+
+def _params(geometry):
+    return THESIS.replace(**geometry)
+
+
+def _random_cases(seed, count):
+    """(q, geometry): x, y in [-3, 3] m, angles in [-pi, pi]; d in [0, 0.5], h in [0, 1], l1 in [0, 0.3],
+    l2, l3 in [0.05, 0.6] m; rounded to be readable in messages."""
+    qs = np.round(random_inputs(seed, count, [-3.0, -3.0] + [-PI] * 4, [3.0, 3.0] + [PI] * 4), 4).tolist()
+    lows, highs = [0.0, 0.0, 0.0, 0.05, 0.05], [0.5, 1.0, 0.3, 0.6, 0.6]
+    geometries = np.round(random_inputs(seed + 1, count, lows, highs), 4).tolist()
+    return [(q, dict(zip(KEYS, g))) for q, g in zip(qs, geometries)]
+
+
+def _fixed_cases():
+    return [(q, GEOMETRY) for q in POSES]
+
+
+@check("ee_position: home, base turned, arm turned back, arm raised, the digest's test configuration "
+       "(thesis geometry)", points=2,
+       hint="the arm's azimuth in the world is theta + q1; the arm base is arm_offset ahead of the axle midpoint "
+            "along the heading, and z_e starts at platform_height + l1")
+
+
+def ee_position_fixed(student):
+    for q, geometry in _fixed_cases():
+        expect_close(student.ee_position(q, geometry), kinematics.ee_position(q, THESIS),
+                     _call("ee_position", q, geometry))
+
+
+@check("ee_position: 30 random configurations and geometries", points=2,
+       hint="read every length from the geometry dict (arm_offset, platform_height, l1, l2, l3); none is fixed")
+
+
+def ee_position_random(student):
+    for q, geometry in _random_cases(111, 30):
+        expect_close(student.ee_position(q, geometry), kinematics.ee_position(q, _params(geometry)),
+                     _call("ee_position", q, geometry))
+
+
+@check("ee_jacobian: the named configurations and 20 random ones, against eq. 4.27", points=2,
+       hint="the theta column holds both swings: -d sin(theta) - rho sin(theta + q1) in x, "
+            "d cos(theta) + rho cos(theta + q1) in y; the q1 column only the arm's")
+
+
+def ee_jacobian_values(student):
+    for q, geometry in _fixed_cases() + _random_cases(121, 20):
+        _close_matrix(student.ee_jacobian(q, geometry), kinematics.ee_jacobian(q, _params(geometry)),
+                      _call("ee_jacobian", q, geometry), ROWS, Q_COLUMNS)
+
+
+@check("ee_jacobian: central differences of your own ee_position; no base or waist motion lifts the end effector",
+       points=1, hint="column j of J_v is the derivative of ee_position along q_j; row z_e has zeros in the "
+                      "x, y, theta and q1 columns")
+
+
+def ee_jacobian_is_derivative(student):
+    for q, geometry in [(POSES[4], GEOMETRY)] + _random_cases(131, 5):
+        columns = []
+        for j in range(6):
+            plus, minus = list(q), list(q)
+            plus[j] += STEP
+            minus[j] -= STEP
+            p_plus = as_array(student.ee_position(plus, geometry), (3,), _call("ee_position", plus, geometry))
+            p_minus = as_array(student.ee_position(minus, geometry), (3,), _call("ee_position", minus, geometry))
+            columns.append((p_plus - p_minus) / (2.0 * STEP))
+        call = _call("ee_jacobian", q, geometry)
+        jac = _close_matrix(student.ee_jacobian(q, geometry), np.stack(columns, axis=-1),
+                            call + ", compared with central differences of your ee_position (step {:g}),".format(STEP),
+                            ROWS, Q_COLUMNS, rtol=0.0, atol=1e-6)
+        expect(np.all(np.abs(jac[2, :4]) <= 1e-12),
+               "{} has z_e row {}; its x, y, theta and q1 entries must be 0: driving, turning the base and turning "
+               "the waist never lift the end effector".format(call, np.round(jac[2], 9).tolist()))
+
+
+@check("task_jacobian: J_v S on the named configurations and 20 random ones", points=2,
+       hint="S maps nu = [v, omega, dq1, dq2, dq3] to qdot: the v column of J_v S is cos(theta) times J_v's x "
+            "column plus sin(theta) times its y column, the others are J_v's theta, q1, q2, q3 columns")
+
+
+def task_jacobian_values(student):
+    for q, geometry in _fixed_cases() + _random_cases(141, 20):
+        _close_matrix(student.task_jacobian(q, geometry), kinematics.task_jacobian(q, _params(geometry)),
+                      _call("task_jacobian", q, geometry), ROWS, NU_COLUMNS)
+
+
+@check("task_jacobian predicts the end effector's velocity when the robot drives with nu", points=1,
+       hint="move the robot along qdot = S(q) nu: the end effector moves at J_v S nu; a forward speed v alone "
+            "moves it along the heading, never sideways")
+
+
+def task_jacobian_predicts_motion(student):
+    cases = _random_cases(151, 8)
+    speeds = np.round(random_inputs(152, 8, [-1.0, -2.0, -1.0, -1.0, -1.0], [1.0, 2.0, 1.0, 1.0, 1.0]), 4).tolist()
+    for (q, geometry), nu in zip(cases, speeds):
+        params = _params(geometry)
+        qdot = dynamics.nullspace(q) @ np.asarray(nu)
+        moved = (kinematics.ee_position(np.asarray(q) + STEP * qdot, params)
+                 - kinematics.ee_position(np.asarray(q) - STEP * qdot, params)) / (2.0 * STEP)
+        call = _call("task_jacobian", q, geometry)
+        jac = as_array(student.task_jacobian(q, geometry), (3, 5), call)
+        expect_close(jac @ np.asarray(nu), moved,
+                     "{} @ nu with nu = {} (the end-effector velocity it predicts)".format(call, nu),
+                     rtol=0.0, atol=1e-6)
