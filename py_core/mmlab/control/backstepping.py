@@ -33,7 +33,7 @@ def tracking_error(pose, reference_pose):
 
     ``e1 = cos(theta) (x_r - x) + sin(theta) (y_r - y)`` (along the heading, m),
     ``e2 = -sin(theta) (x_r - x) + cos(theta) (y_r - y)`` (to the left, m),
-    ``e3 = theta_r - theta`` wrapped to (-pi, pi] (rad).
+    ``e3 = theta_r - theta`` wrapped to [-pi, pi] (rad; see :func:`wrap_angle`).
     pose, reference_pose: (..., 3).  Returns (..., 3).
     """
     return tracking_error_unchecked(as_float_array(pose, "pose", (3,)),

@@ -114,6 +114,10 @@ def split_rates(q, jac, velocity, share, damping, arm_offset):
     is inverted for the base's (v, omega); the arm's rates solve ``J_arm qdot = velocity - J_base [v, omega]``
     by damped least squares, so the end effector still gets the whole velocity, z included.
     """
+    if not arm_offset > 0.0:
+        raise ValueError("the manipulability split needs the arm mounted ahead of the axle (arm_offset > 0, got "
+                         "{!r}): a mount on the axle cannot move sideways, so the base cannot take a share".format(
+                             arm_offset))
     theta = float(q[2])
     c, s = math.cos(theta), math.sin(theta)
     ux, uy = (1.0 - share) * velocity[0], (1.0 - share) * velocity[1]

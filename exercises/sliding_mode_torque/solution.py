@@ -1,0 +1,21 @@
+"""Reference solution: the base's sliding-mode torque law (digest seed_thesis_control.md, section 3.2)."""
+import math
+
+
+def sliding_surface(velocity_error_integral, velocity_error, slope):
+    return [lam * e + rate for lam, e, rate in zip(slope, velocity_error_integral, velocity_error)]
+
+
+def robust_term(s, d_max, boundary_layer):
+    size = math.sqrt(sum(x * x for x in s))
+    if size == 0.0:
+        return [0.0 for _ in s]
+    return [d_max * x / (size + boundary_layer) for x in s]
+
+
+def track_torques(feedforward, s, feedback_gain, d_max, boundary_layer, robot):
+    robust = robust_term(s, d_max, boundary_layer)
+    force, moment = (f + k * x + b for f, k, x, b in zip(feedforward, feedback_gain, s, robust))
+    r, half_width = robot["wheel_radius"], 0.5 * robot["track_width"]
+    # Ebar tau = [(tau_R + tau_L) / r, half_width (tau_R - tau_L) / r], solved for the torques
+    return [0.5 * r * (force + moment / half_width), 0.5 * r * (force - moment / half_width)]
