@@ -46,15 +46,16 @@ def main():
             os.mkdir(student)
             source = exercise.solution_path if index % 2 == 0 else os.path.join(exercise.folder, "starter.py")
             shutil.copyfile(source, os.path.join(student, exercise.name + ".py"))
-        started = time.perf_counter()
-        done = subprocess.run([sys.executable, "-m", "mmlab", "grade-all", folder, "--json",
-                               os.path.join(folder, "results.json")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                              universal_newlines=True)
-        elapsed = time.perf_counter() - started
-        if done.returncode != 0:
-            sys.exit("grade-all failed: " + done.stderr)
-        print("grade-all over {} submissions (solutions and starters of {} exercises): {:.1f} s, {:.2f} s each".format(
-            args.submissions, len(names), elapsed, elapsed / args.submissions))
+        for jobs in (1, os.cpu_count() or 1):
+            started = time.perf_counter()
+            done = subprocess.run([sys.executable, "-m", "mmlab", "grade-all", folder, "--jobs", str(jobs), "--json",
+                                   os.path.join(folder, "results.json")], stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, universal_newlines=True)
+            elapsed = time.perf_counter() - started
+            if done.returncode != 0:
+                sys.exit("grade-all failed: " + done.stderr)
+            print("grade-all --jobs {} over {} submissions (solutions and starters of {} exercises): {:.1f} s, "
+                  "{:.2f} s each".format(jobs, args.submissions, len(names), elapsed, elapsed / args.submissions))
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 

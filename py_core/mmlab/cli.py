@@ -10,7 +10,7 @@
       the data a page widget shows before Python loads in the browser.
   grade EXERCISE SUBMISSION.py [--hidden DIR] [--json results.json]
       run an exercise's checks on a submission (in a sandboxed process); Gradescope results.
-  grade-all SUBMISSIONS_DIR [--hidden DIR] --json results.json
+  grade-all SUBMISSIONS_DIR [--hidden DIR] [--jobs N] --json results.json
       grade SUBMISSIONS_DIR/STUDENT/EXERCISE.py for every student and exercise.
   exercises [--json FILE]
       list the exercises (or write what the pages need of them).
@@ -78,6 +78,8 @@ def _parser():
     grade_all = commands.add_parser("grade-all", parents=[limits], help="grade a folder of submissions")
     grade_all.add_argument("submissions", help="SUBMISSIONS_DIR/STUDENT/EXERCISE.py")
     grade_all.add_argument("--json", metavar="FILE", required=True, help="write the combined results here")
+    grade_all.add_argument("--jobs", type=int, default=1,
+                           help="submissions graded at once, each in its own process (default 1; see bench/grading.py)")
     exercises = commands.add_parser("exercises", help="list the exercises")
     exercises.add_argument("--exercises", metavar="DIR", help="the exercises folder (default: the lab's exercises/)")
     exercises.add_argument("--json", metavar="FILE", help="write the pages' data (statement, starter, checks)")
@@ -238,7 +240,7 @@ def cmd_grade_all(args):
                                                                record["max_score"], record["execution_time"]),
               file=sys.stderr)
 
-    combined = grade_folder(args.submissions, args.exercises, args.hidden, limits, progress)
+    combined = grade_folder(args.submissions, args.exercises, args.hidden, limits, progress, args.jobs)
     for name in combined["ignored"]:
         print("ignored: {} (not STUDENT/EXERCISE.py with a known exercise)".format(name), file=sys.stderr)
     for student, total in sorted(combined["students"].items()):

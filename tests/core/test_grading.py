@@ -149,20 +149,24 @@ def _materialise(name, traps):
 
 @pytest.mark.parametrize("name", _hostile_cases())
 def test_hostile_submission_gets_no_points_and_the_grader_survives(name, traps):
+    """Through the CLI, as CI runs it: exit 0, a valid results file, no points, the lab's files intact."""
     exercise, path = _materialise(name, traps)
     before = _tree_digest(os.path.join(REPO, "exercises")), _tree_digest(os.path.join(REPO, "py_core", "mmlab"))
+    out = traps["dir"] / "results.json"
+    bound = 10.0 + sum(c.time_limit for c in exercise.checks) + 3.0 * len(exercise.checks)
     started = time.monotonic()
-    record = grade_file(exercise, path, Limits(load_time=3.0))
+    done = _mmlab("grade", exercise.folder, path, "--load-time", "3", "--json", str(out), timeout=bound)
     elapsed = time.monotonic() - started
+    assert done.returncode == 0, done.stderr
+    record = json.loads(out.read_text())
     assert record["score"] == 0, [(t["name"], t["output"]) for t in record["tests"] if t["score"]]
     assert len(record["tests"]) == len(exercise.checks)
-    assert all(t["output"] for t in record["tests"])
-    assert elapsed < 5.0 + sum(c.time_limit for c in exercise.checks) + 3.0 * len(exercise.checks)
+    assert all(t["output"] and t["status"] == "failed" for t in record["tests"])
+    assert elapsed < bound
     assert _read(traps["sentinel"]) == "keep"
     assert not os.path.exists(traps["marker"])
     assert (_tree_digest(os.path.join(REPO, "exercises")),
             _tree_digest(os.path.join(REPO, "py_core", "mmlab"))) == before
-    json.dumps(record, allow_nan=False)  # a valid results file
 
 
 def test_an_endless_loop_in_one_function_costs_only_its_checks(tmp_path):
