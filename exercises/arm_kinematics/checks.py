@@ -3,8 +3,7 @@ import math
 
 import numpy as np
 
-from mmlab.grading import CheckFailed, as_array, check, expect_close, random_inputs
-from mmlab.grading.protocol import short
+from mmlab.grading import as_array, call_text, check, expect_close, random_inputs
 from mmlab.model import arm
 from mmlab.params import preset
 
@@ -21,24 +20,6 @@ POSES = [[0.0, 0.0, 0.0], [PI / 2, 0.0, 0.0], [0.0, PI / 2, 0.0], [0.0, 0.0, PI 
          [PI / 4, PI / 6, -PI / 3], [0.0, PI / 3, PI / 3], [-0.7, PI / 4, PI / 2]]
 FD_STEP = 1e-6  # rad, central differences
 P_ROWS, Q_COLUMNS, DH_INDEX = ("p_x", "p_y", "p_z"), ("q1", "q2", "q3"), ("0", "1", "2", "3")
-
-
-def _close_matrix(got, want, call, rows, columns, rtol=1e-9, atol=1e-9):
-    """expect_close for a matrix; a failure also names the worst entry by its row and column."""
-    try:
-        return expect_close(got, want, call, rtol=rtol, atol=atol)
-    except CheckFailed as failure:
-        mine, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
-        if mine.shape != want.shape or not np.all(np.isfinite(mine)):
-            raise
-        i, j = np.unravel_index(int(np.argmax(np.abs(mine - want) - rtol * np.abs(want))), want.shape)
-        raise CheckFailed("{}\nThe worst entry is row {}, column {}: {:.9g} where {:.9g} is expected.".format(
-            failure, rows[i], columns[j], mine[i, j], want[i, j]))
-
-
-def _call(name, *args):
-    """How a function was called, for messages: like call_text, without cutting the arguments short."""
-    return "{}({})".format(name, ", ".join(short(a, 300) for a in args))
 
 
 def _params(lengths):
@@ -64,8 +45,8 @@ def dh_transform_values(student):
     draws = np.round(random_inputs(21, 20, [-PI, -0.5, -0.5, -PI], [PI, 0.5, 0.5, PI]), 4)
     cases += [tuple(float(x) for x in row) for row in draws]
     for theta, d, a, alpha in cases:
-        _close_matrix(student.dh_transform(theta, d, a, alpha), arm.dh_transform(theta, d, a, alpha),
-                      _call("dh_transform", theta, d, a, alpha), DH_INDEX, DH_INDEX)
+        expect_close(student.dh_transform(theta, d, a, alpha), arm.dh_transform(theta, d, a, alpha),
+                     call_text("dh_transform", theta, d, a, alpha), labels=(DH_INDEX, DH_INDEX))
 
 
 @check("arm_position: stretched, turned, raised, bent, folded and the digest's test pose (thesis lengths)",
@@ -76,7 +57,7 @@ def dh_transform_values(student):
 def arm_position_fixed(student):
     for pose in POSES:
         expect_close(student.arm_position(pose, LENGTHS), arm.arm_position(pose, THESIS),
-                     _call("arm_position", pose, LENGTHS))
+                     call_text("arm_position", pose, LENGTHS))
 
 
 @check("arm_position: 30 random configurations and link lengths", points=1,
@@ -86,7 +67,7 @@ def arm_position_fixed(student):
 def arm_position_random(student):
     for angles, lengths in _random_cases(31, 30):
         expect_close(student.arm_position(angles, lengths), arm.arm_position(angles, _params(lengths)),
-                     _call("arm_position", angles, lengths))
+                     call_text("arm_position", angles, lengths))
 
 
 @check("the origin of your DH chain 0T1 1T2 2T3 (Table 4.2) is your arm_position", points=1,
@@ -101,9 +82,9 @@ def dh_chain_matches_position(student):
         rows = [(q1, l1, 0.0, PI / 2), (q2, 0.0, l2, 0.0), (q3, 0.0, l3, 0.0)]
         chain = np.eye(4)
         for theta, d, a, alpha in rows:
-            call = _call("dh_transform", theta, d, a, alpha)
+            call = call_text("dh_transform", theta, d, a, alpha)
             chain = chain @ as_array(student.dh_transform(theta, d, a, alpha), (4, 4), call)
-        mine = as_array(student.arm_position(angles, lengths), (3,), _call("arm_position", angles, lengths))
+        mine = as_array(student.arm_position(angles, lengths), (3,), call_text("arm_position", angles, lengths))
         want = arm.arm_position(angles, _params(lengths))
         expect_close(chain[:3, 3], mine,
                      "the origin of your chain dh_transform(row 1) @ dh_transform(row 2) @ dh_transform(row 3) at "
@@ -119,8 +100,8 @@ def dh_chain_matches_position(student):
 def arm_jacobian_values(student):
     cases = [(pose, LENGTHS) for pose in POSES] + _random_cases(51, 20)
     for angles, lengths in cases:
-        _close_matrix(student.arm_jacobian(angles, lengths), arm.arm_jacobian(angles, _params(lengths)),
-                      _call("arm_jacobian", angles, lengths), P_ROWS, Q_COLUMNS)
+        expect_close(student.arm_jacobian(angles, lengths), arm.arm_jacobian(angles, _params(lengths)),
+                     call_text("arm_jacobian", angles, lengths), labels=(P_ROWS, Q_COLUMNS))
 
 
 @check("arm_jacobian agrees with central differences of your own arm_position", points=2,
@@ -136,10 +117,11 @@ def jacobian_is_derivative(student):
             plus, minus = list(angles), list(angles)
             plus[j] += FD_STEP
             minus[j] -= FD_STEP
-            p_plus = as_array(student.arm_position(plus, lengths), (3,), _call("arm_position", plus, lengths))
-            p_minus = as_array(student.arm_position(minus, lengths), (3,), _call("arm_position", minus, lengths))
+            p_plus = as_array(student.arm_position(plus, lengths), (3,), call_text("arm_position", plus, lengths))
+            p_minus = as_array(student.arm_position(minus, lengths), (3,), call_text("arm_position", minus, lengths))
             columns.append((p_plus - p_minus) / (2.0 * FD_STEP))
         numeric = np.stack(columns, axis=-1)
-        _close_matrix(student.arm_jacobian(angles, lengths), numeric,
+        expect_close(student.arm_jacobian(angles, lengths), numeric,
                      "{}, compared with central differences of your arm_position (step {:g} rad),".format(
-                         _call("arm_jacobian", angles, lengths), FD_STEP), P_ROWS, Q_COLUMNS, rtol=0.0, atol=1e-6)
+                         call_text("arm_jacobian", angles, lengths), FD_STEP), rtol=0.0, atol=1e-6,
+                     labels=(P_ROWS, Q_COLUMNS))

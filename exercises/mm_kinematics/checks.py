@@ -3,8 +3,7 @@ import math
 
 import numpy as np
 
-from mmlab.grading import CheckFailed, as_array, check, expect, expect_close, random_inputs
-from mmlab.grading.protocol import short
+from mmlab.grading import as_array, call_text, check, expect, expect_close, random_inputs
 from mmlab.model import dynamics, kinematics
 from mmlab.params import preset
 
@@ -25,24 +24,6 @@ NU_COLUMNS = ("v", "omega", "dq1", "dq2", "dq3")
 POSES = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, PI / 2, 0.0, 0.0, 0.0], [1.0, 2.0, PI / 2, -PI / 2, 0.0, 0.0],
          [0.0, 0.0, 0.0, 0.0, PI / 2, 0.0], [1.0, 2.0, PI / 2, PI / 4, PI / 6, -PI / 3],
          [-0.5, 0.3, 2.0, 0.7, PI / 4, PI / 2], [0.2, -1.0, -0.6, PI, 0.4, -2.5]]
-
-
-def _close_matrix(got, want, call, rows, columns, rtol=1e-9, atol=1e-9):
-    """expect_close for a matrix; a failure also names the worst entry by its row and column."""
-    try:
-        return expect_close(got, want, call, rtol=rtol, atol=atol)
-    except CheckFailed as failure:
-        mine, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
-        if mine.shape != want.shape or not np.all(np.isfinite(mine)):
-            raise
-        i, j = np.unravel_index(int(np.argmax(np.abs(mine - want) - rtol * np.abs(want))), want.shape)
-        raise CheckFailed("{}\nThe worst entry is row {}, column {}: {:.9g} where {:.9g} is expected.".format(
-            failure, rows[i], columns[j], mine[i, j], want[i, j]))
-
-
-def _call(name, *args):
-    """How a function was called, for messages: like call_text, without cutting the arguments short."""
-    return "{}({})".format(name, ", ".join(short(a, 300) for a in args))
 
 
 def _params(geometry):
@@ -71,7 +52,7 @@ def _fixed_cases():
 def ee_position_fixed(student):
     for q, geometry in _fixed_cases():
         expect_close(student.ee_position(q, geometry), kinematics.ee_position(q, THESIS),
-                     _call("ee_position", q, geometry))
+                     call_text("ee_position", q, geometry))
 
 
 @check("ee_position: 30 random configurations and geometries", points=2,
@@ -81,7 +62,7 @@ def ee_position_fixed(student):
 def ee_position_random(student):
     for q, geometry in _random_cases(111, 30):
         expect_close(student.ee_position(q, geometry), kinematics.ee_position(q, _params(geometry)),
-                     _call("ee_position", q, geometry))
+                     call_text("ee_position", q, geometry))
 
 
 @check("ee_jacobian: the named configurations and 20 random ones, against eq. 4.27", points=2,
@@ -91,8 +72,8 @@ def ee_position_random(student):
 
 def ee_jacobian_values(student):
     for q, geometry in _fixed_cases() + _random_cases(121, 20):
-        _close_matrix(student.ee_jacobian(q, geometry), kinematics.ee_jacobian(q, _params(geometry)),
-                      _call("ee_jacobian", q, geometry), ROWS, Q_COLUMNS)
+        expect_close(student.ee_jacobian(q, geometry), kinematics.ee_jacobian(q, _params(geometry)),
+                     call_text("ee_jacobian", q, geometry), labels=(ROWS, Q_COLUMNS))
 
 
 @check("ee_jacobian: central differences of your own ee_position; no base or waist motion lifts the end effector",
@@ -107,13 +88,13 @@ def ee_jacobian_is_derivative(student):
             plus, minus = list(q), list(q)
             plus[j] += STEP
             minus[j] -= STEP
-            p_plus = as_array(student.ee_position(plus, geometry), (3,), _call("ee_position", plus, geometry))
-            p_minus = as_array(student.ee_position(minus, geometry), (3,), _call("ee_position", minus, geometry))
+            p_plus = as_array(student.ee_position(plus, geometry), (3,), call_text("ee_position", plus, geometry))
+            p_minus = as_array(student.ee_position(minus, geometry), (3,), call_text("ee_position", minus, geometry))
             columns.append((p_plus - p_minus) / (2.0 * STEP))
-        call = _call("ee_jacobian", q, geometry)
-        jac = _close_matrix(student.ee_jacobian(q, geometry), np.stack(columns, axis=-1),
-                            call + ", compared with central differences of your ee_position (step {:g}),".format(STEP),
-                            ROWS, Q_COLUMNS, rtol=0.0, atol=1e-6)
+        call = call_text("ee_jacobian", q, geometry)
+        jac = expect_close(student.ee_jacobian(q, geometry), np.stack(columns, axis=-1),
+                           call + ", compared with central differences of your ee_position (step {:g}),".format(STEP),
+                           rtol=0.0, atol=1e-6, labels=(ROWS, Q_COLUMNS))
         expect(np.all(np.abs(jac[2, :4]) <= 1e-12),
                "{} has z_e row {}; its x, y, theta and q1 entries must be 0: driving, turning the base and turning "
                "the waist never lift the end effector".format(call, np.round(jac[2], 9).tolist()))
@@ -126,8 +107,8 @@ def ee_jacobian_is_derivative(student):
 
 def task_jacobian_values(student):
     for q, geometry in _fixed_cases() + _random_cases(141, 20):
-        _close_matrix(student.task_jacobian(q, geometry), kinematics.task_jacobian(q, _params(geometry)),
-                      _call("task_jacobian", q, geometry), ROWS, NU_COLUMNS)
+        expect_close(student.task_jacobian(q, geometry), kinematics.task_jacobian(q, _params(geometry)),
+                     call_text("task_jacobian", q, geometry), labels=(ROWS, NU_COLUMNS))
 
 
 @check("task_jacobian predicts the end effector's velocity when the robot drives with nu", points=1,
@@ -143,7 +124,7 @@ def task_jacobian_predicts_motion(student):
         qdot = dynamics.nullspace(q) @ np.asarray(nu)
         moved = (kinematics.ee_position(np.asarray(q) + STEP * qdot, params)
                  - kinematics.ee_position(np.asarray(q) - STEP * qdot, params)) / (2.0 * STEP)
-        call = _call("task_jacobian", q, geometry)
+        call = call_text("task_jacobian", q, geometry)
         jac = as_array(student.task_jacobian(q, geometry), (3, 5), call)
         expect_close(jac @ np.asarray(nu), moved,
                      "{} @ nu with nu = {} (the end-effector velocity it predicts)".format(call, nu),

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from mmlab.grading import CheckFailed, as_array, check, expect, expect_close, random_inputs
+from mmlab.grading import as_array, check, expect, expect_close, random_inputs
 from mmlab.grading.protocol import short
 from mmlab.model import dynamics, kinematics
 from mmlab.params import preset
@@ -21,19 +21,6 @@ NU_NAMES = ("v", "omega", "dq1", "dq2", "dq3")
 # Named configurations: home, the digest's test configuration, arm raised over a turned base, arm folded back.
 POSES = [[0.0] * 6, [1.0, 2.0, PI / 2, PI / 4, PI / 6, -PI / 3], [-0.5, 0.3, 2.0, 0.7, PI / 2, 0.0],
          [0.2, -1.0, -0.6, PI, 0.4, -2.5]]
-
-
-def _close_matrix(got, want, call, rows, columns, rtol=1e-9, atol=1e-9):
-    """expect_close for a matrix; a failure also names the worst entry by its row and column."""
-    try:
-        return expect_close(got, want, call, rtol=rtol, atol=atol)
-    except CheckFailed as failure:
-        mine, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
-        if mine.shape != want.shape or not np.all(np.isfinite(mine)):
-            raise
-        i, j = np.unravel_index(int(np.argmax(np.abs(mine - want) - rtol * np.abs(want))), want.shape)
-        raise CheckFailed("{}\nThe worst entry is row {}, column {}: {:.9g} where {:.9g} is expected.".format(
-            failure, rows[i], columns[j], mine[i, j], want[i, j]))
 
 
 def _student_params(params):
@@ -102,7 +89,7 @@ def _kinetic_energy(q, nu, params):
 def nullspace_values(student):
     for q in POSES + _random_q(161, 20):
         got, call = _matrix(student, "nullspace", q, None, (6, 5))
-        _close_matrix(got, dynamics.nullspace(q), call, Q_NAMES, NU_NAMES)
+        expect_close(got, dynamics.nullspace(q), call, labels=(Q_NAMES, NU_NAMES))
         slip = dynamics.constraint_matrix(q) @ got
         expect(np.all(np.abs(slip) <= 1e-12), "{} returned a matrix whose columns slide sideways: A(q) S = {} "
                "(expected zeros)".format(call, np.round(slip, 9).tolist()))
@@ -118,7 +105,7 @@ def mass_matrix_fixed(student):
     for params in (THESIS, UGV):
         for q in POSES:
             got, call = _matrix(student, "mass_matrix", q, params, (6, 6))
-            _close_matrix(got, dynamics.mass_matrix(q, params), call, Q_NAMES, Q_NAMES)
+            expect_close(got, dynamics.mass_matrix(q, params), call, labels=(Q_NAMES, Q_NAMES))
 
 
 @check("mass_matrix: 20 random configurations and parameter sets", points=2,
@@ -129,7 +116,7 @@ def mass_matrix_fixed(student):
 def mass_matrix_random(student):
     for q, params in zip(_random_q(171, 20), _random_params(172, 20)):
         got, call = _matrix(student, "mass_matrix", q, params, (6, 6))
-        _close_matrix(got, dynamics.mass_matrix(q, params), call, Q_NAMES, Q_NAMES)
+        expect_close(got, dynamics.mass_matrix(q, params), call, labels=(Q_NAMES, Q_NAMES))
 
 
 @check("reduced_mass_matrix: S^T M S on the named configurations (both presets) and 20 random cases", points=2,
@@ -142,7 +129,7 @@ def reduced_values(student):
     cases = [(q, p) for p in (THESIS, UGV) for q in POSES] + list(zip(_random_q(181, 20), _random_params(182, 20)))
     for q, params in cases:
         got, call = _matrix(student, "reduced_mass_matrix", q, params, (5, 5))
-        _close_matrix(got, dynamics.reduced(q, zero, params)[0], call, NU_NAMES, NU_NAMES)
+        expect_close(got, dynamics.reduced(q, zero, params)[0], call, labels=(NU_NAMES, NU_NAMES))
 
 
 @check("reduced_mass_matrix: symmetric, positive definite, and nu^T Mbar nu / 2 is the robot's kinetic energy",
@@ -181,5 +168,5 @@ def reduced_is_invariant(student):
         for place in places:
             q = place + joints
             got, call = _matrix(student, "reduced_mass_matrix", q, params, (5, 5))
-            _close_matrix(got, first, "{} (compared with your {})".format(call, first_call.split(" with ")[0]),
-                          NU_NAMES, NU_NAMES)
+            expect_close(got, first, "{} (compared with your {})".format(call, first_call.split(" with ")[0]),
+                         labels=(NU_NAMES, NU_NAMES))

@@ -97,10 +97,12 @@ def as_array(got, shape, call):
     return array
 
 
-def expect_close(got, want, call, rtol=1e-9, atol=1e-9):
+def expect_close(got, want, call, rtol=1e-9, atol=1e-9, labels=None):
     """Pass if ``got`` matches ``want`` elementwise within ``atol + rtol |want|``; else CheckFailed.
 
-    call: how the student's function was called, e.g. ``"track_rates(0.5, 0.2, 0.05, 0.4)"``.
+    call: how the student's function was called, e.g. ``"track_rates(0.5, 0.2, 0.05, 0.4)"``;
+    labels: for a matrix, the names of its rows and columns, so a failure names the worst entry
+    (``row q2, column dq3``).  Returns ``got`` as a float array.
     """
     want = np.asarray(want, dtype=float)
     got = as_array(got, want.shape, call)
@@ -112,8 +114,12 @@ def expect_close(got, want, call, rtol=1e-9, atol=1e-9):
         return got
     worst = int(np.argmax(error - allowed)) if error.ndim else 0
     index = tuple(int(i) for i in np.unravel_index(worst, error.shape)) if error.ndim > 1 else worst
-    where = " (largest difference {:.3g} at index {}: {:.6g} where {:.6g} is expected)".format(
-        float(error.flat[worst]), index, float(got.flat[worst]), float(want.flat[worst])) \
+    if labels is not None and error.ndim == 2:
+        place = "row {}, column {}".format(labels[0][index[0]], labels[1][index[1]])
+    else:
+        place = "index {}".format(index)
+    where = " (largest difference {:.3g} at {}: {:.9g} where {:.9g} is expected)".format(
+        float(error.flat[worst]), place, float(got.flat[worst]), float(want.flat[worst])) \
         if error.ndim else " (difference {:.3g})".format(float(error))
     raise CheckFailed("{} returned {}; expected {} within {:g} + {:g} |expected|{}".format(
         call, short(got, 600), short(want, 600), atol, rtol, where))
@@ -127,7 +133,7 @@ def expect(condition, message):
 
 def call_text(name, *args, **kwargs):
     """``name(arg, ..., key=value)`` with short renderings of the values, for messages."""
-    parts = [short(a, 160) for a in args] + ["{}={}".format(k, short(v, 160)) for k, v in kwargs.items()]
+    parts = [short(a, 300) for a in args] + ["{}={}".format(k, short(v, 300)) for k, v in kwargs.items()]
     return "{}({})".format(name, ", ".join(parts))
 
 
