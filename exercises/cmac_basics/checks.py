@@ -139,7 +139,7 @@ def _bias(x):
 
 
 @check("training: 1500 samples of the base's centripetal terms bring the grid RMS error below 4", points=3,
-       time_limit=30.0,
+       time_limit=10.0,
        hint="with s = y - f_hat the update must move f_hat towards y: each active row by +rate phi_j s "
             "(the basis weights the step), minus the small decay")
 def training(student):
@@ -155,7 +155,7 @@ def training(student):
     return "RMS error {:.4g} after training (from {:.4g})".format(after, before)
 
 
-@check("a persistent s: the decay holds the active rows at phi_j s / (decay ||s||)", points=1, time_limit=20.0,
+@check("a persistent s: the decay holds the active rows at phi_j s / (decay ||s||)", points=1, time_limit=5.0,
        hint="without the decay a persistent s makes the weights grow without end (the drift the thesis warns of "
             "after eq. 7.28); with -decay ||s|| W[a_j] in the update they settle where the two terms cancel")
 def persistent_surface(student):

@@ -109,7 +109,7 @@ def _drive(pose, v, omega, dt):
 
 
 @check("closed loop: from an offset start onto the 1 m circle, within 2 mm and 0.002 rad after 10 s", points=3,
-       time_limit=20.0,
+       time_limit=10.0,
        hint="the check drives the base with your command every 0.02 s; if the base drifts away or circles, "
             "look at the signs of e2 and of the K2, K3 terms (a reference to the left must turn the base left)")
 def closed_loop(student):

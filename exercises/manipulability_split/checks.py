@@ -166,7 +166,7 @@ def _move(q, rates, dt):
 
 
 @check("closed loop: the end effector on the Case I curve from 4 cm off, within 1 mm after 4 s", points=3,
-       time_limit=20.0,
+       time_limit=10.0,
        hint="the check moves the robot with your split_rates and arm_share every 0.02 s; if the end effector "
             "lags or drifts, the arm is not making up all that the base does not do (J nu must equal the asked "
             "velocity)")

@@ -149,7 +149,7 @@ def torques_random(student):
 
 
 @check("closed loop on the base's dynamics: V = s^T M s / 2 never rises and falls below 1e-9 of its start in 6 s",
-       points=3, time_limit=20.0,
+       points=3, time_limit=10.0,
        hint="the check gives you the exact unknown dynamics as the feed-forward: with your surface and torques "
             "V can only fall; if it rises, look at the signs (s = Lambda e + e_dot with e_dot = v_c - v, "
             "a positive s_v must push forward) and at the boundary layer")

@@ -52,7 +52,7 @@ def pose_rate_values(student):
         expect_close(student.pose_rate(pose, v, omega), want, call_text("pose_rate", pose, v, omega))
 
 
-@check("driving with your pose_rate: 4 s on a circle of radius 0.5 m ends on the arc", points=2, time_limit=10.0,
+@check("driving with your pose_rate: 4 s on a circle of radius 0.5 m ends on the arc", points=2, time_limit=5.0,
        hint="integrating your pose_rate should trace a circle of radius v / omega")
 def drive_on_circle(student):
     v, omega, dt, steps = 0.25, 0.5, 0.01, 400

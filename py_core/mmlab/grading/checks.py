@@ -57,7 +57,7 @@ class Check(object):
         return "Check({!r}, points={})".format(self.name, self.points)
 
 
-def check(name, points=1.0, hint="", time_limit=5.0, visibility="visible"):
+def check(name, points=1.0, hint="", time_limit=2.0, visibility="visible"):
     """Declare a check (a decorator); see the module docstring.  time_limit: wall time [s] for its calls."""
     if not isinstance(name, str) or not name.strip():
         raise ValueError("check: name must be a non-empty string")
