@@ -1,10 +1,16 @@
 // HTML templates of the site: the index and a chapter page.  Every URL is relative.
 
-function escapeHtml(text) {
+export function escapeHtml(text) {
   return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
 }
 
-function head({ title, config, withWidgets }) {
+// The import map sends the npm packages' names to their files (lab/build/vendor_modules.mjs); it must
+// come before the first module script.  "</" is escaped so no text in it can end the script element.
+function importMapScript(importMap) {
+  return importMap ? `<script type="importmap">${JSON.stringify(importMap).replace(/<\//g, "<\\/")}</script>\n` : "";
+}
+
+function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap }) {
   return `<!doctype html>
 <html lang="en">
 <head>
@@ -16,7 +22,7 @@ function head({ title, config, withWidgets }) {
 <link rel="stylesheet" href="assets/static/lab.css">
 <link rel="icon" href="assets/static/favicon.svg" type="image/svg+xml">
 <script type="application/json" id="mmlab-config">${JSON.stringify(config)}</script>
-${withWidgets ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script type="module" src="assets/lab/page.js"></script>
+${importMapScript(importMap)}${withMeshcat ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script type="module" src="assets/lab/page.js"></script>
 </head>`;
 }
 
@@ -27,7 +33,7 @@ function siteHeader(withWidgets) {
 </header>`;
 }
 
-export function chapterPage({ chapter, index, chapters, config }) {
+export function chapterPage({ chapter, index, chapters, config, importMap }) {
   const steps = chapter.htmlSteps;
   const previous = chapters[index - 1];
   const next = chapters[index + 1];
@@ -41,7 +47,7 @@ export function chapterPage({ chapter, index, chapters, config }) {
         ${i < steps.length - 1 ? `<a class="next" href="#${steps[i + 1].id}" rel="next">${steps[i + 1].number}. ${steps[i + 1].titleHtml} →</a>` : (next ? `<a class="next" href="${next.slug}.html">Next chapter: ${next.titleHtml} →</a>` : "<span></span>")}
       </nav>
     </section>`).join("\n");
-  return `${head({ title: chapter.front.title, config, withWidgets: chapter.hasWidgets })}
+  return `${head({ title: chapter.front.title, config, withWidgets: chapter.hasWidgets, withMeshcat: chapter.hasMeshcat, importMap })}
 <body>
 ${siteHeader(chapter.hasWidgets)}
 <main>
@@ -71,14 +77,14 @@ ${siteHeader(chapter.hasWidgets)}
 `;
 }
 
-export function indexPage({ chapters, config }) {
+export function indexPage({ chapters, config, importMap }) {
   const items = chapters.map((c, i) => `
     <li>
       <a href="${c.slug}.html"><span class="chapter-number">Chapter ${i + 1}</span> ${c.titleHtml}</a>
       ${c.summaryHtml ? `<p>${c.summaryHtml}</p>` : ""}
       <p class="meta">${c.steps.length} steps</p>
     </li>`).join("\n");
-  return `${head({ title: "Chapters", config, withWidgets: false })}
+  return `${head({ title: "Chapters", config, withWidgets: false, importMap })}
 <body>
 ${siteHeader(false)}
 <main class="index">
