@@ -5,7 +5,11 @@ import { chooseRuntime, PythonRuntime } from "./runtime/client.js";
 import { RuntimeStatus } from "./views/runtime_status.js";
 import { ScenarioWidget } from "./widgets/scenario_widget.js";
 
-const WIDGETS = { scenario: ScenarioWidget };
+// each widget type's class; the exercise widget (with the code editor) loads only where a page has one
+const WIDGETS = {
+  scenario: async () => ScenarioWidget,
+  exercise: async () => (await import("./widgets/exercise_widget.js")).ExerciseWidget,
+};
 
 const config = JSON.parse(document.getElementById("mmlab-config").textContent);
 const article = document.querySelector("article.chapter");
@@ -26,9 +30,10 @@ if (hosts.length) {
   new RuntimeStatus(document.getElementById("runtime-status"), runtime, { notice });
   window.mmlabRuntime = runtime; // for the console and end-to-end tests
   const mounted = hosts.map(async (host) => {
-    const Widget = WIDGETS[host.dataset.widget];
+    const load = WIDGETS[host.dataset.widget];
     try {
-      if (!Widget) throw new Error(`unknown widget "${host.dataset.widget}"`);
+      if (!load) throw new Error(`unknown widget "${host.dataset.widget}"`);
+      const Widget = await load();
       const widget = new Widget(host, { runtime });
       await widget.mount();
     } catch (error) {
@@ -40,7 +45,9 @@ if (hosts.length) {
   runtime.addEventListener("state", (event) => {
     if (event.detail.state === "ready") performance.mark("mmlab:runtime-ready");
   });
-  Promise.all(mounted).then(() => runtime.start()).catch(() => {
+  // Python loads once the baked runs are on show (an exercise's editor need not wait for it, nor it for the editor)
+  const baked = mounted.filter((_, i) => hosts[i].dataset.widget === "scenario");
+  Promise.all(baked).then(() => runtime.start()).catch(() => {
     // the status line says that no runtime loaded; the baked runs stay
   });
 }

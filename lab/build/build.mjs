@@ -11,8 +11,9 @@ import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
-import { createRenderer, PageError, renderInline, renderStep, splitFrontMatter, splitSteps } from "./markdown.mjs";
-import { chapterPage, indexPage } from "./templates.mjs";
+import { createRenderer, PageError, renderInline, renderStatement, renderStep, splitFrontMatter, splitSteps } from "./markdown.mjs";
+import { chapterPage, escapeHtml, indexPage } from "./templates.mjs";
+import { collectVendorModules, moduleFiles, writeVendorModules } from "./vendor_modules.mjs";
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
 export const RUNTIMES = ["auto", "cdn", "bundled"];
@@ -68,6 +69,9 @@ function hashOf(...buffers) {
 function copyAssets(out) {
   const assets = path.join(out, "assets");
   for (const entry of BROWSER_DIRS) copy(path.join(ROOT, "lab", entry), path.join(assets, "lab", entry));
+  // npm packages the browser modules import by name (CodeMirror): their ES modules and an import map
+  const vendored = collectVendorModules(ROOT, moduleFiles(BROWSER_DIRS.map((entry) => path.join(ROOT, "lab", entry))));
+  const importMap = writeVendorModules(vendored, path.join(assets, "vendor", "npm"));
   copy(path.join(ROOT, "static"), path.join(assets, "static"));
   const uplot = path.join(ROOT, "node_modules", "uplot", "dist");
   copy(need(path.join(uplot, "uPlot.esm.js"), "run npm install"), path.join(assets, "vendor", "uplot", "uPlot.esm.js"));
@@ -81,6 +85,7 @@ function copyAssets(out) {
   for (const file of PYODIDE_FILES) {
     copy(need(path.join(pyodide, file), "run npm install (@pyodide/pyodide)"), path.join(out, "pyodide", PYODIDE_BUNDLED, file));
   }
+  return { importMap, packages: vendored.packages };
 }
 
 function packCore(options, out) {
@@ -129,6 +134,45 @@ function resultsTable(options, out, page, widget) {
     `(<code>python -m mmlab results</code>); the thesis reports no numbers to set beside them.</p></div>`;
 }
 
+/** The exercise folders as the pages need them: `mmlab exercises --json`, run once. */
+function readExercises(options, out) {
+  const file = path.join(out, "data", "exercises.all.json");
+  python(options, ["exercises", "--json", file], "exercises (exercises/*)");
+  const exercises = JSON.parse(fs.readFileSync(file, "utf8"));
+  fs.rmSync(file);
+  return exercises;
+}
+
+/** An exercise widget: its data file (starter, version, checks) and its HTML with the statement rendered. */
+function exerciseWidget(md, out, exercise, written) {
+  if (!written.has(exercise.name)) {
+    const { statement, ...data } = exercise;
+    const text = JSON.stringify(data);
+    const name = `exercise--${exercise.name}.json`;
+    fs.writeFileSync(path.join(out, "data", name), text);
+    written.set(exercise.name, {
+      payload: `data/${name}?v=${hashOf(text)}`,
+      statementHtml: renderStatement(md, statement, `exercises/${exercise.name}/statement.md`),
+    });
+  }
+  return written.get(exercise.name);
+}
+
+function exerciseHtml(widget, exercise, { payload, statementHtml }) {
+  const points = exercise.checks.reduce((sum, c) => sum + c.points, 0);
+  const title = `Exercise: ${exercise.title}`;
+  // a step headed with the exercise's title is the exercise: its heading is not repeated
+  const heading = (widget.stepTitle || "").toLowerCase() === title.toLowerCase() ? "" : `<h3>${escapeHtml(title)}</h3>`;
+  return `<div class="exercise-widget" data-widget="exercise" data-exercise="${escapeHtml(exercise.name)}" data-payload="${payload}" ` +
+    `id="widget-${widget.id}">
+  <header class="exercise-head">${heading}
+    <p class="exercise-source"><code>exercises/${escapeHtml(exercise.name)}</code>, ${exercise.checks.length} checks, ${points} points</p></header>
+  <div class="exercise-statement">${statementHtml}</div>
+  <div class="exercise-work"><p class="exercise-loading">Loading the code editor…</p>
+    <pre class="exercise-starter"><code>${escapeHtml(exercise.starter)}</code></pre></div>
+</div>`;
+}
+
 function readChapters(md) {
   const dir = path.join(ROOT, "pages");
   const files = fs.readdirSync(dir).filter((f) => f.endsWith(".md")).sort();
@@ -157,8 +201,9 @@ export function build(argv = []) {
   fs.rmSync(options.out, { recursive: true, force: true });
   fs.mkdirSync(path.join(options.out, "data"), { recursive: true });
   log(`site into ${path.relative(ROOT, options.out) || "."} (runtime ${options.runtime})`);
-  copyAssets(options.out);
-  log(`assets copied (meshcat viewer, uPlot, KaTeX, Pyodide ${PYODIDE_BUNDLED} subset)`);
+  const { importMap, packages } = copyAssets(options.out);
+  log(`assets copied (meshcat viewer, uPlot, KaTeX, Pyodide ${PYODIDE_BUNDLED} subset, ${Object.keys(packages).length} npm modules: ` +
+    `${Object.entries(packages).filter(([name]) => name.startsWith("@codemirror/")).map(([n, v]) => `${n}@${v}`).join(" ")} ...)`);
   const coreURL = packCore(options, options.out);
   python(options, ["schema", "--out", path.join(options.out, "data", "scenario.schema.json")], "scenario schema");
   const config = {
@@ -166,17 +211,29 @@ export function build(argv = []) {
     workerURL: "assets/lab/runtime/py_worker.js", runTimeLimitMs: 20000,
     pyodide: { bundled: PYODIDE_BUNDLED, cdn: PYODIDE_CDN },
   };
-  const md = createRenderer();
+  const exercises = readExercises(options, options.out);
+  const md = createRenderer({ exercises });
   const chapters = readChapters(md);
+  const writtenExercises = new Map();
   chapters.forEach((chapter, index) => {
     const widgets = [];
-    chapter.htmlSteps = chapter.steps.map((step) => ({ ...step, html: renderStep(md, step, chapter.file, widgets),
-      titleHtml: renderInline(md, step.title, chapter.file, step.line) }));
+    chapter.htmlSteps = chapter.steps.map((step) => {
+      const first = widgets.length;
+      const html = renderStep(md, step, chapter.file, widgets);
+      for (const widget of widgets.slice(first)) widget.stepTitle = step.title;
+      return { ...step, html, titleHtml: renderInline(md, step.title, chapter.file, step.line) };
+    });
     const ids = new Set();
     for (const widget of widgets) {
       if (ids.has(widget.id)) throw new PageError(chapter.file, widget.line, `two widgets share the id "${widget.id}"`);
       ids.add(widget.id);
       const t0 = Date.now();
+      if (widget.type === "exercise") {
+        const exercise = exercises[widget.exercise];
+        widget.html = exerciseHtml(widget, exercise, exerciseWidget(md, options.out, exercise, writtenExercises));
+        log(`exercise ${chapter.file} "${widget.id}" from exercises/${widget.exercise} (${exercise.checks.length} checks)`);
+        continue;
+      }
       if (widget.type === "results") {
         widget.html = resultsTable(options, options.out, chapter, widget);
         log(`measured ${chapter.file} results "${widget.id}" over ${widget.runs.length} runs (${Date.now() - t0} ms)`);
@@ -188,17 +245,18 @@ export function build(argv = []) {
     for (const step of chapter.htmlSteps) {
       step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
         const w = widgets[Number(k)];
-        if (w.type === "results") return w.html + (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
+        if (w.type === "results" || w.type === "exercise") return w.html + (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
         return `<div class="widget" data-widget="${w.type}" data-payload="${w.payload}" id="widget-${w.id}">` +
           `<p class="widget-loading">Loading the baked run of <code>scenarios/${w.scenario}</code>…</p></div>` +
           (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
       });
     }
-    chapter.hasWidgets = widgets.some((w) => w.type === "scenario");
-    const html = chapterPage({ chapter, index, chapters, config });
+    chapter.hasWidgets = widgets.some((w) => w.type === "scenario" || w.type === "exercise"); // they use the runtime
+    chapter.hasMeshcat = widgets.some((w) => w.type === "scenario");
+    const html = chapterPage({ chapter, index, chapters, config, importMap });
     fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), html);
   });
-  fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config }));
+  fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config, importMap }));
   log(`${chapters.length} chapter(s) and the index written in ${((Date.now() - started) / 1000).toFixed(1)} s`);
   return { options, chapters };
 }

@@ -12,6 +12,15 @@
 //   views: [3d, metrics, errors, path]        (optional: the scenario kind's views, in order)
 //   controls: [controller.gains.K1, reference.radius]
 //   ```
+//
+// An exercise widget names a folder of exercises/ (its statement is rendered into the chapter,
+// with an editor holding the starter code and a Check button running the public checks):
+//
+//   ```widget
+//   type: exercise
+//   id: track-rates
+//   exercise: track_rates
+//   ```
 
 import katex from "katex";
 import * as yaml from "js-yaml";
@@ -24,10 +33,13 @@ export class PageError extends Error {
 }
 
 const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", views: "array", controls: "array", caption: "string",
-  runs: "array", metrics: "array" };
-// scenario: one live simulation; results: a table measured by the build over several runs (static)
-export const WIDGET_TYPES = ["scenario", "results"];
-const WIDGET_NEEDS = { scenario: ["type", "id", "scenario"], results: ["type", "id", "runs", "metrics"] };
+  runs: "array", metrics: "array", exercise: "string" };
+// scenario: one live simulation; results: a table measured by the build over several runs (static);
+// exercise: a statement, an editor and the exercise's public checks run in the page
+export const WIDGET_TYPES = ["scenario", "results", "exercise"];
+const WIDGET_NEEDS = { scenario: ["type", "id", "scenario"], results: ["type", "id", "runs", "metrics"],
+  exercise: ["type", "id", "exercise"] };
+const WIDGET_ONLY = { exercise: ["type", "id", "exercise", "caption"] }; // the fields a type takes, where it takes fewer
 const FRONT_KEYS = { title: "string", order: "number", summary: "string", slug: "string" };
 
 function checkKeys(object, allowed, where, file, line) {
@@ -155,7 +167,11 @@ export function extractMath(markdown, file, firstLine) {
   return { text: out, math };
 }
 
-export function createRenderer() {
+/**
+ * The Markdown renderer of the chapters.  exercises: {name: ...} of the exercise folders
+ * (`mmlab exercises --json`), against which exercise widgets are checked.
+ */
+export function createRenderer({ exercises = null } = {}) {
   const md = new MarkdownIt({ html: true, linkify: false, typographer: true });
   const defaultFence = md.renderer.rules.fence;
   md.renderer.rules.fence = (tokens, index, options, env, self) => {
@@ -172,7 +188,18 @@ export function createRenderer() {
     if (!WIDGET_TYPES.includes(spec.type)) {
       throw new PageError(env.file, line, `widget type "${spec.type}" is unknown; allowed: ${WIDGET_TYPES.join(", ")}`);
     }
-    for (const key of WIDGET_NEEDS[spec.type]) if (!spec[key]) throw new PageError(env.file, line, `a ${spec.type} widget needs "${key}"`);
+    for (const key of WIDGET_NEEDS[spec.type]) if (!spec[key]) throw new PageError(env.file, line, `${/^[aeiou]/.test(spec.type) ? "an" : "a"} ${spec.type} widget needs "${key}"`);
+    const only = WIDGET_ONLY[spec.type];
+    for (const key of Object.keys(spec)) {
+      if (only && !only.includes(key)) throw new PageError(env.file, line, `an ${spec.type} widget takes no "${key}"; its fields: ${only.join(", ")}`);
+    }
+    if (spec.type === "exercise") {
+      if (!exercises) throw new PageError(env.file, line, "exercise widgets are not allowed here");
+      if (!Object.prototype.hasOwnProperty.call(exercises, spec.exercise)) {
+        const known = Object.keys(exercises).sort();
+        throw new PageError(env.file, line, `no exercise "${spec.exercise}" in exercises/; known: ${known.join(", ") || "none"}`);
+      }
+    }
     if (spec.type === "results") {
       spec.runs.forEach((run, i) => {
         if (!run || typeof run.label !== "string" || typeof run.scenario !== "string") {
@@ -199,4 +226,25 @@ export function renderStep(md, step, file, widgets) {
 export function renderInline(md, text, file, line) {
   const { text: plain, math } = extractMath(text, file, line);
   return md.renderInline(plain).replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
+}
+
+/**
+ * An exercise's statement (Markdown with math) as HTML for its chapter: a leading level-1 title is
+ * dropped (the widget shows the exercise's title) and the other headings sit two levels lower, under
+ * the chapter's step headings.  Widget blocks are not allowed in a statement.
+ */
+export function renderStatement(md, markdown, file) {
+  let firstLine = 1;
+  const title = /^\s*# [^\n]*\n/.exec(markdown);
+  if (title) {
+    firstLine += title[0].split("\n").length - 1;
+    markdown = markdown.slice(title[0].length);
+  }
+  const widgets = [];
+  const { text, math } = extractMath(markdown, file, firstLine);
+  let html = md.render(text, { file, firstLine, widgets });
+  if (widgets.length) throw new PageError(file, widgets[0].line, "an exercise statement cannot hold widget blocks; put them in the chapter");
+  html = html.replace(/<(\/?)h([1-6])\b/g, (_, slash, level) => `<${slash}h${Math.min(Number(level) + 2, 6)}`);
+  html = html.replace(/<p>@@MATH(\d+)@@<\/p>/g, (_, k) => `<div class="math-display">${math[Number(k)]}</div>`);
+  return html.replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
 }

@@ -7,9 +7,9 @@
 //            a cdn runtime that then fails to load also falls back to bundled.
 // The build sets the default; `?runtime=auto|cdn|bundled` in the URL overrides it.
 //
-// Every run has a time limit; a run over it, or a cancel, terminates the worker
-// (Python cannot be interrupted otherwise without cross-origin isolation), and
-// the runtime restarts on the next run.
+// Every run has a time limit (an exercise check's is the sum of its checks' limits);
+// a run over it, or a cancel, terminates the worker (Python cannot be interrupted
+// otherwise without cross-origin isolation), and the runtime restarts on the next run.
 //
 // Events (EventTarget): "progress" {detail: {stage}}, "state" {detail: {state, info, error}}.
 
@@ -145,7 +145,8 @@ export class PythonRuntime extends EventTarget {
       const waiting = { resolve, reject, timer: null };
       waiting.timer = setTimeout(() => {
         this.pending.delete(id);
-        this.terminate();
+        // the worker is stopped, and with it whatever else waited in its queue
+        this.terminate(new RuntimeError("stopped", "the Python runtime was restarted: another run went over its time limit"));
         if (what === "run") this.setState("idle", { info: null });
         reject(new RuntimeError("timeout", `went over the ${Number((timeLimitMs / 1000).toPrecision(3))} s time limit` +
           (what === "run" ? "" : " for loading")));
@@ -162,6 +163,15 @@ export class PythonRuntime extends EventTarget {
   async run(request) {
     await this.start();
     return this.send({ type: "run", request: JSON.stringify(request) }, this.runTimeLimitMs);
+  }
+
+  /**
+   * Run an exercise's public checks (see mmlab.grading.page.check_request: {exercise, checks_source,
+   * code}) within `timeLimitMs` (the runtime's loading does not count); resolves and rejects as run().
+   */
+  async check(request, { timeLimitMs }) {
+    await this.start();
+    return this.send({ type: "check", request: JSON.stringify(request) }, timeLimitMs);
   }
 
   /** Stop whatever runs now; the runtime reloads on the next run. */
@@ -181,10 +191,12 @@ export class PythonRuntime extends EventTarget {
     this.pending.clear();
   }
 
-  terminate() {
+  /** Stop the worker; requests still waiting for it are rejected with `error`. */
+  terminate(error = new RuntimeError("stopped", "the Python runtime was stopped")) {
     if (this.worker) {
       this.worker.terminate();
       this.worker = null;
     }
+    this.failAll(error);
   }
 }

@@ -9,7 +9,9 @@
 //   worker -> main  {type: "progress", stage}            while loading
 //                   {type: "ready", id, info}            runtime, Python and NumPy versions
 //   main -> worker  {type: "run", id, request}           request: JSON text for mmlab.viz.page.handle_request
-//   worker -> main  {type: "result", id, response, elapsedMs}   response: JSON text
+//                   {type: "check", id, request}         request: JSON text for mmlab.grading.page.check_request
+//                                                        (an exercise's public checks on the editor's code)
+//   worker -> main  {type: "result", id, response, elapsedMs}   response: JSON text (to either request)
 //   worker -> main  {type: "error", id, error: {kind, message}}  anything that went wrong, as data
 // Time limits and cancelling are the main thread's: it terminates the worker.
 
@@ -73,16 +75,22 @@ async function init({ id, runtime, indexURL, coreURL }) {
   }
 }
 
-function run({ id, request }) {
+// The Python entry of each request type: a function of one JSON text that returns JSON text.
+const ENTRIES = {
+  run: ["mmlab.viz.page", "handle_request"],
+  check: ["mmlab.grading.page", "check_request"],
+};
+
+function call({ id, type, request }) {
   if (!pyodide) {
     post({ type: "error", id, error: { kind: "state", message: "the runtime is not loaded yet" } });
     return;
   }
+  const [module, entry] = ENTRIES[type];
   const started = performance.now();
   try {
     self.mmlabRequest = request;
-    const response = pyodide.runPython(
-      "from js import mmlabRequest\nimport mmlab.viz.page\nmmlab.viz.page.handle_request(mmlabRequest)");
+    const response = pyodide.runPython(`from js import mmlabRequest\nimport ${module}\n${module}.${entry}(mmlabRequest)`);
     post({ type: "result", id, response, elapsedMs: performance.now() - started });
   } catch (error) {
     post({ type: "error", id, error: { kind: "python", message: describe(error) } });
@@ -94,6 +102,6 @@ function run({ id, request }) {
 self.onmessage = (event) => {
   const message = event.data || {};
   if (message.type === "init") init(message);
-  else if (message.type === "run") run(message);
+  else if (Object.prototype.hasOwnProperty.call(ENTRIES, message.type)) call(message);
   else post({ type: "error", id: message.id, error: { kind: "protocol", message: `unknown message type ${message.type}` } });
 };
