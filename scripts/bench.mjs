@@ -14,6 +14,7 @@ const steps = [
   [VENV_PYTHON, [path.join("bench", "grading.py")]],
   [process.execPath, [path.join("bench", "pyodide_runs.mjs")]],
   [process.execPath, [path.join("bench", "page_timing.mjs"), ...process.argv.slice(2)]],
+  [process.execPath, [path.join("bench", "exercise_timing.mjs")]],
 ];
 for (const [command, args] of steps) {
   const result = spawnSync(command, args, { cwd: ROOT, stdio: "inherit", env });

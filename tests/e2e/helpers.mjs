@@ -167,3 +167,55 @@ export async function bakedThenLive(shared, c) {
   if (page.problems.length) throw new Error(`console problems: ${JSON.stringify(page.problems)}`);
   await page.context().close();
 }
+
+/**
+ * The exercise widgets of the built site, as the pages hold them: [{page, id, exercise, step}],
+ * `step` the id of the chapter step the widget sits in.
+ */
+export function exerciseWidgets() {
+  const found = [];
+  for (const file of fs.readdirSync(SITE).filter((f) => f.endsWith(".html")).sort()) {
+    const html = fs.readFileSync(path.join(SITE, file), "utf8");
+    for (const section of html.split('<section class="step" id="').slice(1)) {
+      const step = section.slice(0, section.indexOf('"'));
+      for (const match of section.matchAll(/<div class="exercise-widget" data-widget="exercise" data-exercise="([^"]+)"[^>]*id="widget-([^"]+)"/g)) {
+        found.push({ page: file, id: match[2], exercise: match[1], step });
+      }
+    }
+  }
+  return found;
+}
+
+/** A file of an exercise folder (exercises/NAME/FILE), as the repository holds it. */
+export function exerciseFile(name, file) {
+  return fs.readFileSync(path.join(ROOT, "exercises", name, file), "utf8");
+}
+
+/** Replace the text of an exercise widget's editor through CodeMirror's API (one undoable edit). */
+export function setEditorText(widget, text) {
+  return widget.evaluate((root, code) => {
+    const view = root.mmlabWidget.editor.view;
+    view.dispatch({ changes: { from: 0, to: view.state.doc.length, insert: code } });
+  }, text);
+}
+
+/** The text in an exercise widget's editor, read from CodeMirror's state. */
+export function editorText(widget) {
+  return widget.evaluate((root) => root.mmlabWidget.editor.view.state.doc.toString());
+}
+
+/**
+ * Click an exercise widget's Check button and wait for its outcome; returns {state, score, maxScore}.
+ * `timeout` in ms.
+ */
+export async function runCheck(widget, { timeout = 60000 } = {}) {
+  const before = Number(await widget.getAttribute("data-checks") || 0);
+  await widget.locator("button.check").click();
+  await widget.page().waitForFunction(([el, n]) => Number(el.dataset.checks || 0) > n,
+    [await widget.elementHandle(), before], { timeout });
+  return {
+    state: await widget.getAttribute("data-state"),
+    score: Number(await widget.getAttribute("data-score")),
+    maxScore: Number(await widget.getAttribute("data-max-score")),
+  };
+}
