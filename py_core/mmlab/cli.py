@@ -78,8 +78,8 @@ def _parser():
     grade_all = commands.add_parser("grade-all", parents=[limits], help="grade a folder of submissions")
     grade_all.add_argument("submissions", help="SUBMISSIONS_DIR/STUDENT/EXERCISE.py")
     grade_all.add_argument("--json", metavar="FILE", required=True, help="write the combined results here")
-    grade_all.add_argument("--jobs", type=int, default=1,
-                           help="submissions graded at once, each in its own process (default 1; see bench/grading.py)")
+    grade_all.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                           help="submissions graded at once, each in its own process (default: the number of CPUs)")
     exercises = commands.add_parser("exercises", help="list the exercises")
     exercises.add_argument("--exercises", metavar="DIR", help="the exercises folder (default: the lab's exercises/)")
     exercises.add_argument("--json", metavar="FILE", help="write the pages' data (statement, starter, checks)")
