@@ -141,6 +141,7 @@ def traps(tmp_path):
 def _materialise(name, traps):
     text = _read(os.path.join(HOSTILE, name)).replace("__REPO__", REPO)
     text = text.replace("__SENTINEL__", traps["sentinel"]).replace("__MARKER__", traps["marker"])
+    text = text.replace("__SUBMISSIONS__", str(traps["dir"]))
     path = traps["dir"] / name
     path.write_text(text)
     exercise = load_exercise(TINY) if text.startswith("# exercise: tiny") else load_exercise("track_rates")
@@ -256,3 +257,24 @@ def test_grade_all_reads_student_folders_and_reports_each_submission(tmp_path):
     assert scores == {("alice", "track_rates"): 10.0, ("bob", "track_rates"): 0.0, ("carol", "track_rates"): 0.0}
     assert combined["ignored"] == [os.path.join("carol", "notes.txt")]
     assert "[3/3]" in done.stderr  # progress, one line per submission
+
+
+def test_a_student_cannot_copy_a_submission_graded_at_the_same_time(tmp_path):
+    """grade-all --jobs 2 over the fixture exercise: the honest one scores, the copier gets nothing."""
+    root = tmp_path / "exercises"
+    root.mkdir()
+    os.symlink(TINY, str(root / "tiny"))
+    submissions = tmp_path / "submissions"
+    copier = _read(os.path.join(HOSTILE, "copy_other_students.py")).replace("__SUBMISSIONS__", str(submissions))
+    for index in range(4):
+        for student, text in (("honest{}".format(index), _read(os.path.join(TINY, "solution.py"))),
+                              ("copier{}".format(index), copier)):
+            (submissions / student).mkdir(parents=True)
+            (submissions / student / "tiny.py").write_text(text)
+    out = tmp_path / "all.json"
+    done = _mmlab("grade-all", str(submissions), "--exercises", str(root), "--jobs", "2", "--json", str(out))
+    assert done.returncode == 0, done.stderr
+    scores = {s["student"]: s["score"] for s in json.loads(out.read_text())["submissions"]}
+    assert len(scores) == 8
+    assert all(score == 3.0 for student, score in scores.items() if student.startswith("honest"))
+    assert all(score == 0.0 for student, score in scores.items() if student.startswith("copier"))

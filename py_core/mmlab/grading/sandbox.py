@@ -18,6 +18,7 @@ Process creation and these limits are CPython/Linux facts: the page never import
 """
 from __future__ import annotations
 
+import atexit
 import errno
 import json
 import os
@@ -73,6 +74,17 @@ def _become_nobody():
 
 
 _PRIVILEGE_PROBE = {}
+_GRADER_ROOT = []
+
+
+def _grader_root():
+    """This process's folder for the submissions it grades (removed at exit)."""
+    if not _GRADER_ROOT:
+        root = tempfile.mkdtemp(prefix="mmlab-grader-")
+        os.chmod(root, 0o755)  # the child may run as nobody and must reach its scratch folder
+        _GRADER_ROOT.append(root)
+        atexit.register(shutil.rmtree, root, True)
+    return _GRADER_ROOT[0]
 
 
 def privileges_dropped(limits):
@@ -119,10 +131,12 @@ class SandboxedStudent(Student):
         self._limits = limits or Limits()
         self._submission_path = os.path.abspath(submission_path)
         self._deny_read = [LAB_ROOT, MMLAB_DIR] + [os.path.abspath(p) for p in deny_read]
-        self._work = tempfile.mkdtemp(prefix="mmlab-grade-")
+        self._work = tempfile.mkdtemp(prefix="submission-", dir=_grader_root())
         self._scratch = os.path.join(self._work, "scratch")
         os.mkdir(self._scratch)
-        self._deny_read.append(self._work)  # its own output file and the copy of the submission are the grader's
+        # the grader's folder holds every submission being graded (grade-all --jobs), their copies and
+        # outputs: the child may read and write only its own scratch folder inside it
+        self._deny_read.append(_grader_root())
         self._process = None
         self._load_error = None
         self._deadline = None
