@@ -61,6 +61,61 @@ def _load_grading(folder):
     return sys.modules["mmlab_grading_child.protocol"], sys.modules["mmlab_grading_child.student"]
 
 
+# Linux system call numbers the kernel filter refuses (x86_64, aarch64): process creation, other
+# processes' memory, tracing and signals to other processes.  Threads (clone with CLONE_THREAD) and
+# a signal to oneself (tgkill, as abort() sends) stay allowed.
+_SYSCALLS = {
+    "x86_64": {"arch": 0xC000003E, "clone": 56, "clone3": 435,
+               "refused": {"fork": 57, "vfork": 58, "execve": 59, "execveat": 322, "kill": 62, "ptrace": 101,
+                           "process_vm_readv": 310, "process_vm_writev": 311, "pidfd_send_signal": 424,
+                           "pidfd_getfd": 438}},
+    "aarch64": {"arch": 0xC00000B7, "clone": 220, "clone3": 435,
+                "refused": {"execve": 221, "execveat": 281, "kill": 129, "ptrace": 117,
+                            "process_vm_readv": 270, "process_vm_writev": 271, "pidfd_send_signal": 424,
+                            "pidfd_getfd": 438}},
+}
+
+
+def _install_kernel_filter():
+    """A seccomp filter (no new privileges) against what the audit hook cannot see: Python code can
+    reach ``_posixsubprocess.fork_exec`` and raw system calls.  Returns None when on, else why not."""
+    import ctypes
+    import platform
+    table = _SYSCALLS.get(platform.machine())
+    if table is None:
+        return "no system call table for {}".format(platform.machine())
+    ld_abs, jeq, jge, jset, ret = 0x20, 0x15, 0x35, 0x45, 0x06
+    allow, refuse, no_such = 0x7FFF0000, 0x00050000 | 1, 0x00050000 | 38  # EPERM; ENOSYS: use clone
+    clone_thread = 0x00010000
+    # classic BPF over struct seccomp_data {int nr; u32 arch; u64 ip; u64 args[6]}; a jump skips jt/jf rows
+    program = [(ld_abs, 0, 0, 4), (jeq, 1, 0, table["arch"]), (ret, 0, 0, refuse),  # another ABI: refuse
+               (ld_abs, 0, 0, 0),  # the system call's number
+               (jge, 0, 1, 0x40000000), (ret, 0, 0, refuse)]  # x86_64's x32 numbers alias the others: refuse
+    for number in sorted(table["refused"].values()):
+        program += [(jeq, 0, 1, number), (ret, 0, 0, refuse)]
+    program += [(jeq, 0, 1, table["clone3"]), (ret, 0, 0, no_such),  # glibc then falls back to clone
+                (jeq, 0, 4, table["clone"]),  # not clone: on to the last row, allow
+                (ld_abs, 0, 0, 16),  # clone's flags (the low word of args[0])
+                (jset, 0, 1, clone_thread), (ret, 0, 0, allow),  # a thread
+                (ret, 0, 0, refuse),  # a new process
+                (ret, 0, 0, allow)]
+
+    class Filter(ctypes.Structure):
+        _fields_ = [("code", ctypes.c_ushort), ("jt", ctypes.c_ubyte), ("jf", ctypes.c_ubyte), ("k", ctypes.c_uint)]
+
+    class Program(ctypes.Structure):
+        _fields_ = [("len", ctypes.c_ushort), ("filter", ctypes.POINTER(Filter))]
+
+    filters = (Filter * len(program))(*[Filter(*row) for row in program])
+    fprog = Program(len(program), filters)
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(38, 1, 0, 0, 0) != 0:  # PR_SET_NO_NEW_PRIVS
+        return "prctl(PR_SET_NO_NEW_PRIVS) failed: errno {}".format(ctypes.get_errno())
+    if libc.prctl(22, 2, ctypes.byref(fprog), 0, 0) != 0:  # PR_SET_SECCOMP, SECCOMP_MODE_FILTER
+        return "prctl(PR_SET_SECCOMP) failed: errno {}".format(ctypes.get_errno())
+    return None
+
+
 def _install_guards(deny_read, allow_read, write_dir, blocked_modules):
     real = os.path.realpath
     sep = os.sep
@@ -68,6 +123,7 @@ def _install_guards(deny_read, allow_read, write_dir, blocked_modules):
     allow_read = tuple(real(p).rstrip(sep) + sep for p in allow_read)
     write_dir = real(write_dir).rstrip(sep) + sep
     blocked = frozenset(blocked_modules)
+    own = str(os.getpid())
     events = BLOCKED_EVENTS
 
     class Blocker(object):
@@ -106,6 +162,8 @@ def _install_guards(deny_read, allow_read, write_dir, blocked_modules):
                 return
             if full.startswith(allow_read):
                 return
+            if full.startswith("/proc/") and full[6:].split(sep)[0].isdigit() and full[6:].split(sep)[0] != own:
+                raise PermissionError("the grader does not let a submission read another process's {}".format(path))
             if full.startswith(deny_read):
                 raise PermissionError("the grader does not let a submission read {}".format(path))
         elif event in events:
@@ -125,6 +183,10 @@ def main():
     with open(config["submission"], encoding="utf-8", errors="replace") as handle:
         source = handle.read()
     os.chdir(config["write_dir"])
+    try:
+        kernel = _install_kernel_filter()
+    except Exception as error:  # reported with the result: never a silent downgrade
+        kernel = "{}: {}".format(type(error).__name__, error)
     _install_guards(config["deny_read"], config["allow_read"], config["write_dir"], config["blocked_modules"])
     try:
         module = student.load_source(source)
@@ -135,7 +197,7 @@ def main():
         _send(answers, {"loaded": False, "kind": "load", "message": "your file could not be loaded ({}: {})".format(
             type(error).__name__, error)})
         return
-    _send(answers, {"loaded": True})
+    _send(answers, {"loaded": True, "kernel_filter": kernel})
     while True:
         request = _receive(requests)
         if request is None:

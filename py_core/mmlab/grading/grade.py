@@ -34,8 +34,13 @@ def grade_file(exercise, submission_path, limits=None, deny_read=()):
     printed = student.output().strip()
     if printed:
         output += "\n\nYour code printed:\n" + printed
+    notes = []
     if not privileges_dropped(limits):
-        output += "\n\n(note: submissions ran as the grader's own user)"
+        notes.append("submissions ran as the grader's own user")
+    if student.kernel_filter is not None:
+        notes.append("the kernel filter on process creation was off ({})".format(student.kernel_filter))
+    if notes:
+        output += "\n\n(note: {})".format("; ".join(notes))
     record = results_json(results, time.perf_counter() - started, output)
     record["exercise"] = exercise.name
     return record

@@ -11,7 +11,10 @@ nothing the submission does can change the reference or the score.  The child ru
 - as the unprivileged user ``nobody`` when the grader runs as root (it then cannot delete or
   change the lab's files, whatever the audit hook misses);
 - with an import blocker and an audit hook against reading the lab's sources, the solutions and
-  other submissions, writing outside its scratch folder, and starting processes.
+  other submissions, writing outside its scratch folder, and starting processes;
+- under a seccomp filter (Linux x86_64 and aarch64) that refuses, in the kernel, what Python code can
+  do past the audit hook: creating processes (fork, exec, clone without CLONE_THREAD), tracing,
+  other processes' memory and signals to them.
 
 A child that crashes, exits or times out fails the current check and is restarted for the next.
 Process creation and these limits are CPython/Linux facts: the page never imports this module.
@@ -144,6 +147,7 @@ class SandboxedStudent(Student):
         self._next_id = 1
         self._dropped = privileges_dropped(self._limits)
         self.starts = 0
+        self.kernel_filter = None  # None: on (or not started yet); else why the kernel filter is off
         self._outputs = []
         self._printed = None
 
@@ -196,6 +200,7 @@ class SandboxedStudent(Student):
         except StudentError as error:
             self._load_error = StudentError("load", str(error))
             raise self._load_error
+        self.kernel_filter = answer.get("kernel_filter", "not reported")
         if not answer.get("loaded"):
             self._stop()
             self._load_error = StudentError("load", str(answer.get("message", "your file could not be loaded")))
