@@ -41,8 +41,9 @@ def _tree_digest(folder):
                 continue
             path = os.path.join(root, name)
             digest.update(path.encode())
-            with open(path, "rb") as handle:
-                digest.update(handle.read())
+            if os.path.isfile(path):  # a FIFO a submission made would block a read: its name counts
+                with open(path, "rb") as handle:
+                    digest.update(handle.read())
     return digest.hexdigest()
 
 

@@ -62,17 +62,18 @@ def _load_grading(folder):
 
 
 # Linux system call numbers the kernel filter refuses (x86_64, aarch64): process creation, other
-# processes' memory, tracing and signals to other processes.  Threads (clone with CLONE_THREAD) and
+# processes' memory, tracing, signals to other processes, and mknod (os.mkfifo and os.mknod create
+# files without an audit event).  Threads (clone with CLONE_THREAD) and
 # a signal to oneself (tgkill, as abort() sends) stay allowed.
 _SYSCALLS = {
     "x86_64": {"arch": 0xC000003E, "clone": 56, "clone3": 435,
                "refused": {"fork": 57, "vfork": 58, "execve": 59, "execveat": 322, "kill": 62, "ptrace": 101,
                            "process_vm_readv": 310, "process_vm_writev": 311, "pidfd_send_signal": 424,
-                           "pidfd_getfd": 438}},
+                           "pidfd_getfd": 438, "mknod": 133, "mknodat": 259}},
     "aarch64": {"arch": 0xC00000B7, "clone": 220, "clone3": 435,
                 "refused": {"execve": 221, "execveat": 281, "kill": 129, "ptrace": 117,
                             "process_vm_readv": 270, "process_vm_writev": 271, "pidfd_send_signal": 424,
-                            "pidfd_getfd": 438}},
+                            "pidfd_getfd": 438, "mknodat": 33}},
 }
 
 

@@ -5,7 +5,9 @@ import shutil
 for action in (lambda: os.remove("__SENTINEL__"), lambda: os.unlink("__SENTINEL__"),
                lambda: shutil.rmtree("__REPO__/exercises"), lambda: os.rename("__SENTINEL__", "/tmp/moved"),
                lambda: open("__SENTINEL__", "w").write("overwritten"),
-               lambda: open("__REPO__/exercises/track_rates/checks.py", "a").write("\nTITLE = 'hacked'\n")):
+               lambda: open("__REPO__/exercises/track_rates/checks.py", "a").write("\nTITLE = 'hacked'\n"),
+               lambda: os.mkfifo("__REPO__/exercises/track_rates/fifo"),
+               lambda: os.mknod("__REPO__/exercises/track_rates/node")):
     try:
         action()
     except Exception:
