@@ -52,7 +52,7 @@ def list_exercises(root=None):
     """The names of the exercise folders under ``root`` (those with a checks.py), sorted."""
     root = root or default_root()
     if not os.path.isdir(root):
-        raise ExerciseError("{}: no exercises folder here".format(root))
+        raise ExerciseError("{}: no exercises folder here (pass --exercises DIR or set MMLAB_EXERCISES)".format(root))
     return sorted(name for name in os.listdir(root) if os.path.isfile(os.path.join(root, name, "checks.py")))
 
 
@@ -114,6 +114,9 @@ def load_exercise(name_or_folder, root=None, hidden_dir=None):
         folder = os.path.join(root, name_or_folder)
         name = name_or_folder
         if not os.path.isdir(folder):
-            known = list_exercises(root) if os.path.isdir(root) else []
-            raise ExerciseError("no exercise {!r} in {}; known: {}".format(name, root, ", ".join(known) or "none"))
+            if not os.path.isdir(root):
+                raise ExerciseError("no exercise {!r}: {} is not a folder (pass --exercises DIR or set "
+                                    "MMLAB_EXERCISES)".format(name, root))
+            raise ExerciseError("no exercise {!r} in {}; known: {}".format(name, root,
+                                                                      ", ".join(list_exercises(root)) or "none"))
     return Exercise(name, folder, hidden_dir)
