@@ -5,6 +5,7 @@ import numpy as np
 
 from mmlab.control import backstepping
 from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, random_inputs
+from mmlab.model import base
 from mmlab.model.base import compose_pose
 from mmlab.sim.reference import circle
 
@@ -96,18 +97,6 @@ def command_random(student):
     _command_cases(student, cases)
 
 
-def _drive(pose, v, omega, dt):
-    """The kinematic base moved for dt at the held (v, omega): the exact arc (or segment)."""
-    x, y, theta = pose
-    if abs(omega) > 1e-9:
-        x += v / omega * (math.sin(theta + omega * dt) - math.sin(theta))
-        y -= v / omega * (math.cos(theta + omega * dt) - math.cos(theta))
-    else:
-        x += v * dt * math.cos(theta + 0.5 * omega * dt)
-        y += v * dt * math.sin(theta + 0.5 * omega * dt)
-    return [x, y, theta + omega * dt]
-
-
 @check("closed loop: from an offset start onto the 1 m circle, within 2 mm and 0.002 rad after 10 s", points=3,
        time_limit=10.0,
        hint="the check drives the base with your command every 0.02 s; if the base drifts away or circles, "
@@ -144,7 +133,7 @@ def closed_loop(student):
         command = as_array(student.kanayama_command(error.tolist(), ref_velocity[k], GAINS), (2,), call)
         expect(np.all(np.isfinite(command)), "{} returned {}, which is not finite (t = {:.2f} s)".format(
             call, command.tolist(), t[k]))
-        pose = _drive(pose, float(command[0]), float(command[1]), DT)
+        pose = base.arc_step(pose, float(command[0]), float(command[1]), DT)
     final = backstepping.tracking_error(pose, ref_pose[-1])
     summary = "start {:.3g} m off; at {:g} s: position error {:.3g} m, heading error {:.3g} rad".format(
         start, DURATION, math.hypot(final[0], final[1]), abs(float(final[2])))

@@ -5,6 +5,7 @@ import numpy as np
 
 from mmlab.control import resolved_rate
 from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, finite_number, random_inputs
+from mmlab.model import base
 from mmlab.model.arm import manipulability_max
 from mmlab.params import preset
 from mmlab.sim.ee_reference import smooth_curve
@@ -154,15 +155,7 @@ def split_properties(student):
 
 def _move(q, rates, dt):
     """The whole robot moved for dt at the held rates: the base on its exact arc, the joints at their rates."""
-    x, y, theta = q[0], q[1], q[2]
-    v, omega = rates[0], rates[1]
-    if abs(omega) > 1e-9:
-        x += v / omega * (math.sin(theta + omega * dt) - math.sin(theta))
-        y -= v / omega * (math.cos(theta + omega * dt) - math.cos(theta))
-    else:
-        x += v * dt * math.cos(theta + 0.5 * omega * dt)
-        y += v * dt * math.sin(theta + 0.5 * omega * dt)
-    return [x, y, theta + omega * dt] + [q[3 + i] + rates[2 + i] * dt for i in range(3)]
+    return base.arc_step(q[:3], rates[0], rates[1], dt) + [q[3 + i] + rates[2 + i] * dt for i in range(3)]
 
 
 @check("closed loop: the end effector on the Case I curve from 4 cm off, within 1 mm after 4 s", points=3,

@@ -72,3 +72,19 @@ def test_bad_arguments_name_the_argument(call, name):
     with pytest.raises(ValueError) as info:
         call()
     assert str(info.value).startswith(name + ":")
+
+
+def test_arc_step_is_the_exact_solution_of_the_pose_rate():
+    """Held (v, omega): the arc agrees with a fine RK4 integration of pose_rate, and with a straight line at omega = 0."""
+    from mmlab.model.base import arc_step, pose_rate
+    pose, v, omega, dt = np.array([0.3, -0.2, 2.5]), 0.4, -0.7, 1.3
+    state = pose.copy()
+    h = dt / 2000
+    for _ in range(2000):
+        k1 = pose_rate(state, [v, omega])
+        k2 = pose_rate(state + 0.5 * h * k1, [v, omega])
+        k3 = pose_rate(state + 0.5 * h * k2, [v, omega])
+        k4 = pose_rate(state + h * k3, [v, omega])
+        state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    assert np.allclose(arc_step(pose.tolist(), v, omega, dt), state, atol=1e-12)
+    assert np.allclose(arc_step([1.0, 2.0, 0.5], 0.2, 0.0, 3.0), [1.0 + 0.6 * np.cos(0.5), 2.0 + 0.6 * np.sin(0.5), 0.5])

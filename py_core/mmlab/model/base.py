@@ -18,6 +18,8 @@ always the full distance between the track centre lines (0.3 m, Table 8.1).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ._arrays import as_float_array, check_positive, stack_last
@@ -128,3 +130,21 @@ def compose_pose(pose, offset):
     x = pose[..., 0] + c * offset[..., 0] - s * offset[..., 1]
     y = pose[..., 1] + s * offset[..., 0] + c * offset[..., 1]
     return stack_last(x, y, theta + offset[..., 2])
+
+
+def arc_step(pose, v, omega, dt):
+    """The pose after ``dt`` [s] at a held body velocity (v [m/s], omega [rad/s]): the exact solution of
+    ``qdot = S(q) nu`` (an arc of radius v / omega, or a straight segment when omega is 0).
+
+    ``x += (v/omega) (sin(theta + omega dt) - sin theta)``, ``y -= (v/omega) (cos(theta + omega dt) - cos theta)``,
+    ``theta += omega dt``.  One pose as a list [m, m, rad]; for checks and sampled-control loops, where the
+    command is held between samples (zero-order hold).
+    """
+    x, y, theta = float(pose[0]), float(pose[1]), float(pose[2])
+    if abs(omega) > 1e-9:
+        x += v / omega * (math.sin(theta + omega * dt) - math.sin(theta))
+        y -= v / omega * (math.cos(theta + omega * dt) - math.cos(theta))
+    else:  # the arc's limit, to second order in omega dt
+        x += v * dt * math.cos(theta + 0.5 * omega * dt)
+        y += v * dt * math.sin(theta + 0.5 * omega * dt)
+    return [x, y, theta + omega * dt]
