@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from mmlab.grading import as_array, call_text, check, expect_close, random_inputs
+from mmlab.grading import as_array, call_text, central_differences, check, expect_close, random_inputs
 from mmlab.model import arm
 from mmlab.params import preset
 
@@ -37,8 +37,6 @@ def _random_cases(seed, count):
 @check("dh_transform: identity, the four elementary motions, Table 4.2 row 1 and 20 random parameter sets",
        points=2, hint="Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha): the origin is (a cos theta, a sin theta, d) "
                       "and the twist alpha rotates the second and third columns about the new x axis")
-
-
 def dh_transform_values(student):
     cases = [(0.0, 0.0, 0.0, 0.0), (PI / 2, 0.0, 0.0, 0.0), (0.0, 0.3, 0.0, 0.0), (0.0, 0.0, 0.2, 0.0),
              (0.0, 0.0, 0.0, PI / 2), (0.4, THESIS.l1, 0.0, PI / 2)]
@@ -52,8 +50,6 @@ def dh_transform_values(student):
 @check("arm_position: stretched, turned, raised, bent, folded and the digest's test pose (thesis lengths)",
        points=2, hint="the forearm's angle to the horizontal is q2 + q3: px = cos q1 (l2 cos q2 + l3 cos(q2 + q3)) "
                       "(eq. 4.20 prints cos q3 there); pz starts at the shoulder height l1")
-
-
 def arm_position_fixed(student):
     for pose in POSES:
         expect_close(student.arm_position(pose, LENGTHS), arm.arm_position(pose, THESIS),
@@ -62,8 +58,6 @@ def arm_position_fixed(student):
 
 @check("arm_position: 30 random configurations and link lengths", points=1,
        hint="use the link_lengths you are given, all three: l1 only shifts pz, l2 and l3 set the reach")
-
-
 def arm_position_random(student):
     for angles, lengths in _random_cases(31, 30):
         expect_close(student.arm_position(angles, lengths), arm.arm_position(angles, _params(lengths)),
@@ -73,8 +67,6 @@ def arm_position_random(student):
 @check("the origin of your DH chain 0T1 1T2 2T3 (Table 4.2) is your arm_position", points=1,
        hint="row 1 of Table 4.2 is (alpha, a, d, theta) = (pi/2, 0, l1, q1), rows 2 and 3 are (0, l2, 0, q2) and "
             "(0, l3, 0, q3); the last column of the product is the end-effector position")
-
-
 def dh_chain_matches_position(student):
     cases = [(pose, LENGTHS) for pose in POSES[3:6]] + _random_cases(41, 5)
     for angles, lengths in cases:
@@ -95,8 +87,6 @@ def dh_chain_matches_position(student):
 @check("arm_jacobian: the fixed poses (stretched, shoulder-singular ...) and 20 random cases",
        points=2, hint="column 1 is d/dq1 = (-py, px, 0); column 2 is (-cos q1 zeta, -sin q1 zeta, rho) with "
                       "zeta = l2 sin q2 + l3 sin(q2 + q3), a plus sign where eq. 4.22 prints a minus")
-
-
 def arm_jacobian_values(student):
     cases = [(pose, LENGTHS) for pose in POSES] + _random_cases(51, 20)
     for angles, lengths in cases:
@@ -107,20 +97,10 @@ def arm_jacobian_values(student):
 @check("arm_jacobian agrees with central differences of your own arm_position", points=2,
        hint="J[i][j] = d p_i / d q_j: row i is a coordinate of the position, column j a joint; compare "
             "(arm_position(q + h e_j) - arm_position(q - h e_j)) / 2h with column j")
-
-
 def jacobian_is_derivative(student):
     cases = [(POSES[5], LENGTHS), (POSES[6], LENGTHS)] + _random_cases(61, 6)
     for angles, lengths in cases:
-        columns = []
-        for j in range(3):
-            plus, minus = list(angles), list(angles)
-            plus[j] += FD_STEP
-            minus[j] -= FD_STEP
-            p_plus = as_array(student.arm_position(plus, lengths), (3,), call_text("arm_position", plus, lengths))
-            p_minus = as_array(student.arm_position(minus, lengths), (3,), call_text("arm_position", minus, lengths))
-            columns.append((p_plus - p_minus) / (2.0 * FD_STEP))
-        numeric = np.stack(columns, axis=-1)
+        numeric = central_differences(student.arm_position, "arm_position", angles, FD_STEP, lengths)
         expect_close(student.arm_jacobian(angles, lengths), numeric,
                      "{}, compared with central differences of your arm_position (step {:g} rad),".format(
                          call_text("arm_jacobian", angles, lengths), FD_STEP), rtol=0.0, atol=1e-6,

@@ -59,8 +59,6 @@ def _w(student, angles, lengths):
        "formula fails", points=2,
        hint="w = |det J| = l2 l3 |sin q3| |l2 cos q2 + l3 cos(q2 + q3)|: sin q3, not the cos q3 the thesis prints; "
             "if you take sqrt(det(J J^T)), clip the determinant at 0 (it rounds below 0 at singular poses)")
-
-
 def manipulability_fixed(student):
     _, q3_best, q2_best = arm.manipulability_max(THESIS.l2, THESIS.l3)  # note the order: (w, q3, q2)
     poses = [[PI / 4, PI / 6, -PI / 3],  # digest 9: det J = 0.012 m^3
@@ -76,8 +74,6 @@ def manipulability_fixed(student):
 
 @check("manipulability: 40 random configurations and link lengths", points=1,
        hint="use l2 and l3 from link_lengths (l1 does not enter), and return one number, not the Jacobian")
-
-
 def manipulability_random(student):
     for angles, lengths in zip(_random_angles(71, 40), _random_lengths(72, 40)):
         got, call = _w(student, angles, lengths)
@@ -88,8 +84,6 @@ def manipulability_random(student):
        "angle does not change it", points=2,
        hint="w has two factors: sin q3 (zero when the arm is stretched or folded) and the reach "
             "l2 cos q2 + l3 cos(q2 + q3) (zero when the end effector is on the waist axis); q1 enters neither")
-
-
 def zero_exactly_on_singular_sets(student):
     lengths_list = [LENGTHS] + _random_lengths(81, 7)
     angles_list = _random_angles(82, 8)
@@ -117,8 +111,6 @@ def zero_exactly_on_singular_sets(student):
 @check("singularity: stretched, folded, pointing up, end effector on the waist axis, and near misses", points=2,
        hint="elbow: |sin q3| <= tolerance; shoulder: |l2 cos q2 + l3 cos(q2 + q3)| <= tolerance (l2 + l3); "
             "'both' when both hold (a folded arm with l2 = l3 puts the end effector on the waist axis too)")
-
-
 def singularity_fixed(student):
     cases = [([0.0, 0.0, 0.0], LENGTHS, 1e-9),  # stretched: elbow
              ([0.3, 0.2, PI], [0.06, 0.2, 0.3], 1e-9),  # folded, l2 != l3: elbow
@@ -146,8 +138,6 @@ def _expect_kind(student, angles, lengths, tolerance):
 
 @check("singularity: 40 configurations near and away from the singular sets, at two tolerances", points=1,
        hint="compare |sin q3| with the tolerance itself, but the reach with tolerance (l2 + l3): it is a length")
-
-
 def singularity_random(student):
     angles_list, lengths_list = _random_angles(91, 40), _random_lengths(92, 40)
     offsets = np.round(random_inputs(93, 40, [-0.08], [0.08]), 4)[:, 0].tolist()
@@ -168,8 +158,6 @@ def singularity_random(student):
 @check("max_manipulability: the largest w, and a configuration where the lab's w reaches it", points=2,
        hint="at the best q2 the reach is sqrt(l2^2 + l3^2 + 2 l2 l3 c) with c = cos q3; maximise "
             "(1 - c^2)(l2^2 + l3^2 + 2 l2 l3 c) over c, then choose q2 so that the reach is that long")
-
-
 def max_manipulability_values(student):
     for lengths in [LENGTHS, [0.06, 0.3, 0.15], [0.1, 0.12, 0.45]] + _random_lengths(101, 4):
         call = _call("max_manipulability", lengths)

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from mmlab.grading import as_array, call_text, check, expect, expect_close, random_inputs
+from mmlab.grading import as_array, call_text, central_differences, check, expect, expect_close, random_inputs
 from mmlab.model import dynamics, kinematics
 from mmlab.params import preset
 
@@ -47,8 +47,6 @@ def _fixed_cases():
        "(thesis geometry)", points=2,
        hint="the arm's azimuth in the world is theta + q1; the arm base is arm_offset ahead of the axle midpoint "
             "along the heading, and z_e starts at platform_height + l1")
-
-
 def ee_position_fixed(student):
     for q, geometry in _fixed_cases():
         expect_close(student.ee_position(q, geometry), kinematics.ee_position(q, THESIS),
@@ -57,8 +55,6 @@ def ee_position_fixed(student):
 
 @check("ee_position: 30 random configurations and geometries", points=2,
        hint="read every length from the geometry dict (arm_offset, platform_height, l1, l2, l3); none is fixed")
-
-
 def ee_position_random(student):
     for q, geometry in _random_cases(111, 30):
         expect_close(student.ee_position(q, geometry), kinematics.ee_position(q, _params(geometry)),
@@ -68,8 +64,6 @@ def ee_position_random(student):
 @check("ee_jacobian: the named configurations and 20 random ones, against eq. 4.27", points=2,
        hint="the theta column holds both swings: -d sin(theta) - rho sin(theta + q1) in x, "
             "d cos(theta) + rho cos(theta + q1) in y; the q1 column only the arm's")
-
-
 def ee_jacobian_values(student):
     for q, geometry in _fixed_cases() + _random_cases(121, 20):
         expect_close(student.ee_jacobian(q, geometry), kinematics.ee_jacobian(q, _params(geometry)),
@@ -79,20 +73,11 @@ def ee_jacobian_values(student):
 @check("ee_jacobian: central differences of your own ee_position; no base or waist motion lifts the end effector",
        points=1, hint="column j of J_v is the derivative of ee_position along q_j; row z_e has zeros in the "
                       "x, y, theta and q1 columns")
-
-
 def ee_jacobian_is_derivative(student):
     for q, geometry in [(POSES[4], GEOMETRY)] + _random_cases(131, 5):
-        columns = []
-        for j in range(6):
-            plus, minus = list(q), list(q)
-            plus[j] += STEP
-            minus[j] -= STEP
-            p_plus = as_array(student.ee_position(plus, geometry), (3,), call_text("ee_position", plus, geometry))
-            p_minus = as_array(student.ee_position(minus, geometry), (3,), call_text("ee_position", minus, geometry))
-            columns.append((p_plus - p_minus) / (2.0 * STEP))
+        numeric = central_differences(student.ee_position, "ee_position", q, STEP, geometry)
         call = call_text("ee_jacobian", q, geometry)
-        jac = expect_close(student.ee_jacobian(q, geometry), np.stack(columns, axis=-1),
+        jac = expect_close(student.ee_jacobian(q, geometry), numeric,
                            call + ", compared with central differences of your ee_position (step {:g}),".format(STEP),
                            rtol=0.0, atol=1e-6, labels=(ROWS, Q_COLUMNS))
         expect(np.all(np.abs(jac[2, :4]) <= 1e-12),
@@ -103,8 +88,6 @@ def ee_jacobian_is_derivative(student):
 @check("task_jacobian: J_v S on the named configurations and 20 random ones", points=2,
        hint="S maps nu = [v, omega, dq1, dq2, dq3] to qdot: the v column of J_v S is cos(theta) times J_v's x "
             "column plus sin(theta) times its y column, the others are J_v's theta, q1, q2, q3 columns")
-
-
 def task_jacobian_values(student):
     for q, geometry in _fixed_cases() + _random_cases(141, 20):
         expect_close(student.task_jacobian(q, geometry), kinematics.task_jacobian(q, _params(geometry)),
@@ -114,8 +97,6 @@ def task_jacobian_values(student):
 @check("task_jacobian predicts the end effector's velocity when the robot drives with nu", points=1,
        hint="move the robot along qdot = S(q) nu: the end effector moves at J_v S nu; a forward speed v alone "
             "moves it along the heading, never sideways")
-
-
 def task_jacobian_predicts_motion(student):
     cases = _random_cases(151, 8)
     speeds = np.round(random_inputs(152, 8, [-1.0, -2.0, -1.0, -1.0, -1.0], [1.0, 2.0, 1.0, 1.0, 1.0]), 4).tolist()

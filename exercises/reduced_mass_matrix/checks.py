@@ -84,8 +84,6 @@ def _kinetic_energy(q, nu, params):
 @check("nullspace: S(q) on the named and 20 random configurations; A(q) S(q) = 0", points=1,
        hint="qdot = S nu with nu = [v, omega, dq1, dq2, dq3]: xdot = v cos(theta), ydot = v sin(theta), "
             "thetadot = omega, and the joint rates pass through; the track rates do not appear")
-
-
 def nullspace_values(student):
     for q in POSES + _random_q(161, 20):
         got, call = _matrix(student, "nullspace", q, None, (6, 5))
@@ -99,8 +97,6 @@ def nullspace_values(student):
        points=2, hint="M = sum_i m_i J_i^T J_i + M_rot with m_base and m1 at the arm base (arm_offset ahead of the "
                       "axle), m2 at the elbow, m3 at the end effector; keep the vertical velocities of m2 and m3 "
                       "(eq. 5.48 drops them in M55, M56, M66)")
-
-
 def mass_matrix_fixed(student):
     for params in (THESIS, UGV):
         for q in POSES:
@@ -111,8 +107,6 @@ def mass_matrix_fixed(student):
 @check("mass_matrix: 20 random configurations and parameter sets", points=2,
        hint="read every mass, inertia and length from params; the link-1 inertia I1 turns with theta + q1 only, "
             "I2 also with q2, I3 also with q2 + q3")
-
-
 def mass_matrix_random(student):
     for q, params in zip(_random_q(171, 20), _random_params(172, 20)):
         got, call = _matrix(student, "mass_matrix", q, params, (6, 6))
@@ -122,8 +116,6 @@ def mass_matrix_random(student):
 @check("reduced_mass_matrix: S^T M S on the named configurations (both presets) and 20 random cases", points=2,
        hint="Mbar = S^T M S is 5x5 in nu = [v, omega, dq1, dq2, dq3]: its v row and column come from "
             "cos(theta) times M's x entries plus sin(theta) times its y entries; Mbar[0][0] is the total mass")
-
-
 def reduced_values(student):
     zero = np.zeros(5)
     cases = [(q, p) for p in (THESIS, UGV) for q in POSES] + list(zip(_random_q(181, 20), _random_params(182, 20)))
@@ -135,8 +127,6 @@ def reduced_values(student):
 @check("reduced_mass_matrix: symmetric, positive definite, and nu^T Mbar nu / 2 is the robot's kinetic energy",
        points=2, hint="T = sum_i m_i |v_i|^2 / 2 plus the rotational terms; with qdot = S nu this is "
                       "nu^T (S^T M S) nu / 2: check that each mass's velocity is J_i S nu, vertical part included")
-
-
 def reduced_energy(student):
     cases = [(POSES[1], THESIS), (POSES[3], THESIS)] + list(zip(_random_q(191, 6), _random_params(192, 6)))
     speeds = np.round(random_inputs(193, len(cases), [-1.0, -2.0, -2.0, -2.0, -2.0], [1.0, 2.0, 2.0, 2.0, 2.0]), 4)
@@ -157,8 +147,6 @@ def reduced_energy(student):
 
 @check("reduced_mass_matrix does not depend on where the base stands or which way it faces", points=1,
        hint="M(q) changes with theta, but S^T M S does not: in nu the base's motion is described in its own frame")
-
-
 def reduced_is_invariant(student):
     arms = np.round(random_inputs(201, 3, [-PI] * 3, [PI] * 3), 4).tolist()
     places = np.round(random_inputs(202, 4, [-3.0, -3.0, -PI], [3.0, 3.0, PI]), 4).tolist()

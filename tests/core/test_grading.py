@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from mmlab.grading import LocalStudent, load_exercise, run_checks
-from mmlab.grading.checks import CheckFailed, expect_close
+from mmlab.grading.checks import CheckFailed, central_differences, expect_close
 from mmlab.grading.exercise import default_root, list_exercises
 from mmlab.grading.grade import grade_file
 from mmlab.grading.page import check_request
@@ -73,6 +73,16 @@ def test_expect_close_names_the_call_the_expected_and_the_returned_values():
     with pytest.raises(CheckFailed) as error:
         expect_close([1.0], [1.0, 2.0], "g()")
     assert "shape" in str(error.value)
+
+
+def test_central_differences_give_the_jacobian_of_the_students_function():
+    student = LocalStudent("import math\n\ndef f(x, a):\n    return [a * x[0] * x[1], math.sin(x[1])]\n")
+    jacobian = central_differences(student.f, "f", [0.5, 0.3], 1e-6, 2.0)
+    assert np.allclose(jacobian, [[2.0 * 0.3, 2.0 * 0.5], [0.0, np.cos(0.3)]], atol=1e-9)
+    bad = LocalStudent("def f(x, a):\n    return [0.0] * (2 if x[0] > 0.5 else 3)\n")
+    with pytest.raises(CheckFailed) as error:
+        central_differences(bad.f, "f", [0.5, 0.3], 1e-6, 2.0)
+    assert "shape" in str(error.value) and "f([0.499999" in str(error.value)
 
 
 # --- every exercise: the solution full marks, the starter zero, both ways

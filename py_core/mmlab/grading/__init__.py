@@ -7,12 +7,12 @@
 - :mod:`.runner`: running checks, and Gradescope's results.json;
 - :mod:`.page`: the worker's entry for the page's exercise widget.
 """
-from .checks import (Check, CheckFailed, StudentError, as_array, call_text, check, expect, expect_close,
-                     finite_number, random_inputs)
+from .checks import (Check, CheckFailed, StudentError, as_array, call_text, central_differences, check, expect,
+                     expect_close, finite_number, random_inputs)
 from .exercise import Exercise, ExerciseError, list_exercises, load_exercise
 from .runner import CheckResult, results_json, run_checks
 from .student import LocalStudent
 
-__all__ = ["Check", "CheckFailed", "StudentError", "as_array", "call_text", "check", "expect", "expect_close",
-           "finite_number", "random_inputs", "Exercise", "ExerciseError", "list_exercises", "load_exercise",
-           "CheckResult", "results_json", "run_checks", "LocalStudent"]
+__all__ = ["Check", "CheckFailed", "StudentError", "as_array", "call_text", "central_differences", "check",
+           "expect", "expect_close", "finite_number", "random_inputs", "Exercise", "ExerciseError",
+           "list_exercises", "load_exercise", "CheckResult", "results_json", "run_checks", "LocalStudent"]

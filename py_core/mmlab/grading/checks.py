@@ -137,6 +137,26 @@ def call_text(name, *args, **kwargs):
     return "{}({})".format(name, ", ".join(parts))
 
 
+def central_differences(student_function, name, x, step, *rest):
+    """The Jacobian of the student's ``name(x, *rest)`` at ``x`` by central differences: (m, n).
+
+    Column j is ``(f(x + step e_j) - f(x - step e_j)) / (2 step)``; each call's answer must be an
+    array of the same shape (CheckFailed names the call otherwise).  For checks that hold a
+    student's Jacobian against the derivative of the student's own function.
+    """
+    x = [float(v) for v in x]
+    columns, shape = [], None
+    for j in range(len(x)):
+        plus, minus = list(x), list(x)
+        plus[j] += step
+        minus[j] -= step
+        ahead = as_array(student_function(plus, *rest), shape, call_text(name, plus, *rest))
+        shape = ahead.shape
+        behind = as_array(student_function(minus, *rest), shape, call_text(name, minus, *rest))
+        columns.append((ahead - behind) / (2.0 * step))
+    return np.stack(columns, axis=-1)
+
+
 def random_inputs(seed, count, low, high):
     """``count`` uniform draws in [low, high] per component (a seeded generator: the same in every run)."""
     generator = np.random.RandomState(seed)
