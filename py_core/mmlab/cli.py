@@ -148,17 +148,25 @@ def cmd_run(args):
 
 
 def cmd_validate(args):
-    status = 0
+    """Every file is reported, whatever happens to another: 2 if any is invalid, else 1 if one hit a bug."""
+    from .scenarios.limits import cut, one_line
+
+    invalid = internal = False
     for name in args.files:
         try:
             scenario = load_file(name)
         except ScenarioError as error:
             _report(error)
-            status = EXIT_INVALID
+            invalid = True
+            continue
+        except Exception as error:  # a bug: say so for this file, and go on with the others
+            print("mmlab validate: {}: internal error: {}: {}".format(one_line(name), type(error).__name__,
+                                                                      one_line(cut(str(error), 200))), file=sys.stderr)
+            internal = True
             continue
         _warn(scenario)
-        print("{}: valid {} scenario".format(name, scenario.kind))
-    return status
+        print("{}: valid {} scenario".format(one_line(name), scenario.kind))
+    return EXIT_INVALID if invalid else 1 if internal else 0
 
 
 def cmd_schema(args):

@@ -137,12 +137,13 @@ def test_c14_an_unreachable_path_stays_bounded():
 
 
 def test_variant_b_backstepping_base_channels_track(tmp_path):
+    (tmp_path / CASE_I.name).write_bytes(CASE_I.read_bytes())  # extends names a file in the variant's folder
     variant = tmp_path / "variant_b.yaml"
     variant.write_text("extends: {}\ntitle: Variant B\nchanges:\n  controller.base_channels: backstepping\n"
                        "  controller.gains:\n"
                        "    K1: {{value: 2.0, source: assumed, why: test}}\n"
                        "    K2: {{value: 4.0, source: assumed, why: test}}\n"
-                       "    K3: {{value: 4.0, source: assumed, why: test}}\n".format(CASE_I))
+                       "    K3: {{value: 4.0, source: assumed, why: test}}\n".format(CASE_I.name))
     m = run(load_file(variant)).metrics
     assert not m["diverged"] and m["ee_error_rms_after_transient"] < 0.01
 

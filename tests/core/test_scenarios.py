@@ -189,9 +189,11 @@ def test_a_variant_file_extends_its_parent_with_named_changes(tmp_path):
     assert variant.values["title"] != parent.values["title"]
     assert variant.provenance["initial_offset.along"]["source"] == "assumed"
     assert "extends" not in variant.raw  # the page gets the resolved scenario
+    # extends names a file in the variant's folder (or below it), never an absolute path
+    (tmp_path / "base_smc_cmac_circle.yaml").write_bytes((SCENARIOS / "base_smc_cmac_circle.yaml").read_bytes())
     bad = tmp_path / "bad.yaml"
-    bad.write_text("extends: {}\ntitle: x\nchanges:\n  controller.gains.K9: {{value: 1.0, source: assumed, why: x}}\n"
-                   .format(SCENARIOS / "base_smc_cmac_circle.yaml"))
+    bad.write_text("extends: base_smc_cmac_circle.yaml\ntitle: x\nchanges:\n"
+                   "  controller.gains.K9: {value: 1.0, source: assumed, why: x}\n")
     with pytest.raises(ScenarioError) as caught:
         load_file(bad)
     assert caught.value.problems[0].path == "changes.controller.gains.K9"

@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import math
 
+from .limits import MAX_INT, MAX_SHOWN, cut, integer_size, one_line
+
 SOURCES = ("thesis", "paper", "assumed")
 PROVENANCE_KEYS = ("value", "source", "ref", "why", "note")
 
@@ -27,42 +29,115 @@ PROVENANCE_KEYS = ("value", "source", "ref", "why", "note")
 class Problem(object):
     """One thing wrong with a scenario: where (dotted field path), the value found, and what is allowed."""
 
-    def __init__(self, path, value, message, missing=False):
+    def __init__(self, path, value, message, missing=False, shown=None):
         self.path = path
         self.value = value
         self.message = message
         self.missing = missing
+        self.shown = shown  # what to print instead of the value (e.g. "(twice)" for a repeated field)
 
     def format(self, filename=None):
         """``file: field.path: value: what is allowed``; a missing field shows ``(missing)``.
 
         A problem with the file as a whole (unreadable, not YAML) has no
-        path and shows ``file: message``.
+        path and shows ``file: message``.  The value is quoted cut short, and
+        nothing unprintable is printed (a file name or a field name may hold anything).
         """
-        parts = [filename] if filename else []
+        parts = [one_line(str(filename))] if filename else []
         if self.path:
-            parts.append(self.path)
-            parts.append("(missing)" if self.missing else _show(self.value))
-        parts.append(self.message)
+            parts.append(one_line(cut(self.path, 4 * MAX_SHOWN)))
+            if self.missing:
+                parts.append("(missing)")
+            else:
+                parts.append(one_line(self.shown) if self.shown is not None else _show(self.value))
+        parts.append(one_line(self.message))
         return ": ".join(parts)
 
     def as_dict(self):
-        return {"path": self.path, "value": None if self.missing else _jsonable(self.value),
-                "message": self.message}
+        return {"path": cut(self.path, 4 * MAX_SHOWN),
+                "value": None if self.missing else self.shown if self.shown is not None else _jsonable(self.value),
+                "message": one_line(self.message)}
 
     def __repr__(self):
         return "Problem({})".format(self.format())
 
 
-def _show(value):
-    text = repr(value) if not isinstance(value, str) else '"{}"'.format(value)
-    return text if len(text) <= 80 else text[:77] + "..."
+def _show(value, limit=MAX_SHOWN):
+    """``value`` for a message, at most about ``limit`` characters whatever its size.
+
+    Never calls repr() on the whole value: a mapping of a million fields, or one that
+    shares its parts (a YAML alias bomb), costs no more than a short one.
+    """
+    if isinstance(value, str):
+        if len(value) > limit:
+            return '"{}..." ({} characters)'.format(one_line(value[:limit]), len(value))
+        return '"{}"'.format(one_line(value))
+    if isinstance(value, (dict, list, tuple)):
+        return _show_container(value, limit)
+    return _show_leaf(value, limit)
+
+
+def _show_leaf(value, limit):
+    if isinstance(value, bool) or value is None or isinstance(value, float):
+        return repr(value)
+    if isinstance(value, int):
+        return repr(value) if abs(value) <= MAX_INT else "(a {} whole number)".format(integer_size(value))
+    if isinstance(value, str):
+        return repr(value[:limit]) + ("..." if len(value) > limit else "")  # repr escapes the unprintable
+    return "(a {} value)".format(one_line(type(value).__name__)[:limit])
+
+
+class _Full(Exception):
+    pass
+
+
+def _show_container(value, limit):
+    """A Python-like rendering of a mapping or list, stopped once it passes ``limit`` characters."""
+    pieces = []
+    used = [0]
+
+    def put(text):
+        pieces.append(text)
+        used[0] += len(text)
+        if used[0] > limit:
+            raise _Full()
+
+    def walk(node):
+        if isinstance(node, dict):
+            put("{")
+            for i, (key, item) in enumerate(node.items()):
+                put(", " if i else "")
+                put(_show_leaf(key, limit) + ": ")
+                walk(item)
+            put("}")
+        elif isinstance(node, (list, tuple)):
+            put("[")
+            for i, item in enumerate(node):
+                put(", " if i else "")
+                walk(item)
+            put("]")
+        else:
+            put(_show_leaf(node, limit))
+
+    try:
+        walk(value)  # recursion is bounded too: each level puts at least one character
+        return "".join(pieces)
+    except _Full:
+        size = "a mapping of {} fields" if isinstance(value, dict) else "a list of {} items"
+        return "".join(pieces)[:limit] + "... (" + size.format(len(value)) + ")"
 
 
 def _jsonable(value):
-    if isinstance(value, (str, int, float, bool)) or value is None:
+    """``value`` for the page (JSON): plain values as they are, anything large or odd as its short text."""
+    if isinstance(value, str):
+        return value if len(value) <= MAX_SHOWN else value[:MAX_SHOWN] + "..."
+    if isinstance(value, bool) or value is None:
         return value
-    return repr(value)
+    if isinstance(value, float) and math.isfinite(value):
+        return value
+    if isinstance(value, int) and abs(value) <= MAX_INT:
+        return value
+    return _show(value)  # nan and inf are not JSON; large numbers, mappings and lists are cut short
 
 
 def _is_number(value):
@@ -98,7 +173,8 @@ class Quantity(object):
 
     def check_number(self, number):
         """None when ``number`` is allowed, otherwise what is allowed."""
-        if not _is_number(number) or not math.isfinite(number):
+        if not _is_number(number) or (isinstance(number, int) and abs(number) > MAX_INT) \
+                or not math.isfinite(number):  # an int beyond 2**53: math.isfinite would overflow
             return "must be a finite number {}".format(self.range_text())
         low_bad = self.minimum is not None and (
             number <= self.minimum if self.exclusive_minimum else number < self.minimum)
@@ -200,6 +276,8 @@ def _nonempty_text(value):
 
 
 def _num(x):
+    if isinstance(x, int) and abs(x) > MAX_INT:  # "{:g}" converts to float, which overflows
+        return "(a {} whole number)".format(integer_size(x))
     return "{:g}".format(x)
 
 
@@ -211,7 +289,7 @@ class Choice(object):
         self.doc = doc
 
     def validate(self, data, path, out):
-        if data not in self.options:
+        if not isinstance(data, str) or data not in self.options:
             out.problems.append(Problem(path, data, "must be one of: " + ", ".join(self.options)))
             return None
         return data
