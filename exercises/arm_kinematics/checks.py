@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from mmlab.grading import as_array, call_text, central_differences, check, expect_close, random_inputs
+from mmlab.grading import call_text, central_differences, check, expect_close, random_inputs
 from mmlab.model import arm
 from mmlab.params import preset
 
@@ -74,10 +74,11 @@ def dh_chain_matches_position(student):
         rows = [(q1, l1, 0.0, PI / 2), (q2, 0.0, l2, 0.0), (q3, 0.0, l3, 0.0)]
         chain = np.eye(4)
         for theta, d, a, alpha in rows:
-            call = call_text("dh_transform", theta, d, a, alpha)
-            chain = chain @ as_array(student.dh_transform(theta, d, a, alpha), (4, 4), call)
-        mine = as_array(student.arm_position(angles, lengths), (3,), call_text("arm_position", angles, lengths))
+            factor = expect_close(student.dh_transform(theta, d, a, alpha), arm.dh_transform(theta, d, a, alpha),
+                                  call_text("dh_transform", theta, d, a, alpha), labels=(DH_INDEX, DH_INDEX))
+            chain = chain @ factor
         want = arm.arm_position(angles, _params(lengths))
+        mine = expect_close(student.arm_position(angles, lengths), want, call_text("arm_position", angles, lengths))
         expect_close(chain[:3, 3], mine,
                      "the origin of your chain dh_transform(row 1) @ dh_transform(row 2) @ dh_transform(row 3) at "
                      "joint_angles={}, link_lengths={}, compared with your arm_position (the lab's position is {}),"
@@ -100,8 +101,12 @@ def arm_jacobian_values(student):
 def jacobian_is_derivative(student):
     cases = [(POSES[5], LENGTHS), (POSES[6], LENGTHS)] + _random_cases(61, 6)
     for angles, lengths in cases:
+        expect_close(student.arm_position(angles, lengths), arm.arm_position(angles, _params(lengths)),
+                     "{} (the function the check differentiates)".format(call_text("arm_position", angles, lengths)))
         numeric = central_differences(student.arm_position, "arm_position", angles, FD_STEP, lengths)
-        expect_close(student.arm_jacobian(angles, lengths), numeric,
-                     "{}, compared with central differences of your arm_position (step {:g} rad),".format(
-                         call_text("arm_jacobian", angles, lengths), FD_STEP), rtol=0.0, atol=1e-6,
+        call = call_text("arm_jacobian", angles, lengths)
+        jacobian = expect_close(student.arm_jacobian(angles, lengths), numeric,
+                                "{}, compared with central differences of your arm_position (step {:g} rad),".format(
+                                    call, FD_STEP), rtol=0.0, atol=1e-6, labels=(P_ROWS, Q_COLUMNS))
+        expect_close(jacobian, arm.arm_jacobian(angles, _params(lengths)), call, rtol=0.0, atol=1e-6,
                      labels=(P_ROWS, Q_COLUMNS))

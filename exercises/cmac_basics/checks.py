@@ -118,8 +118,12 @@ def output_and_update(student):
 
 
 def _drive_updates(student, net, x_list, target, rate, decay):
-    """Run the update rule over the inputs; the check keeps the weight memory. Returns the net."""
+    """Run the update rule over the inputs; the check keeps the weight memory. Returns the net.
+
+    Every step is held against Cmac.adapt on the same rows with this rate and decay (as output_and_update).
+    """
     limit = 1e6
+    lab = Cmac(net.config._replace(learning_rate=rate, decay=decay))  # scratch: adapt writes its rows here
     for k, x in enumerate(x_list):
         active = net.activate(x)
         rows = net.active_rows(active)
@@ -130,6 +134,8 @@ def _drive_updates(student, net, x_list, target, rate, decay):
         if not np.all(np.isfinite(new)) or np.max(np.abs(new)) > limit:
             raise CheckFailed("{} returned rows up to {:.3g}: the weights blew up (they should learn, not grow)".format(
                 call, float(np.max(np.abs(new)))))
+        lab.adapt(active, s, rows)
+        expect_close(new, lab.weights[active.addresses], call, rtol=1e-9, atol=1e-9)
         net.weights[active.addresses] = new
     return net
 

@@ -160,9 +160,9 @@ def _move(q, rates, dt):
 
 @check("closed loop: the end effector on the Case I curve from 4 cm off, within 1 mm after 4 s", points=3,
        time_limit=10.0,
-       hint="the check moves the robot with your split_rates and arm_share every 0.02 s; if the end effector "
-            "lags or drifts, the arm is not making up all that the base does not do (J nu must equal the asked "
-            "velocity)")
+       hint="the check moves the robot with your split_rates and arm_share (mu = min(w / w_max, 1)) every 0.02 s; "
+            "if the end effector lags or drifts, the arm is not making up all that the base does not do (J nu must "
+            "equal the asked velocity)")
 def closed_loop(student):
     steps = int(round(DURATION / DT))
     q = list(Q_START)
@@ -184,6 +184,8 @@ def closed_loop(student):
         wanted = [velocity[i] + EE_GAIN * (position[i] - ee[i]) for i in range(3)]
         call = call_text("arm_share", *(_shown(q[4:6]) + [ARM, W_MAX]))
         share = finite_number(student.arm_share(q[4], q[5], ARM, W_MAX), call)
+        expect_close(share, min(_reference_w(q[4], q[5]) / W_MAX, 1.0), "at t = {:.2f} s {}".format(t, call),
+                     rtol=1e-9, atol=1e-9)
         call = call_text("split_rates", _shown(q), JAC, _shown(wanted), _shown([share])[0], DAMPING, A)
         rates = as_array(student.split_rates(q, [list(row) for row in jac], wanted, share, DAMPING, A), (5,), call)
         expect(np.all(np.isfinite(rates)), "{} returned {}, which is not finite (t = {:.2f} s)".format(

@@ -75,6 +75,8 @@ def ee_jacobian_values(student):
                       "x, y, theta and q1 columns")
 def ee_jacobian_is_derivative(student):
     for q, geometry in [(POSES[4], GEOMETRY)] + _random_cases(131, 5):
+        expect_close(student.ee_position(q, geometry), kinematics.ee_position(q, _params(geometry)),
+                     "{} (the function the check differentiates)".format(call_text("ee_position", q, geometry)))
         numeric = central_differences(student.ee_position, "ee_position", q, STEP, geometry)
         call = call_text("ee_jacobian", q, geometry)
         jac = expect_close(student.ee_jacobian(q, geometry), numeric,
@@ -83,6 +85,8 @@ def ee_jacobian_is_derivative(student):
         expect(np.all(np.abs(jac[2, :4]) <= 1e-12),
                "{} has z_e row {}; its x, y, theta and q1 entries must be 0: driving, turning the base and turning "
                "the waist never lift the end effector".format(call, np.round(jac[2], 9).tolist()))
+        expect_close(jac, kinematics.ee_jacobian(q, _params(geometry)), call, rtol=0.0, atol=1e-6,
+                     labels=(ROWS, Q_COLUMNS))
 
 
 @check("task_jacobian: J_v S on the named configurations and 20 random ones", points=2,

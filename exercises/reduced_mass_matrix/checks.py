@@ -153,6 +153,7 @@ def reduced_is_invariant(student):
     for joints, params in zip(arms, [THESIS] + _random_params(203, 2)):
         q_ref = [0.0, 0.0, 0.0] + joints
         first, first_call = _matrix(student, "reduced_mass_matrix", q_ref, params, (5, 5))
+        expect_close(first, dynamics.reduced(q_ref, np.zeros(5), params)[0], first_call, labels=(NU_NAMES, NU_NAMES))
         for place in places:
             q = place + joints
             got, call = _matrix(student, "reduced_mass_matrix", q, params, (5, 5))

@@ -1,0 +1,258 @@
+"""Trivial submissions earn nothing: a check pays only for a correct answer.
+
+For every exercise (found with list_exercises, so a new one is covered without editing this file) the
+test builds submissions from the exercise's FUNCTIONS and the starter's signatures in which every
+function is trivial: it returns zeros, ones or an identity matrix of the shape the reference solution
+returns on the same call, the number 1.0 or 0.0, None, an empty list, one of its arguments, or the
+first answer it gave (forever).  Graded with LocalStudent and run_checks, each must score 0.
+
+"Mixed" submissions are the reference solution with one function made trivial: each must score below
+full marks, and no check that calls the trivial function may pay (a check that calls a function must
+judge what it returns).  SHORTCUTS holds exercise-specific wrong answers found in review (a function
+that returns the value one check looks for); they are held to the same two rules.
+
+Checks that compare a student's functions only with each other (a Jacobian with the differences of the
+student's own position, a matrix with itself at another place, a loop with the student's own share)
+fail this test unless they also hold the answers against the lab's reference.
+"""
+import inspect
+
+import pytest
+
+from mmlab.grading import LocalStudent, load_exercise, run_checks
+from mmlab.grading.exercise import list_exercises
+from mmlab.grading.student import load_source
+
+EXERCISES = list_exercises()
+
+# The runtime of a trivial submission: it loads the reference solution into a namespace of its own (so
+# that the solution's functions call each other, never the trivial ones) and shapes its answers on the
+# solution's.  The source is read from the exercise's solution.py when the test builds the submission.
+PRELUDE = '''
+import copy as _copy
+
+import numpy as _np
+
+_SOLUTION = {}
+exec(compile(_SOLUTION_SOURCE, "solution.py", "exec"), _SOLUTION)
+_FIRST = {}
+
+
+def _like(value, fill):
+    """value with every number replaced by fill (arrays keep their shape, lists their lengths)."""
+    if isinstance(value, bool) or isinstance(value, _np.bool_):
+        return bool(fill)
+    if isinstance(value, (int, float, _np.generic)):
+        return fill
+    if isinstance(value, _np.ndarray):
+        return _np.full(value.shape, fill, dtype=float)
+    if isinstance(value, (list, tuple)):
+        return [_like(item, fill) for item in value]
+    if isinstance(value, dict):
+        return dict((key, _like(item, fill)) for key, item in value.items())
+    if isinstance(value, str):
+        return ""
+    return None
+
+
+def _eye(value):
+    """An identity matrix for a square matrix (array or nested list), else zeros of value's shape."""
+    try:
+        array = _np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        return _like(value, 0.0)
+    if array.ndim == 2 and array.shape[0] == array.shape[1]:
+        return _np.eye(array.shape[0])
+    return _like(value, 0.0)
+
+
+def _answer(kind, name, args):
+    if kind == "none":
+        return None
+    if kind == "empty":
+        return []
+    if kind == "one":
+        return 1.0
+    if kind == "zero":
+        return 0.0
+    if kind.startswith("arg"):
+        return args[min(int(kind[3:]), len(args) - 1)]
+    if kind == "right":
+        return _SOLUTION[name](*args)
+    if kind == "first":
+        if name not in _FIRST:
+            _FIRST[name] = _SOLUTION[name](*_copy.deepcopy(args))
+        return _copy.deepcopy(_FIRST[name])
+    want = _SOLUTION[name](*_copy.deepcopy(args))
+    if kind == "zeros":
+        return _like(want, 0.0)
+    if kind == "ones":
+        return _like(want, 1.0)
+    if kind == "eye":
+        return _eye(want)
+    raise ValueError(kind)
+'''
+
+# kind: what the function returns.
+KINDS = {
+    "zeros": "zeros of the shape the reference solution returns on the same call",
+    "ones": "ones of the solution's shape (a constant)",
+    "eye": "an identity matrix where the solution returns a square matrix, else zeros",
+    "one": "the number 1.0",
+    "zero": "the number 0.0",
+    "none": "None",
+    "empty": "an empty list",
+    "first": "the solution's answer to the first call, for every call (a constant)",
+}
+
+
+# Wrong answers that know one check's target, found in review: exercise -> {function: (what, source)}.
+# The source replaces the function's trivial definition and may use the prelude's names (_np ...).
+SHORTCUTS = {
+    "cmac_basics": {
+        "update_rows": ("the fixed point phi_j s / (decay ||s||) that the persistent-s check names", """
+def update_rows(rows, basis, s, learning_rate, decay):
+    s = _np.asarray(s, dtype=float)
+    return _np.asarray(basis, dtype=float)[:, _np.newaxis] * s / (decay * _np.linalg.norm(s))
+"""),
+    },
+}
+
+
+class RecordingStudent(LocalStudent):
+    """A LocalStudent that notes which of the student's functions each check called."""
+
+    def __init__(self, source):
+        LocalStudent.__init__(self, source)
+        self.calls, self.current = {}, None
+
+    def _begin_check(self, check):
+        self.current = check.name
+        self.calls[check.name] = set()
+
+    def _call(self, name, args, kwargs):
+        self.calls[self.current].add(name)
+        return LocalStudent._call(self, name, args, kwargs)
+
+
+def _read(path):
+    with open(path, encoding="utf-8") as handle:
+        return handle.read()
+
+
+def _signatures(exercise):
+    """{function: [parameter names]} for the exercise's FUNCTIONS, from its starter."""
+    starter = load_source(exercise.starter, "starter.py")
+    found = {}
+    for name in exercise.functions:
+        function = getattr(starter, name, None)
+        assert callable(function), "{}: the starter has no function {} (FUNCTIONS names it)".format(
+            exercise.name, name)
+        found[name] = list(inspect.signature(function).parameters)
+    return found
+
+
+def _argument_kinds(signatures):
+    """arg0, arg1, ...: return the k-th argument (the last one when a function has fewer)."""
+    return ["arg{}".format(k) for k in range(max(len(p) for p in signatures.values()))]
+
+
+def _submission(exercise, kinds, replaced=None):
+    """Source of a submission whose function NAME returns what kinds[NAME] says (see _answer);
+    replaced: {NAME: source} defines those functions so instead."""
+    replaced = replaced or {}
+    lines = ["_SOLUTION_SOURCE = {!r}".format(_read(exercise.solution_path)), PRELUDE]
+    for name, parameters in _signatures(exercise).items():
+        listed = ", ".join(parameters)
+        if name in replaced:
+            lines.append(replaced[name])
+        else:
+            lines.append("\ndef {}({}):\n    return _answer({!r}, {!r}, [{}])\n".format(
+                name, listed, kinds[name], name, listed))
+    return "\n".join(lines)
+
+
+def _grade(exercise, kinds, replaced=None):
+    student = RecordingStudent(_submission(exercise, kinds, replaced))
+    results = run_checks(exercise.checks, student)
+    return sum(r.score for r in results), sum(r.points for r in results), results, student.calls
+
+
+def _describe(kind):
+    return KINDS.get(kind, "argument {}".format(kind[3:]))
+
+
+def _assert_costs_points(name, function, what, score, total, results, calls):
+    """The submission's one wrong function: at least one check calls it, and no check that does pays."""
+    callers = [r for r in results if function in calls[r.name]]
+    assert callers, "{}: no check calls {}".format(name, function)
+    paid = [(r.name, r.score) for r in callers if r.score]
+    assert not paid, "{}: with {} returning {}, checks that call it still paid (score {:g}/{:g}): {}".format(
+        name, function, what, score, total, paid)
+    assert score < total
+
+
+def _paid(results):
+    return [(r.name, r.score) for r in results if r.score]
+
+
+def _all_trivial_cases():
+    cases = []
+    for name in EXERCISES:
+        signatures = _signatures(load_exercise(name))
+        for kind in list(KINDS) + _argument_kinds(signatures):
+            cases.append(pytest.param(name, kind, id="{}-{}".format(name, kind)))
+    return cases
+
+
+def _mixed_cases():
+    cases = []
+    for name in EXERCISES:
+        signatures = _signatures(load_exercise(name))
+        for function, parameters in signatures.items():
+            for kind in list(KINDS) + ["arg{}".format(k) for k in range(len(parameters))]:
+                cases.append(pytest.param(name, function, kind, id="{}-{}-{}".format(name, function, kind)))
+    return cases
+
+
+def _shortcut_cases():
+    return [pytest.param(name, function, id="{}-{}".format(name, function))
+            for name in EXERCISES for function in sorted(SHORTCUTS.get(name, {}))]
+
+
+def test_the_wrapped_solution_scores_full_marks():
+    """The scaffolding itself: with every function answering as the solution, every exercise scores full."""
+    for name in EXERCISES:
+        exercise = load_exercise(name)
+        score, total, results, _ = _grade(exercise, {f: "right" for f in exercise.functions})
+        assert score == total > 0, (name, [(r.name, r.message) for r in results if not r.passed])
+
+
+@pytest.mark.parametrize("name, kind", _all_trivial_cases())
+def test_an_all_trivial_submission_scores_zero(name, kind):
+    exercise = load_exercise(name)
+    score, total, results, _ = _grade(exercise, {f: kind for f in exercise.functions})
+    assert score == 0, "{}: every function returning {} scored {:g}/{:g}; paid: {}".format(
+        name, _describe(kind), score, total, _paid(results))
+
+
+@pytest.mark.parametrize("name, function, kind", _mixed_cases())
+def test_one_trivial_function_costs_points(name, function, kind):
+    """The solution with one function trivial: below full marks, and no check that calls that function pays."""
+    exercise = load_exercise(name)
+    kinds = {f: "right" for f in exercise.functions}
+    kinds[function] = kind
+    score, total, results, calls = _grade(exercise, kinds)
+    _assert_costs_points(name, function, _describe(kind), score, total, results, calls)
+
+
+@pytest.mark.parametrize("name, function", _shortcut_cases())
+def test_a_shortcut_earns_nothing(name, function):
+    """A known shortcut scores 0 among trivial functions, and costs its checks among correct ones."""
+    exercise = load_exercise(name)
+    what, source = SHORTCUTS[name][function]
+    score, total, results, _ = _grade(exercise, {f: "zeros" for f in exercise.functions}, {function: source})
+    assert score == 0, "{}: {} returning {} (the others zeros) scored {:g}/{:g}; paid: {}".format(
+        name, function, what, score, total, _paid(results))
+    score, total, results, calls = _grade(exercise, {f: "right" for f in exercise.functions}, {function: source})
+    _assert_costs_points(name, function, what, score, total, results, calls)
