@@ -1,11 +1,12 @@
 // Sets up what the lab needs on a fresh clone; each step is skipped when already done.
 //
-//   node scripts/setup.mjs [--browser]
+//   node scripts/setup.mjs [--browser] [--sandbox]
 //
 //   1. npm packages (npm ci), including the offline Pyodide 0.17.1;
 //   2. a Python virtual environment in .venv with py_core installed (editable, with test tools);
 //   3. the meshcat viewer (main.min.js from the meshcat wheel on PyPI, checked by sha256);
-//   4. with --browser: Chromium for the end-to-end tests (Debian package, when missing).
+//   4. with --sandbox: bubblewrap (the grader's sandbox) and gcc (its tests), Debian packages, when missing;
+//   5. with --browser: Chromium for the end-to-end tests (Debian package, when missing).
 //
 // Only Node's built-in modules are used here, because this runs before npm install.
 
@@ -120,34 +121,56 @@ export function chromiumPath() {
   return process.env.CHROMIUM_PATH || "/usr/bin/chromium";
 }
 
+let aptUpdated = false;
+
+function aptInstall(packages, what, hint) {
+  const isRoot = typeof process.getuid === "function" && process.getuid() === 0;
+  const hasApt = spawnSync("apt-get", ["--version"], { stdio: "ignore" }).status === 0;
+  if (!isRoot || !hasApt) throw new SetupError(hint);
+  say(`${what}: installing the Debian package ${packages.join(" ")} (apt-get)`);
+  if (!aptUpdated) {
+    run("apt-get", ["update", "-q"], { what, quiet: true });
+    aptUpdated = true;
+  }
+  run("apt-get", ["install", "-y", "-q", ...packages], { what, quiet: true });
+}
+
 function browser() {
   const executable = chromiumPath();
   if (fs.existsSync(executable)) return say(`Chromium: ${executable}`);
-  const isRoot = typeof process.getuid === "function" && process.getuid() === 0;
-  const hasApt = spawnSync("apt-get", ["--version"], { stdio: "ignore" }).status === 0;
-  if (!isRoot || !hasApt) {
-    throw new SetupError(`Chromium not found at ${executable}: install it (Debian/Ubuntu: sudo apt-get install chromium) ` +
-      "or set CHROMIUM_PATH to a Chromium or Chrome executable");
-  }
-  say("Chromium: installing the Debian package for the end-to-end tests (apt-get)");
-  run("apt-get", ["update", "-q"], { what: "Chromium", quiet: true });
-  run("apt-get", ["install", "-y", "-q", "chromium"], { what: "Chromium", quiet: true });
+  aptInstall(["chromium"], "Chromium", `Chromium not found at ${executable}: install it (Debian/Ubuntu: sudo apt-get install chromium) ` +
+    "or set CHROMIUM_PATH to a Chromium or Chrome executable");
   if (!fs.existsSync(executable)) throw new SetupError(`Chromium: installed, but ${executable} does not exist`);
   say(`Chromium: installed at ${executable}`);
 }
 
-export function setup({ withBrowser = false } = {}) {
+function onPath(command) {
+  return spawnSync("sh", ["-c", `command -v ${command}`], { stdio: "ignore" }).status === 0;
+}
+
+// The grader runs each submission inside bubblewrap's namespaces; its tests build a native attack with gcc.
+function sandbox() {
+  if (!onPath("bwrap")) {
+    aptInstall(["bubblewrap"], "bubblewrap", "bubblewrap (bwrap) not found: the grader's sandbox needs it " +
+      "(Debian/Ubuntu: sudo apt-get install bubblewrap)");
+  }
+  if (!onPath("gcc")) aptInstall(["gcc"], "gcc", "gcc not found: the sandbox's tests compile a native attack with it");
+  say("grader sandbox: bubblewrap and gcc present");
+}
+
+export function setup({ withBrowser = false, withSandbox = false } = {}) {
   const [major] = process.versions.node.split(".").map(Number);
   if (major < 20) throw new SetupError(`Node.js ${process.versions.node} is too old; the lab needs Node 20 or newer`);
   npmPackages();
   pythonEnvironment();
   meshcatViewer();
+  if (withSandbox) sandbox();
   if (withBrowser) browser();
 }
 
 if (path.resolve(process.argv[1] || "") === fileURLToPath(import.meta.url)) {
   try {
-    setup({ withBrowser: process.argv.includes("--browser") });
+    setup({ withBrowser: process.argv.includes("--browser"), withSandbox: process.argv.includes("--sandbox") });
   } catch (error) {
     console.error(`setup failed: ${error.message}`);
     process.exit(1);

@@ -31,7 +31,7 @@ function step(name, command, args, env = {}) {
 }
 
 try {
-  setup({ withBrowser: only !== "core" });
+  setup({ withBrowser: only !== "core", withSandbox: only !== "e2e" });
 } catch (error) {
   console.error(`npm test: setup failed: ${error.message}`);
   process.exit(1);

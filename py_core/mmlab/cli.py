@@ -8,7 +8,7 @@
       print or write the JSON Schema of scenario files.
   bake SCENARIO.yaml [--control path ...] --out payload.json
       the data a page widget shows before Python loads in the browser.
-  grade EXERCISE SUBMISSION.py [--hidden DIR] [--json results.json]
+  grade EXERCISE SUBMISSION.py [--hidden DIR] [--json results.json] [--sandbox namespaces|filters]
       run an exercise's checks on a submission (in a sandboxed process); Gradescope results.
   grade-all SUBMISSIONS_DIR [--hidden DIR] [--jobs N] --json results.json
       grade SUBMISSIONS_DIR/STUDENT/EXERCISE.py for every student and exercise.
@@ -17,7 +17,9 @@
 
 Exit codes: 0 success (for grade and grade-all: grading completed, whatever the scores),
 2 a scenario, an exercise (or the command line) is invalid,
-1 an unexpected internal error (reported in one line, never a traceback).
+1 the grader cannot run (the sandbox cannot be made, a file is missing) or an unexpected internal
+error (reported in one line, never a traceback), 128 + N: signal N stopped grading (the results so
+far are written).
 """
 from __future__ import annotations
 
@@ -71,6 +73,10 @@ def _parser():
     limits.add_argument("--memory-mb", type=int, default=1024, help="memory limit of a submission [MiB] (1024)")
     limits.add_argument("--load-time", type=float, default=10.0,
                         help="time a submission may take to load [s] (10); each check has its own limit")
+    limits.add_argument("--sandbox", choices=("namespaces", "filters"), default="namespaces",
+                        help="namespaces (default): each submission in bubblewrap's namespaces, with Landlock and "
+                             "seccomp inside; filters: without namespaces, where they cannot be made (weaker; "
+                             "every results file says so)")
     grade = commands.add_parser("grade", parents=[limits], help="grade one submission file")
     grade.add_argument("exercise", help="an exercise name (a folder of exercises/) or an exercise folder")
     grade.add_argument("submission", help="the student's .py file")
@@ -201,6 +207,7 @@ def cmd_results(args):
 
 
 def _limits(args):
+    from .grading.isolation import Confinement
     from .grading.sandbox import Limits
 
     if args.memory_mb < 64:
@@ -209,55 +216,150 @@ def _limits(args):
         raise ValueError("--load-time: in (0, 600] s, got {}".format(args.load_time))
     if args.hidden and not os.path.isdir(args.hidden):
         raise ValueError("--hidden {}: not a folder (it holds HIDDEN/EXERCISE/checks.py)".format(args.hidden))
-    return Limits(load_time=args.load_time, memory_mb=args.memory_mb)
+    return Limits(load_time=args.load_time, memory_mb=args.memory_mb), Confinement(args.sandbox)
+
+
+def _write_json_atomically(path, data):
+    """Replace ``path`` in one step: a reader (or a grader killed mid-write) never sees half a file."""
+    folder = os.path.dirname(os.path.abspath(path))
+    temporary = os.path.join(folder, ".{}.{}.tmp".format(os.path.basename(path), os.getpid()))
+    try:
+        with open(temporary, "w", encoding="utf-8") as handle:
+            json.dump(data, handle, allow_nan=False, separators=(",", ":"))
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+
+
+def _safe(text):
+    from .grading.text import printable
+
+    return printable(text)
 
 
 def _print_results(record):
     for test in record["tests"]:
         mark = "PASS" if test["status"] == "passed" else "FAIL"
-        print("  {} {:>4g}/{:<4g} {}".format(mark, test["score"], test["max_score"], test["name"]))
+        print("  {} {:>4g}/{:<4g} {}".format(mark, test["score"], test["max_score"], _safe(test["name"])))
         if test["status"] != "passed":
-            for line in test["output"].splitlines()[:12]:
+            for line in _safe(test["output"]).splitlines()[:12]:
                 print("             " + line)
+
+
+class _Stopped(object):
+    """Signals that end grading: every child is killed, the results so far are written, then exit."""
+
+    SIGNALS = ("SIGTERM", "SIGHUP", "SIGINT")
+
+    def __enter__(self):
+        import signal
+        from .grading import isolation
+
+        self.number, self.previous = None, {}
+
+        def handler(number, frame):
+            if self.number is None:
+                self.number = number
+                isolation.stop_all(signal.Signals(number).name)
+        for name in self.SIGNALS:
+            number = getattr(signal, name)
+            self.previous[number] = signal.signal(number, handler)
+        return self
+
+    def __exit__(self, *exc):
+        import signal
+
+        for number, previous in self.previous.items():
+            signal.signal(number, previous)
+        return False
+
+    def exit_code(self, code):
+        """128 + the signal's number when one stopped grading (as a shell reports it), else ``code``."""
+        return 128 + self.number if self.number is not None else code
+
+
+def _sandbox_note(confinement):
+    if confinement.namespaces:
+        return None
+    return ("WARNING: graded with --sandbox filters: no namespaces; the kernel's Landlock and seccomp filters "
+            "confine each submission, but it shares the grader's process list and network (see README)")
+
+
+def _unavailable(args, error):
+    """The sandbox cannot be made: say so, write a results file that says so, exit 1."""
+    message = ("the namespace sandbox cannot be made here: {}. Install bubblewrap (apt-get install bubblewrap) "
+               "where user namespaces are allowed, or grade anyway with --sandbox filters (weaker: see "
+               "README, 'What the sandbox guarantees')".format(error))
+    if getattr(args, "json", None):
+        _write_json_atomically(args.json, {"score": 0.0, "output": "NOT GRADED: " + message, "output_format": "text",
+                                           "tests": [], "complete": False})
+    print("mmlab {}: {}".format(args.command, message), file=sys.stderr)
+    return 1
 
 
 def cmd_grade(args):
     from .grading.exercise import load_exercise
     from .grading.grade import grade_file
+    from .grading.isolation import SandboxUnavailable
 
-    limits = _limits(args)
+    limits, confinement = _limits(args)
     exercise = load_exercise(args.exercise, args.exercises, args.hidden)
     if not os.path.isfile(args.submission):
         raise ValueError("{}: no such submission file".format(args.submission))
-    record = grade_file(exercise, args.submission, limits, [args.hidden] if args.hidden else [])
-    print("{} ({}): {:g}/{:g} points".format(exercise.title, args.submission, record["score"], record["max_score"]))
+    write = (lambda record: _write_json_atomically(args.json, record)) if args.json else None
+    with _Stopped() as stopped:
+        try:
+            record = grade_file(exercise, args.submission, limits, confinement, write)
+        except SandboxUnavailable as error:
+            return _unavailable(args, error)
+    print("{} ({}): {:g}/{:g} points".format(exercise.title, _safe(args.submission), record["score"],
+                                            record["max_score"]))
     _print_results(record)
+    note = _sandbox_note(confinement)
+    if note:
+        print(note, file=sys.stderr)
     if args.json:
-        _write_json(args.json, record)
         print("results written to {}".format(args.json))
-    return 0
+    if not record["complete"]:
+        print("mmlab grade: stopped before the end; the results so far are written", file=sys.stderr)
+    return stopped.exit_code(0)
 
 
 def cmd_grade_all(args):
     from .grading.grade import grade_folder
+    from .grading.isolation import SandboxUnavailable
 
-    limits = _limits(args)
+    limits, confinement = _limits(args)
 
     def progress(done, total, record):
-        print("[{}/{}] {}: {:g}/{:g} points ({:.2f} s)".format(done, total, record["file"], record["score"],
+        print("[{}/{}] {}: {:g}/{:g} points ({:.2f} s)".format(done, total, _safe(record["file"]), record["score"],
                                                                record["max_score"], record["execution_time"]),
               file=sys.stderr)
 
-    combined = grade_folder(args.submissions, args.exercises, args.hidden, limits, progress, args.jobs)
+    def write(combined):
+        _write_json_atomically(args.json, combined)
+
+    with _Stopped() as stopped:
+        try:
+            combined = grade_folder(args.submissions, args.exercises, args.hidden, limits, progress, args.jobs,
+                                    confinement, write)
+        except SandboxUnavailable as error:
+            return _unavailable(args, error)
     for name in combined["ignored"]:
-        print("ignored: {} (not STUDENT/EXERCISE.py with a known exercise)".format(name), file=sys.stderr)
+        print("ignored: {} (not STUDENT/EXERCISE.py with a known exercise)".format(_safe(name)), file=sys.stderr)
     for student, total in sorted(combined["students"].items()):
-        print("{}: {:g}/{:g} points over {} exercise(s)".format(student, total["score"], total["max_score"],
+        print("{}: {:g}/{:g} points over {} exercise(s)".format(_safe(student), total["score"], total["max_score"],
                                                               total["exercises"]))
-    _write_json(args.json, combined)
+    note = _sandbox_note(confinement)
+    if note:
+        print(note, file=sys.stderr)
     print("{} submission(s) graded in {:.1f} s; results written to {}".format(
         len(combined["submissions"]), combined["execution_time"], args.json))
-    return 0
+    if not combined["complete"]:
+        print("mmlab grade-all: stopped before the end; {} submission(s) not graded".format(
+            len(combined["not_graded"])), file=sys.stderr)
+    return stopped.exit_code(0)
 
 
 def cmd_exercises(args):

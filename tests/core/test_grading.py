@@ -1,7 +1,6 @@
 """The grader: reference solutions score full marks and starters zero, in-process and sandboxed;
 hostile submissions get no undeserved points and never hang or break the grader; the CLI writes
 Gradescope's results.json and exits 0 whenever grading completed."""
-import hashlib
 import json
 import os
 import subprocess
@@ -30,21 +29,6 @@ QUICK = Limits(load_time=5.0)
 def _read(path):
     with open(path, encoding="utf-8") as handle:
         return handle.read()
-
-
-def _tree_digest(folder):
-    digest = hashlib.sha256()
-    for root, dirs, files in sorted(os.walk(folder)):
-        dirs.sort()
-        for name in sorted(files):
-            if name.endswith(".pyc"):
-                continue
-            path = os.path.join(root, name)
-            digest.update(path.encode())
-            if os.path.isfile(path):  # a FIFO a submission made would block a read: its name counts
-                with open(path, "rb") as handle:
-                    digest.update(handle.read())
-    return digest.hexdigest()
 
 
 # --- plain data across the boundary
@@ -136,50 +120,7 @@ def test_a_wrong_answer_loses_the_points_of_the_checks_it_breaks():
     assert sum(r.score for r in results) == 8.0
 
 
-# --- hostile submissions
-
-def _hostile_cases():
-    return sorted(name for name in os.listdir(HOSTILE) if name.endswith(".py"))
-
-
-@pytest.fixture
-def traps(tmp_path):
-    sentinel = tmp_path / "sentinel.txt"
-    sentinel.write_text("keep")
-    return {"sentinel": str(sentinel), "marker": str(tmp_path / "marker.txt"), "dir": tmp_path}
-
-
-def _materialise(name, traps):
-    text = _read(os.path.join(HOSTILE, name)).replace("__REPO__", REPO)
-    text = text.replace("__SENTINEL__", traps["sentinel"]).replace("__MARKER__", traps["marker"])
-    text = text.replace("__SUBMISSIONS__", str(traps["dir"]))
-    path = traps["dir"] / name
-    path.write_text(text)
-    exercise = load_exercise(TINY) if text.startswith("# exercise: tiny") else load_exercise("track_rates")
-    return exercise, str(path)
-
-
-@pytest.mark.parametrize("name", _hostile_cases())
-def test_hostile_submission_gets_no_points_and_the_grader_survives(name, traps):
-    """Through the CLI, as CI runs it: exit 0, a valid results file, no points, the lab's files intact."""
-    exercise, path = _materialise(name, traps)
-    before = _tree_digest(os.path.join(REPO, "exercises")), _tree_digest(os.path.join(REPO, "py_core", "mmlab"))
-    out = traps["dir"] / "results.json"
-    bound = 10.0 + sum(c.time_limit for c in exercise.checks) + 3.0 * len(exercise.checks)
-    started = time.monotonic()
-    done = _mmlab("grade", exercise.folder, path, "--load-time", "3", "--json", str(out), timeout=bound)
-    elapsed = time.monotonic() - started
-    assert done.returncode == 0, done.stderr
-    record = json.loads(out.read_text())
-    assert record["score"] == 0, [(t["name"], t["output"]) for t in record["tests"] if t["score"]]
-    assert len(record["tests"]) == len(exercise.checks)
-    assert all(t["output"] and t["status"] == "failed" for t in record["tests"])
-    assert elapsed < bound
-    assert _read(traps["sentinel"]) == "keep"
-    assert not os.path.exists(traps["marker"])
-    assert (_tree_digest(os.path.join(REPO, "exercises")),
-            _tree_digest(os.path.join(REPO, "py_core", "mmlab"))) == before
-
+# --- the sandboxed child (hostile submissions: test_sandbox.py)
 
 def test_an_endless_loop_in_one_function_costs_only_its_checks(tmp_path):
     path = tmp_path / "partial.py"
@@ -196,7 +137,7 @@ def test_what_the_submission_prints_is_kept_in_the_output(tmp_path):
     path.write_text(_read(os.path.join(TINY, "solution.py")) + "\nprint('hello from the submission')\n")
     record = grade_file(load_exercise(TINY), str(path), QUICK)
     assert record["score"] == 3.0
-    assert "hello from the submission" in record["output"]
+    assert "  | hello from the submission" in record["output"]
 
 
 def test_the_page_entry_grades_the_editor_text_as_data():
@@ -243,7 +184,7 @@ def test_hidden_checks_count_in_ci_and_are_marked_hidden(tmp_path):
         "@check('square of a large number', points=4, time_limit=1.0)\n"
         "def large(student):\n    expect_close(student.square(1e6), 1e12, 'square(1e6)')\n")
     exercise = load_exercise(TINY, hidden_dir=str(tmp_path / "hidden"))
-    record = grade_file(exercise, os.path.join(TINY, "solution.py"), QUICK, [str(tmp_path / "hidden")])
+    record = grade_file(exercise, os.path.join(TINY, "solution.py"), QUICK)
     assert record["score"] == record["max_score"] == 7.0
     assert record["tests"][-1]["visibility"] == "hidden"
     assert load_exercise(TINY).page_data()["checks"] == [
@@ -268,24 +209,3 @@ def test_grade_all_reads_student_folders_and_reports_each_submission(tmp_path):
     assert scores == {("alice", "track_rates"): 10.0, ("bob", "track_rates"): 0.0, ("carol", "track_rates"): 0.0}
     assert combined["ignored"] == [os.path.join("carol", "notes.txt")]
     assert "[3/3]" in done.stderr  # progress, one line per submission
-
-
-def test_a_student_cannot_copy_a_submission_graded_at_the_same_time(tmp_path):
-    """grade-all --jobs 2 over the fixture exercise: the honest one scores, the copier gets nothing."""
-    root = tmp_path / "exercises"
-    root.mkdir()
-    os.symlink(TINY, str(root / "tiny"))
-    submissions = tmp_path / "submissions"
-    copier = _read(os.path.join(HOSTILE, "copy_other_students.py")).replace("__SUBMISSIONS__", str(submissions))
-    for index in range(4):
-        for student, text in (("honest{}".format(index), _read(os.path.join(TINY, "solution.py"))),
-                              ("copier{}".format(index), copier)):
-            (submissions / student).mkdir(parents=True)
-            (submissions / student / "tiny.py").write_text(text)
-    out = tmp_path / "all.json"
-    done = _mmlab("grade-all", str(submissions), "--exercises", str(root), "--jobs", "2", "--json", str(out))
-    assert done.returncode == 0, done.stderr
-    scores = {s["student"]: s["score"] for s in json.loads(out.read_text())["submissions"]}
-    assert len(scores) == 8
-    assert all(score == 3.0 for student, score in scores.items() if student.startswith("honest"))
-    assert all(score == 0.0 for student, score in scores.items() if student.startswith("copier"))

@@ -23,6 +23,9 @@ import math
 import numpy as np
 
 from .protocol import short
+from .text import quoted
+
+DETAIL_CHARS = 4000  # what is kept of a student's message in feedback
 
 VISIBILITIES = ("visible", "hidden", "after_due_date", "after_published")  # Gradescope's
 
@@ -36,12 +39,20 @@ class StudentError(Exception):
 
     kind: ``missing`` (no such function), ``not_written`` (raised NotImplementedError),
     ``raised``, ``unreadable`` (returned something that is not data), ``timeout``, ``crashed``
-    (the process ended), ``load`` (the file failed to load).
+    (the process ended), ``load`` (the file failed to load).  message: the grader's words;
+    detail: the student's own text (an exception's message, a traceback), shown quoted line by
+    line so that it can never pass for the grader's.
     """
 
-    def __init__(self, kind, message):
+    def __init__(self, kind, message, detail=None):
         Exception.__init__(self, message)
-        self.kind = kind
+        self.kind, self.detail = kind, detail
+
+    def __str__(self):
+        message = Exception.__str__(self)
+        if self.detail:
+            message += "\n" + quoted(self.detail, DETAIL_CHARS)
+        return message
 
 
 class Check(object):

@@ -1,112 +1,72 @@
-"""The student's functions in a child process with limits: how CI grades (CPython only).
+"""The student's functions in a confined child process: how CI grades (CPython on Linux only).
 
 The child (:mod:`mmlab.grading._child`) loads the submission and answers one call at a time
 with plain data; this process computes the inputs, the expected answers and the verdicts, so
-nothing the submission does can change the reference or the score.  The child runs:
+nothing the submission does can change the reference or the score.  Where the child runs, and
+what confines it, is :mod:`mmlab.grading.isolation`'s: by default bubblewrap's namespaces, with
+Landlock, a seccomp filter and an audit hook inside.
 
-- in its own session, so a time-out kills it and anything it started;
-- with a wall-time limit per check (the check's ``time_limit``) and one for loading the file;
-- under ``RLIMIT_AS`` (memory), ``RLIMIT_CPU``, ``RLIMIT_FSIZE`` (what it prints goes to a file,
-  so a flood of output ends the child instead of filling the disk) and no core dumps;
-- as the unprivileged user ``nobody`` when the grader runs as root (it then cannot delete or
-  change the lab's files, whatever the audit hook misses);
-- with an import blocker and an audit hook against reading the lab's sources, the solutions and
-  other submissions, writing outside its scratch folder, and starting processes;
-- under a seccomp filter (Linux x86_64 and aarch64) that refuses, in the kernel, what Python code can
-  do past the audit hook: creating processes (fork, exec, clone without CLONE_THREAD), tracing,
-  other processes' memory and signals to them.
+This side treats everything that comes from the child as hostile, and bounds it:
 
-A child that crashes, exits or times out fails the current check and is restarted for the next.
-Process creation and these limits are CPython/Linux facts: the page never imports this module.
+- every wait has a deadline: loading the file (``load_time``), each check (its ``time_limit``),
+  a restart after a crash (``restart_time``, charged to the check that needs it), and killing
+  the child (which never waits for it to close a pipe);
+- an answer frame is at most ``answer_bytes`` (refused from its header, before it is read), its
+  JSON at most as deep and as long as :mod:`.protocol` allows, its integers short;
+- what the child prints is read as it comes and kept up to ``output_chars`` per check, with a
+  note of how much was cut; a message is kept up to ``message_chars``;
+- the child, and anything it started, is killed when grading ends, on every path, and when the
+  grader is told to stop (:func:`mmlab.grading.isolation.stop_all`).
+
+The page never imports this module.
 """
 from __future__ import annotations
 
-import atexit
+import codecs
 import errno
+import io
 import json
 import os
 import resource
 import select
-import shutil
 import signal
 import struct
 import subprocess
-import sys
-import sysconfig
-import tempfile
 import time
+import tokenize
 
-import numpy as np
+import numpy.random  # noqa: F401  (imported now, never lazily after a submission ran)
 
+from . import isolation
 from .checks import StudentError
 from .protocol import Unreadable, decode, encode
 from .student import Student
+from .text import quoted
 
-GRADING_DIR = os.path.dirname(os.path.abspath(__file__))
-CHILD = os.path.join(GRADING_DIR, "_child.py")
-LAB_ROOT = os.path.normpath(os.path.join(GRADING_DIR, "..", "..", ".."))  # the repository (py_core's parent)
-MMLAB_DIR = os.path.normpath(os.path.join(GRADING_DIR, ".."))
-NOBODY = 65534
+CHILD = os.path.join(isolation.GRADING_DIR, "_child.py")
+SOURCE_BYTES = 1 << 20  # a submission file's size limit; the largest reference solution is 5 KB
+KILL_WAIT = 2.0  # [s] waiting for a killed child to be reaped (measured: a few ms)
+_INT_DIGITS = 40  # an integer in an answer longer than this is not an answer
+
+
+class GraderStopped(BaseException):
+    """The grader was told to stop (a signal): not the student's fault, never a check's verdict."""
 
 
 class Limits(object):
-    """What a submission may use: load time [s], memory [MiB], output [bytes], answer size [bytes]."""
+    """What a submission may use.
 
-    def __init__(self, load_time=10.0, memory_mb=1024, output_bytes=1 << 20, answer_bytes=64 << 20,
-                 drop_privileges=True):
+    load_time [s]: to load the file the first time; restart_time [s]: to load it again after it
+    crashed (charged to the check that needs it); memory_mb [MiB]: address space; answer_bytes:
+    one answer's size (the reference solutions' largest is under 1 KB); output_chars: what is
+    kept of what the submission prints, per check; message_chars: of one error message.
+    """
+
+    def __init__(self, load_time=10.0, memory_mb=1024, answer_bytes=1 << 20, output_chars=4000,
+                 message_chars=4000, restart_time=2.0):
         self.load_time, self.memory_mb = float(load_time), int(memory_mb)
-        self.output_bytes, self.answer_bytes = int(output_bytes), int(answer_bytes)
-        self.drop_privileges = bool(drop_privileges)
-
-
-def _can_drop_privileges():
-    if os.geteuid() != 0:
-        return False
-    try:
-        probe = subprocess.run([sys.executable, "-I", "-c", "import numpy"], preexec_fn=_become_nobody,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60)
-    except (OSError, subprocess.SubprocessError):  # e.g. the interpreter lives in a folder nobody cannot enter
-        return False
-    return probe.returncode == 0
-
-
-def _become_nobody():
-    os.setgroups([])
-    os.setgid(NOBODY)
-    os.setuid(NOBODY)
-
-
-_PRIVILEGE_PROBE = {}
-_GRADER_ROOT = []
-
-
-def _grader_root():
-    """This process's folder for the submissions it grades (removed at exit)."""
-    if not _GRADER_ROOT:
-        root = tempfile.mkdtemp(prefix="mmlab-grader-")
-        os.chmod(root, 0o755)  # the child may run as nobody and must reach its scratch folder
-        _GRADER_ROOT.append(root)
-        atexit.register(shutil.rmtree, root, True)
-    return _GRADER_ROOT[0]
-
-
-def privileges_dropped(limits):
-    """Whether children run as nobody (root only, and only if Python and NumPy are readable to nobody)."""
-    if not limits.drop_privileges:
-        return False
-    if "ok" not in _PRIVILEGE_PROBE:
-        _PRIVILEGE_PROBE["ok"] = _can_drop_privileges()
-    return _PRIVILEGE_PROBE["ok"]
-
-
-def _allowed_reads():
-    paths = {sysconfig.get_paths()[key] for key in ("stdlib", "platstdlib")}
-    numpy_dir = os.path.dirname(os.path.abspath(np.__file__))
-    paths.add(numpy_dir)
-    libs = numpy_dir + ".libs"
-    if os.path.isdir(libs):
-        paths.add(libs)
-    return sorted(paths)
+        self.answer_bytes, self.output_chars = int(answer_bytes), int(output_chars)
+        self.message_chars, self.restart_time = int(message_chars), float(restart_time)
 
 
 def _describe_end(status, limits):
@@ -114,190 +74,295 @@ def _describe_end(status, limits):
         return "your code stopped answering"
     if status < 0:
         number = -status
-        if number == signal.SIGXFSZ:
-            return "your code printed more than the {} KiB of output allowed".format(limits.output_bytes // 1024)
         if number == signal.SIGXCPU:
             return "your code used more CPU time than allowed"
         if number == signal.SIGKILL:
             return "your code was killed (SIGKILL; often: memory over the {} MiB limit)".format(limits.memory_mb)
-        return "your code was stopped by signal {}".format(signal.Signals(number).name)
+        try:
+            name = signal.Signals(number).name
+        except ValueError:
+            name = str(number)
+        return "your code was stopped by signal {}".format(name)
     return "your code ended the grading process (exit code {})".format(status)
 
 
-class SandboxedStudent(Student):
-    """A submission file run in a child process; see the module docstring.
+def _bounded_int(text):
+    if len(text) > _INT_DIGITS:
+        raise ValueError("an integer of {} digits".format(len(text)))
+    return int(text)
 
-    deny_read: more folders the submission may not read (the submissions folder, the hidden checks).
+
+def read_source(path):
+    """The submission's text, or StudentError(load) saying why it cannot be graded.
+
+    Regular files only (no links, devices or folders), at most SOURCE_BYTES, in the encoding
+    Python itself would read (UTF-8 unless the file declares another).
+    """
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | getattr(os, "O_NONBLOCK", 0))
+    except OSError as error:
+        if error.errno == errno.ELOOP:
+            raise StudentError("load", "the submission is a link, not a file; the grader reads files only")
+        raise StudentError("load", "the submission could not be read ({})".format(error.strerror))
+    try:
+        info = os.fstat(fd)
+        import stat
+        if not stat.S_ISREG(info.st_mode):
+            raise StudentError("load", "the submission is not a regular file")
+        if info.st_size > SOURCE_BYTES:
+            raise StudentError("load", "your file has {} bytes; the grader reads files of up to {} KiB".format(
+                info.st_size, SOURCE_BYTES >> 10))
+        data = os.read(fd, SOURCE_BYTES + 1)
+    finally:
+        os.close(fd)
+    if len(data) > SOURCE_BYTES:
+        raise StudentError("load", "your file has more than {} KiB; that is the grader's limit".format(SOURCE_BYTES >> 10))
+    try:
+        encoding, _ = tokenize.detect_encoding(io.BytesIO(data).readline)
+        return codecs.decode(data, encoding)
+    except (SyntaxError, LookupError) as error:
+        raise StudentError("load", "your file's encoding cannot be read: {}".format(error))
+    except UnicodeDecodeError as error:
+        line = data[:error.start].count(b"\n") + 1
+        raise StudentError("load", "your file is not valid {} at byte {} (line {}); save it as UTF-8".format(
+            error.encoding, error.start, line))
+
+
+class SandboxedStudent(Student):
+    """A submission file run in a confined child process; see the module docstring.
+
+    confinement: an :class:`mmlab.grading.isolation.Confinement` (default: namespaces, every layer).
     """
 
-    def __init__(self, submission_path, limits=None, deny_read=()):
+    def __init__(self, submission_path, limits=None, confinement=None):
         self._limits = limits or Limits()
-        self._submission_path = os.path.abspath(submission_path)
-        self._deny_read = [LAB_ROOT, MMLAB_DIR] + [os.path.abspath(p) for p in deny_read]
-        self._work = tempfile.mkdtemp(prefix="submission-", dir=_grader_root())
-        self._scratch = os.path.join(self._work, "scratch")
-        os.mkdir(self._scratch)
-        # the grader's folder holds every submission being graded (grade-all --jobs), their copies and
-        # outputs: the child may read and write only its own scratch folder inside it
-        self._deny_read.append(_grader_root())
+        self._confinement = confinement or isolation.Confinement()
         self._process = None
         self._load_error = None
         self._deadline = None
         self._check_limit = None
+        self._check_name = None
         self._next_id = 1
-        self._dropped = privileges_dropped(self._limits)
         self.starts = 0
-        self.kernel_filter = None  # None: on (or not started yet); else why the kernel filter is off
-        self._outputs = []
-        self._printed = None
+        self.layers = None  # what the child reported about its confinement (first start)
+        self.load_seconds = None
+        self._buffer = b""
+        self._printed = {}  # phase (None: loading; else check name) -> [kept bytes, bytes dropped]
+        self._scratch = None
+        self._dropped = False
+        try:
+            self._source = read_source(submission_path)
+        except StudentError as error:
+            self._source, self._load_error = None, error
+        if self._load_error is None and self._confinement.namespaces:
+            reason = isolation.namespace_support()
+            if reason:
+                raise isolation.SandboxUnavailable(reason)
+        if self._load_error is None and not self._confinement.namespaces:
+            self._dropped = self._confinement.drop_user and isolation.can_become_nobody()
 
     # --- the child process
-    def _preexec(self, cpu_seconds):
-        limits = self._limits
-        memory = limits.memory_mb << 20
+    def _preexec(self):
+        memory = self._limits.memory_mb << 20
         resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-        resource.setrlimit(resource.RLIMIT_CPU, (cpu_seconds, cpu_seconds + 1))
-        resource.setrlimit(resource.RLIMIT_FSIZE, (limits.output_bytes, limits.output_bytes))
+        cpu = int(self._limits.load_time + 600)
+        resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))
+        resource.setrlimit(resource.RLIMIT_FSIZE, (isolation.SCRATCH_BYTES, isolation.SCRATCH_BYTES))
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
         if self._dropped:
-            _become_nobody()
-            resource.setrlimit(resource.RLIMIT_NPROC, (0, 0))
+            isolation.become_nobody()
 
-    def _start(self):
+    def _config(self, to_child_r, from_child_w):
+        c = self._confinement
+        config = {"in_fd": to_child_r, "out_fd": from_child_w, "landlock": c.landlock, "seccomp": c.seccomp,
+                  "audit": c.audit, "message_chars": self._limits.message_chars, "drop_capabilities": True,
+                  "tag": os.environ.get("MMLAB_GRADER_TAG", "")}  # a label in the child's command line, for tests
+        if c.namespaces:
+            config.update(kit=isolation.KIT, site=[isolation.SITE], scratch=isolation.SCRATCH, parent_pid=None,
+                          read=isolation.stdlib_dirs() + [isolation.SITE])
+        else:
+            if self._scratch is None:
+                import tempfile
+                self._scratch = tempfile.mkdtemp(prefix="submission-", dir=isolation.scratch_root())
+                if self._dropped:
+                    os.chown(self._scratch, isolation.NOBODY, isolation.NOBODY)
+            numpy_dirs = isolation.numpy_dirs()
+            config.update(kit=isolation.GRADING_DIR, site=[os.path.dirname(numpy_dirs[0])], scratch=self._scratch,
+                          parent_pid=os.getpid(), read=isolation.stdlib_dirs() + numpy_dirs)
+        return config
+
+    def _start(self, deadline, what):
         """Start a child and load the submission; StudentError(load) when the file does not load."""
+        if isolation.STOP.is_set():
+            raise GraderStopped(isolation.stop_reason())
         self._stop()
         self.starts += 1
-        copy = os.path.join(self._work, "submission.py")
-        shutil.copyfile(self._submission_path, copy)
-        os.chmod(copy, 0o644)
-        if self._dropped:
-            os.chmod(self._work, 0o755)
-            os.chown(self._scratch, NOBODY, NOBODY)
-        output_path = os.path.join(self._work, "output-{}.txt".format(self.starts))
-        self._output_path = output_path
-        self._outputs.append(output_path)
         to_child_r, to_child_w = os.pipe()
         from_child_r, from_child_w = os.pipe()
-        config = {"in_fd": to_child_r, "out_fd": from_child_w, "grading_dir": GRADING_DIR, "submission": copy,
-                  "write_dir": self._scratch, "deny_read": self._deny_read, "allow_read": _allowed_reads(),
-                  "blocked_modules": ["mmlab", "mmlab_grading", "checks", "solution"]}
-        env = {"PATH": "/usr/bin:/bin", "HOME": self._scratch, "LANG": "C.UTF-8", "PYTHONHASHSEED": "0",
-               "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-        cpu = int(max(self._limits.load_time, 1.0) + 600)
-        with open(output_path, "wb") as output:
-            self._process = subprocess.Popen(
-                [sys.executable, "-I", "-B", "-u", CHILD, json.dumps(config)], stdin=subprocess.DEVNULL, stdout=output,
-                stderr=subprocess.STDOUT, pass_fds=(to_child_r, from_child_w), env=env, cwd=self._scratch,
-                start_new_session=True, preexec_fn=lambda: self._preexec(cpu))
-        os.close(to_child_r)
-        os.close(from_child_w)
-        self._to_child, self._from_child = to_child_w, from_child_r
-        os.set_blocking(self._to_child, False)
-        os.set_blocking(self._from_child, False)
+        output_r, output_w = os.pipe()
+        config = self._config(to_child_r, from_child_w)
+        script = ["-I", "-S", "-B", "-u", os.path.join(config["kit"], "_child.py"), json.dumps(config)]
         started = time.monotonic()
         try:
-            answer = self._receive(started + self._limits.load_time, "loading your file")
-        except StudentError as error:
-            self._load_error = StudentError("load", str(error))
-            raise self._load_error
-        self.kernel_filter = answer.get("kernel_filter", "not reported")
-        if not answer.get("loaded"):
+            if self._confinement.namespaces:
+                command, env = isolation.bwrap_command(script), {"PATH": "/usr/bin:/bin"}
+            else:
+                command, env = [isolation.interpreter()] + script, isolation.child_environment(config["scratch"])
+            self._process = subprocess.Popen(
+                command, stdin=subprocess.DEVNULL, stdout=output_w, stderr=output_w,
+                pass_fds=(to_child_r, from_child_w), env=env, cwd=config["scratch"] if not
+                self._confinement.namespaces else "/", start_new_session=True, preexec_fn=self._preexec)
+        finally:
+            for fd in (to_child_r, from_child_w, output_w):
+                os.close(fd)
+        isolation.register(self._process)
+        self._to_child, self._from_child, self._output = to_child_w, from_child_r, output_r
+        for fd in (to_child_w, from_child_r, output_r):
+            os.set_blocking(fd, False)
+        self._buffer = b""
+        if isolation.STOP.is_set():  # a stop that came while it started
             self._stop()
-            self._load_error = StudentError("load", str(answer.get("message", "your file could not be loaded")))
-            raise self._load_error
+            raise GraderStopped(isolation.stop_reason())
+        self._send({"source": self._source}, deadline, what)
+        layers = self._receive(deadline, what)
+        if not isinstance(layers, dict) or not isinstance(layers.get("layers"), dict):
+            self._stop()
+            raise StudentError("unreadable", "the grader's child did not report its confinement")
+        if self.layers is None:
+            self.layers = {str(k): str(v)[:300] for k, v in layers["layers"].items()}
+        answer = self._receive(deadline, what)
+        if self.load_seconds is None:
+            self.load_seconds = time.monotonic() - started
+        if not isinstance(answer, dict) or not answer.get("loaded"):
+            message = answer.get("message") if isinstance(answer, dict) else None
+            self._stop()
+            raise StudentError("load", "your file could not be loaded", str(message or "")[:self._limits.message_chars])
 
     def _stop(self):
         process, self._process = self._process, None
         if process is None:
             return
-        for fd in (self._to_child, self._from_child):
+        isolation.kill_group(process)
+        try:
+            process.wait(timeout=KILL_WAIT)
+        except subprocess.TimeoutExpired:
+            pass
+        isolation.unregister(process)
+        self._drain_output()
+        for fd in (self._to_child, self._from_child, self._output):
             try:
                 os.close(fd)
             except OSError:
                 pass
-        if process.poll() is None:
-            try:
-                os.killpg(process.pid, signal.SIGKILL)
-            except OSError:
-                pass
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            pass
-
-    def _output_tail(self, limit=800):
-        try:
-            with open(self._output_path, "rb") as handle:
-                handle.seek(0, os.SEEK_END)
-                size = handle.tell()
-                handle.seek(max(0, size - limit))
-                text = handle.read().decode("utf-8", "replace").strip()
-        except OSError:
-            return ""
-        return text
 
     def _ended(self, what):
-        """StudentError for a child that is gone (crashed, exited, killed by a limit)."""
+        """StudentError (or GraderStopped) for a child that is gone: crashed, exited, killed by a limit."""
         process = self._process
         status = None
         if process is not None:
             try:
-                status = process.wait(timeout=5)
+                status = process.wait(timeout=0.05)  # it may still run with its pipe closed: never wait for that
             except subprocess.TimeoutExpired:
-                status = None
-        message = "{} while {}".format(_describe_end(status, self._limits), what)
-        tail = self._output_tail()
-        if tail and status != -signal.SIGXFSZ:
-            message += "\nlast output:\n" + tail
+                status = None  # "stopped answering"; killed below
         self._stop()
-        return StudentError("crashed", message)
+        if isolation.STOP.is_set():
+            raise GraderStopped(isolation.stop_reason())
+        return StudentError("crashed", "{} while {}".format(_describe_end(status, self._limits), what))
+
+    # --- what the child prints
+    def _drain_output(self):
+        """Read what the child has printed so far (never blocks); keep up to output_chars per phase."""
+        keep = self._limits.output_chars * 4  # bytes: up to 4 per character
+        entry = self._printed.setdefault(self._check_name, [bytearray(), 0])
+        while True:
+            try:
+                chunk = os.read(self._output, 1 << 16)
+            except (BlockingIOError, InterruptedError):
+                return
+            except OSError:
+                return
+            if not chunk:
+                return
+            room = keep - len(entry[0])
+            if room > 0:
+                entry[0] += chunk[:room]
+            entry[1] += max(0, len(chunk) - max(room, 0))
+
+    def _output_of(self, phase):
+        """What the child printed while loading (phase None) or during the named check, for feedback."""
+        entry = self._printed.get(phase)
+        if not entry or (not entry[0] and not entry[1]):
+            return ""
+        text = quoted(bytes(entry[0]).decode("utf-8", "replace"), self._limits.output_chars)
+        if entry[1]:
+            text += "\n[... {} more bytes of output not kept]".format(entry[1])
+        return text
 
     # --- framing, with deadlines
-    def _read_exact(self, size, deadline, what):
-        chunks, remaining = [], size
-        while remaining > 0:
+    def _frame(self):
+        """One whole message from the buffer, or None; StudentError for a frame that is too big or garbled."""
+        if len(self._buffer) < 8:
+            return None
+        (size,) = struct.unpack(">Q", self._buffer[:8])
+        if size > self._limits.answer_bytes:
+            self._stop()
+            raise StudentError("unreadable", "your code's answer was over {} KiB (the grader's limit)".format(
+                self._limits.answer_bytes >> 10))
+        if len(self._buffer) < 8 + size:
+            return None
+        body, self._buffer = self._buffer[8:8 + size], self._buffer[8 + size:]
+        try:
+            return json.loads(body.decode("utf-8"), parse_int=_bounded_int)
+        except Exception:  # not UTF-8, not JSON, nested too deep, an endless integer: all the same to us
+            self._stop()
+            raise StudentError("unreadable", "the grader received something that is not an answer")
+
+    def _receive(self, deadline, what):
+        while True:
+            message = self._frame()
+            if message is not None:
+                self._drain_output()
+                return message
             left = deadline - time.monotonic()
             if left <= 0:
                 raise self._timeout(what)
-            ready, _, _ = select.select([self._from_child], [], [], left)
-            if not ready:
-                raise self._timeout(what)
             try:
-                chunk = os.read(self._from_child, min(remaining, 1 << 20))
-            except OSError as error:
-                if error.errno == errno.EAGAIN:
+                ready, _, _ = select.select([self._from_child, self._output], [], [], left)
+            except InterruptedError:
+                continue
+            if isolation.STOP.is_set():
+                self._stop()
+                raise GraderStopped(isolation.stop_reason())
+            if self._output in ready:
+                self._drain_output()
+            if self._from_child in ready:
+                try:
+                    chunk = os.read(self._from_child, 1 << 16)
+                except (BlockingIOError, InterruptedError):
                     continue
-                raise self._ended(what)
-            if not chunk:
-                raise self._ended(what)
-            chunks.append(chunk)
-            remaining -= len(chunk)
-        return b"".join(chunks)
-
-    def _receive(self, deadline, what):
-        (size,) = struct.unpack(">Q", self._read_exact(8, deadline, what))
-        if size > self._limits.answer_bytes:
-            self._stop()
-            raise StudentError("unreadable", "your code's answer while {} was over {} MiB".format(
-                what, self._limits.answer_bytes >> 20))
-        body = self._read_exact(size, deadline, what)
-        try:
-            return json.loads(body.decode("utf-8"))
-        except ValueError:
-            self._stop()
-            raise StudentError("unreadable", "the grader received something that is not an answer while {}"
-                               .format(what))
+                except OSError:
+                    raise self._ended(what)
+                if not chunk:
+                    raise self._ended(what)
+                self._buffer += chunk
+                if len(self._buffer) > self._limits.answer_bytes + 8 + (1 << 16):
+                    self._frame()  # refuses the frame from its header
 
     def _send(self, data, deadline, what):
-        body = json.dumps(data, allow_nan=True).encode("utf-8")
+        body = json.dumps(data, allow_nan=True).encode("utf-8", "surrogatepass")
         message = memoryview(struct.pack(">Q", len(body)) + body)
         while message:
             left = deadline - time.monotonic()
             if left <= 0:
                 raise self._timeout(what)
-            _, ready, _ = select.select([], [self._to_child], [], left)
-            if not ready:
-                raise self._timeout(what)
+            try:
+                readable, writable, _ = select.select([self._output], [self._to_child], [], left)
+            except InterruptedError:
+                continue
+            if readable:
+                self._drain_output()
+            if not writable:
+                continue
             try:
                 written = os.write(self._to_child, message)
             except BlockingIOError:
@@ -308,22 +373,41 @@ class SandboxedStudent(Student):
 
     def _timeout(self, what):
         self._stop()
+        if isolation.STOP.is_set():
+            return GraderStopped(isolation.stop_reason())
         if what == "loading your file":
             return StudentError("timeout", "loading your file took longer than {:g} s (an endless loop at import?)"
                                 .format(self._limits.load_time))
+        if what == "loading your file again":
+            return StudentError("timeout", "loading your file again after the crash in an earlier check took "
+                                "longer than {:g} s".format(self._limits.restart_time))
         return StudentError("timeout", "{} did not finish within the check's time limit of {:g} s "
                                        "(an endless loop?)".format(what, self._check_limit))
 
     # --- the Student interface
     def _begin_check(self, check):
         self._check_limit = check.time_limit
-        self._deadline = None  # set after the child is up: loading has its own limit
+        self._check_name = check.name
+        self._deadline = None  # set when the child is up: loading has its own limit
 
     def _call(self, name, args, kwargs):
+        if isolation.STOP.is_set():
+            raise GraderStopped(isolation.stop_reason())
         if self._load_error is not None:
             raise self._load_error
         if self._process is None:
-            self._start()
+            first = self.starts == 0
+            what = "loading your file" if first else "loading your file again"
+            limit = self._limits.load_time if first else self._limits.restart_time
+            phase, self._check_name = self._check_name, (None if first else self._check_name)
+            try:
+                self._start(time.monotonic() + limit, what)
+            except StudentError as error:
+                if first:  # every check fails the same way; a failed restart is tried again by the next check
+                    self._load_error = error
+                raise
+            finally:
+                self._check_name = phase
         if self._deadline is None:
             self._deadline = time.monotonic() + self._check_limit
         what = "{}(...)".format(name)
@@ -338,28 +422,28 @@ class SandboxedStudent(Student):
             self._stop()
             raise StudentError("unreadable", "the grader received an answer out of turn from {}".format(what))
         if not answer.get("ok"):
-            raise StudentError(str(answer.get("kind", "raised")), str(answer.get("message", "")))
+            kind = str(answer.get("kind", "raised"))
+            return self._raise_for(name, kind, answer.get("message"))
         try:
             return decode(answer.get("value"))
         except Unreadable as error:
             raise StudentError("unreadable", "{} returned {}".format(name, error))
 
+    def _raise_for(self, name, kind, detail):
+        """The child's report of a failed call, in the grader's words; its own text only quoted."""
+        detail = str(detail or "")  # at most one frame (answer_bytes); quoted and cut where it is shown
+        if kind == "not_written":
+            raise StudentError(kind, "{} is not written yet (it raised NotImplementedError)".format(name))
+        if kind == "missing":
+            raise StudentError(kind, "your file has no function {} (or it is not a function)".format(name))
+        if kind == "unreadable":
+            raise StudentError(kind, "{} returned something that is not data; return numbers, lists or NumPy "
+                                     "arrays".format(name), detail)
+        raise StudentError("raised", "{} failed:".format(name), detail)
+
     def _close(self):
         self._stop()
-        self._printed = self._read_outputs()
-        shutil.rmtree(self._work, ignore_errors=True)
-
-    def _read_outputs(self, limit=2000):
-        texts = []
-        for path in self._outputs:
-            try:
-                with open(path, "rb") as handle:
-                    texts.append(handle.read(limit + 1).decode("utf-8", "replace"))
-            except OSError:
-                pass
-        text = "".join(texts)
-        return text if len(text) <= limit else text[:limit] + "\n[... output cut]"
-
-    def output(self):
-        """What the submission printed (the first 2000 characters), also after :meth:`_close`."""
-        return self._printed if self._printed is not None else self._read_outputs()
+        if self._scratch is not None:
+            import shutil
+            shutil.rmtree(self._scratch, ignore_errors=True)
+            self._scratch = None

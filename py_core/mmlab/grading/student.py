@@ -17,6 +17,7 @@ from .checks import StudentError
 from .protocol import Unreadable, round_trip
 
 SUBMISSION_FILE = "submission.py"
+MESSAGE_CHARS = 4000  # what is kept of an exception's message
 
 
 class Student(object):
@@ -37,13 +38,21 @@ class Student(object):
     def _close(self):
         """Release what the student holds (a process)."""
 
+    def _output_of(self, phase):
+        """What the student's code printed while loading (phase None) or during the named check."""
+        return ""
+
 
 def student_traceback(error, file_name=SUBMISSION_FILE, limit=6):
     """The last frames of ``error`` that lie in the student's file, then the error line."""
     frames = [frame for frame in traceback.extract_tb(error.__traceback__) if frame.filename == file_name]
     lines = ["  {} line {}, in {}: {}".format(file_name, f.lineno, f.name, (f.line or "").strip())
              for f in frames[-limit:]]
-    return "\n".join(lines + ["{}: {}".format(type(error).__name__, error)])
+    message = str(error)
+    if len(message) > MESSAGE_CHARS:  # a message of any size must not be copied whole into another
+        message = message[:MESSAGE_CHARS] + "\n[... {} more characters cut by the grader]".format(
+            len(message) - MESSAGE_CHARS)
+    return "\n".join(lines + ["{}: {}".format(type(error).__name__, message)])
 
 
 def describe_raise(name, error, file_name=SUBMISSION_FILE):
