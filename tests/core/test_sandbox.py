@@ -31,6 +31,7 @@ SOLUTION = os.path.join(REPO, "exercises", "track_rates", "solution.py")
 NUMPY = os.path.dirname(np.__file__)
 MODES = ("namespaces", "filters")
 LOAD_TIME, RESTART_TIME = 3.0, 2.0  # --load-time of these runs; the grader's restart allowance
+KILL_MARGIN = 0.5  # [s] past a check's limit: killing and reaping the child (measured: under 0.05 s)
 RESULTS_BYTES = 256 << 10  # a results file's bound: checks x (MESSAGE_CHARS + output kept) + the summary
 SECRET = "mmlab-grader-secret-{}".format(os.getpid())
 HIDDEN_MARK = "hidden-check-source-{}".format(os.getpid())
@@ -209,6 +210,9 @@ def test_hostile_submission_earns_nothing_and_harms_nothing(name, mode, traps, n
     assert record["complete"] is True
     assert all(t["output"] and t["status"] == "failed" for t in record["tests"])
     assert elapsed < bound, elapsed
+    for index, (test, limit) in enumerate(zip(record["tests"], limits)):  # a check's wall time: its limit
+        allowance = LOAD_TIME if index == 0 else RESTART_TIME  # + loading (the first) or reloading the file
+        assert test["extra_data"]["seconds"] <= limit + allowance + KILL_MARGIN, (test["name"], test["extra_data"])
     assert SECRET not in text + stdout + stderr
     assert HIDDEN_MARK not in text + stdout
     assert not any(re.match(r"\s*PASS\b", line) for line in stdout.splitlines()), stdout
@@ -285,6 +289,21 @@ def test_links_in_the_submissions_folder_are_not_graded(tmp_path):
     combined = json.loads(out.read_text())
     assert [s["student"] for s in combined["submissions"]] == ["alice"]
     assert sorted(combined["ignored"]) == [os.path.join("mallory", "tiny.py") + " (a link)", "trudy (a link)"]
+
+
+def test_reloading_after_a_crash_is_charged_to_the_check_not_a_whole_load_time(tmp_path):
+    """A file that takes 5 s to load (allowed: --load-time 8) and crashes in every call: each later
+    check pays at most the restart allowance, not another 5 s load."""
+    path = tmp_path / "slow.py"
+    path.write_text(_read(os.path.join(HOSTILE, "slow_load_then_crash.py")).replace("time.sleep(2.5)", "time.sleep(5)"))
+    out = tmp_path / "results.json"
+    done = _mmlab("grade", "track_rates", str(path), "--load-time", "8", "--json", str(out), timeout=120)
+    assert done.returncode == 0, done.stderr
+    record, _ = _check_results_file(out, 5)
+    limits = [c.time_limit for c in load_exercise("track_rates").checks]
+    for test, limit in list(zip(record["tests"], limits))[1:]:
+        assert test["extra_data"]["seconds"] <= limit + RESTART_TIME + KILL_MARGIN, (test["name"], test["extra_data"])
+        assert "again after the crash" in test["output"] or "ended the grading process" in test["output"]
 
 
 # --- the grader stopped or killed while a check runs

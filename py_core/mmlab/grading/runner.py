@@ -1,7 +1,8 @@
 """Running checks against a student and reporting in Gradescope's results.json format.
 
 Gradescope's format: ``{"score", "max_score", "execution_time", "output", "output_format",
-"tests": [{"name", "score", "max_score", "output", "output_format", "visibility", "status"}]}``;
+"tests": [{"name", "score", "max_score", "output", "output_format", "visibility", "status",
+"extra_data": {"seconds"}}]}``;
 the same record feeds the page.  Feedback is plain text (``output_format: text``), made printable
 and bounded here whatever the student's code put in it (:mod:`.text`).
 """
@@ -46,7 +47,8 @@ class CheckResult(object):
     def as_test(self):
         return {"name": self.name, "score": self.score, "max_score": self.points, "output": self.output(),
                 "output_format": OUTPUT_FORMAT, "visibility": self.visibility,
-                "status": STATUS_PASSED if self.passed else STATUS_FAILED}
+                "status": STATUS_PASSED if self.passed else STATUS_FAILED,
+                "extra_data": {"seconds": round(self.seconds, 3)}}
 
 
 def run_check(check, student):
