@@ -14,7 +14,7 @@ import numpy as np
 
 from mmlab import dynamics
 from mmlab.model.mjcf import mobile_manipulator_mjcf
-from mmlab.model.reduced_scalar import reduced_floats
+from mmlab.sim._kernel import reduced_floats
 from mmlab.params import preset
 from timing import samples
 

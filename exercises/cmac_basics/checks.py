@@ -3,7 +3,7 @@ import numpy as np
 
 from mmlab.control.cmac import Cmac, thesis_config
 from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, random_inputs
-from mmlab.model.base_dynamics import base_bias, locked_base
+from mmlab.sim._kernel import base_bias, locked_base
 from mmlab.params import preset
 
 TITLE = "CMAC addressing and the update rule"

@@ -5,13 +5,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from mmlab.control import sliding_mode
-from mmlab.control.backstepping import backstepping_floats
 from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, random_inputs
 from mmlab.model.base import compose_pose
-from mmlab.model.base_dynamics import closed_form_rate, locked_base, sprocket_torques
+from mmlab.sim._kernel import backstepping_floats, closed_form_rate, locked_base, rk4_step_floats, sprocket_torques
 from mmlab.params import preset
 from mmlab.sim.base_dynamic import unknown_dynamics
-from mmlab.sim.integrate import rk4_step_floats
 from mmlab.sim.reference import circle
 
 TITLE = "The sliding-mode torque law of the tracked base"

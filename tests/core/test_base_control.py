@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from mmlab import dynamics
-from mmlab.control.backstepping import (backstepping_floats, kanayama_command_rate_unchecked,
+from mmlab.control.backstepping import (kanayama_command_rate_unchecked,
                                         kanayama_command_unchecked, tracking_error_unchecked)
 from mmlab.control.sliding_mode import robust_term, sliding_mode_force, ultimate_bound
-from mmlab.model.base_dynamics import base_acceleration, closed_form_rate, locked_base
+from mmlab.sim._kernel import backstepping_floats, base_acceleration, closed_form_rate, locked_base
 from mmlab.params import preset
 from mmlab.scenarios import ScenarioError, load_file
 from mmlab.sim import reference

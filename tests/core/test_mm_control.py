@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from mmlab import kinematics
-from mmlab.control.resolved_rate import (dls_rates, manipulability_and_gradient, null_space_motion,
-                                         pseudo_inverse_rates, split_rates, task_kinematics_floats)
+from mmlab.control.resolved_rate import dls_rates, null_space_motion, pseudo_inverse_rates, split_rates
+from mmlab.sim._kernel import manipulability_and_gradient, task_kinematics_floats
 from mmlab.model import arm
 from mmlab.params import preset
 from mmlab.scenarios import ScenarioError, load_file
@@ -183,7 +183,7 @@ def test_c12_joint_motion_is_smooth_without_chattering(path):
 
 def test_float_friction_equals_the_model():
     from mmlab import dynamics
-    from mmlab.sim.mm_tracking import friction_force
+    from mmlab.sim._kernel import reduced_friction as friction_force
 
     params = PARAMS.replace(track_viscous=0.02, track_coulomb=0.3, joint_viscous=0.05, joint_coulomb=0.1)
     nu = np.random.RandomState(1).normal(size=(30, 5))

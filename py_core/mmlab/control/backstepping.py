@@ -16,7 +16,6 @@ not in the thesis).
 """
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -104,31 +103,6 @@ def kanayama_command_rate_unchecked(error, velocity, reference_velocity, referen
     omegadot_c = (a_omega + k2 * (a_v * e2 + v_r * rate[..., 1])
                   + k3 * (a_v * sin3 + v_r * cos3 * rate[..., 2]))
     return stack_last(vdot_c, omegadot_c)
-
-
-def backstepping_floats(pose, velocity, reference_pose, reference_velocity, reference_acceleration, gains):
-    """One sample of eqs. 7.6-7.7 in floats, for closed-loop inner loops: (error, command, command_rate).
-
-    The same as :func:`tracking_error_unchecked`, :func:`kanayama_command_unchecked` and
-    :func:`kanayama_command_rate_unchecked` (the tests hold them equal), on plain floats,
-    which is several times faster for one sample (more so in Pyodide).  Returns tuples.
-    """
-    x, y, theta = pose
-    v, omega = velocity
-    v_r, omega_r = reference_velocity
-    a_v, a_omega = reference_acceleration
-    k1, k2, k3 = gains
-    dx, dy = reference_pose[0] - x, reference_pose[1] - y
-    c, s = math.cos(theta), math.sin(theta)
-    e1, e2 = c * dx + s * dy, -s * dx + c * dy
-    e3 = math.atan2(math.sin(reference_pose[2] - theta), math.cos(reference_pose[2] - theta))
-    sin3, cos3 = math.sin(e3), math.cos(e3)
-    v_c = v_r * cos3 + k1 * e1
-    omega_c = omega_r + k2 * v_r * e2 + k3 * v_r * sin3
-    e1dot, e2dot, e3dot = omega * e2 - v + v_r * cos3, -omega * e1 + v_r * sin3, omega_r - omega
-    vdot_c = a_v * cos3 - v_r * sin3 * e3dot + k1 * e1dot
-    omegadot_c = a_omega + k2 * (a_v * e2 + v_r * e2dot) + k3 * (a_v * sin3 + v_r * cos3 * e3dot)
-    return (e1, e2, e3), (v_c, omega_c), (vdot_c, omegadot_c)
 
 
 def kanayama_lyapunov(error, gains):

@@ -24,26 +24,6 @@ import math
 MODES = ("pseudo_inverse", "manipulability_split")
 
 
-def task_kinematics_floats(q, params):
-    """End effector x_e (eq. 4.26) and task Jacobian J_v S (3 rows of 5) at q, in floats.
-
-    Columns for nu = [v, omega, dq1, dq2, dq3]: v moves along the heading; omega swings
-    the mount and the arm; the joints as in eq. 4.27.
-    """
-    x, y, theta, q1, q2, q3 = (float(v) for v in q)
-    d, l2, l3 = params.arm_offset, params.l2, params.l3
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(theta + q1), math.sin(theta + q1)
-    c23, s23 = math.cos(q2 + q3), math.sin(q2 + q3)
-    reach = l2 * math.cos(q2) + l3 * c23
-    height = l2 * math.sin(q2) + l3 * s23
-    ee = (x + d * ct + reach * cp, y + d * st + reach * sp, params.platform_height + params.l1 + height)
-    jac = ((ct, -d * st - reach * sp, -reach * sp, -height * cp, -l3 * s23 * cp),
-           (st, d * ct + reach * cp, reach * cp, -height * sp, -l3 * s23 * sp),
-           (0.0, 0.0, 0.0, reach, l3 * c23))
-    return ee, jac
-
-
 def _solve3(a, b):
     """Solve the 3x3 system a x = b (Cramer's rule; a symmetric positive definite here)."""
     (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a
@@ -85,17 +65,6 @@ def null_space_motion(jac, z, damping):
     moved = tuple(sum(row[k] * z[k] for k in range(len(z))) for row in jac)
     back = dls_rates(jac, moved, damping)
     return tuple(zk - bk for zk, bk in zip(z, back))
-
-
-def manipulability_and_gradient(q2, q3, params):
-    """w = |l2 l3 sin q3 (l2 c2 + l3 c23)| [m^3] (section 4.5 corrected) and (dw/dq2, dw/dq3) [m^3/rad]."""
-    l2, l3 = params.l2, params.l3
-    reach = l2 * math.cos(q2) + l3 * math.cos(q2 + q3)
-    signed = l2 * l3 * math.sin(q3) * reach
-    d_q2 = l2 * l3 * math.sin(q3) * -(l2 * math.sin(q2) + l3 * math.sin(q2 + q3))
-    d_q3 = l2 * l3 * (math.cos(q3) * reach - math.sin(q3) * l3 * math.sin(q2 + q3))
-    sign = 1.0 if signed >= 0.0 else -1.0
-    return abs(signed), (sign * d_q2, sign * d_q3)
 
 
 def pseudo_inverse_rates(jac, velocity, damping, null_gain=0.0, gradient=(0.0, 0.0)):

@@ -630,7 +630,7 @@ def plant_params(values, provenance=None):
 
 def base_model(values, nominal):
     """The locked-arm base model (mmlab.model.base_dynamics) of the nominal robot or of the real one."""
-    from ..model.base_dynamics import locked_base
+    from ..sim._kernel import locked_base
 
     params = robot_params(values) if nominal else plant_params(values)
     arm = values.get("locked_arm") or {}
@@ -670,7 +670,7 @@ def cross_checks_mm_tracking(values):
         warnings.append(Problem("controller.boundary_layer", 0.0, (
             "the robust term d_max s/|s| switches sign at every step near s = 0 (chattering at the control "
             "rate); a small boundary layer smooths it")))
-    from ..model.reduced_scalar import reduced_floats
+    from ..sim._kernel import reduced_floats
 
     q0 = [values["initial"]["q"][k] for k in ("x", "y", "theta", "q1", "q2", "q3")]
     mbar, _ = reduced_floats(q0, [0.0] * 5, params)

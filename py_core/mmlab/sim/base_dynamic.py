@@ -1,6 +1,6 @@
 """Closed-loop runs of the tracked base with its dynamics (thesis sections 7.2 and 8.3).
 
-The plant is the locked-arm base of :mod:`mmlab.model.base_dynamics`, with the
+The plant is the locked-arm base (:func:`mmlab.sim._kernel.locked_base`), with the
 scenario's real parameters (``plant`` section), sprocket friction and the
 sinusoidal disturbance torques.  At every control step (period dt, torques
 held) the controller
@@ -22,15 +22,14 @@ import math
 
 import numpy as np
 
-from ..control.backstepping import backstepping_floats, kanayama_lyapunov, wrap_angle
+from ..control.backstepping import kanayama_lyapunov, wrap_angle
 from ..control.cmac import Cmac, thesis_config
 from ..control.sliding_mode import lyapunov_surface, sliding_mode_force, sliding_surface
 from ..model.base import compose_pose
-from ..model.base_dynamics import base_bias, base_friction, closed_form_rate, sprocket_torques
 from ..scenarios.schema import base_model
 from .reference import base_reference, time_grid
 from .runner import base_metrics
-from .integrate import rk4_step_floats
+from ._kernel import backstepping_floats, base_bias, base_friction, closed_form_rate, rk4_step_floats, sprocket_torques
 from .pretraining import pretrained
 from .trace import Trace
 

@@ -26,15 +26,3 @@ def rk4_step(rate, t, state, dt):
     return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
-def rk4_step_floats(rate, t, state, dt, control):
-    """:func:`rk4_step` on a list of floats, with the held ``control`` passed to ``rate(t, x, control)``.
-
-    The closed-loop runs integrate one small state per step; lists avoid NumPy's per-call cost.
-    """
-    half = 0.5 * dt
-    k1 = rate(t, state, control)
-    k2 = rate(t + half, [a + half * b for a, b in zip(state, k1)], control)
-    k3 = rate(t + half, [a + half * b for a, b in zip(state, k2)], control)
-    k4 = rate(t + dt, [a + dt * b for a, b in zip(state, k3)], control)
-    sixth = dt / 6.0
-    return [a + sixth * (b + 2.0 * c + 2.0 * d + e) for a, b, c, d, e in zip(state, k1, k2, k3, k4)]

@@ -27,17 +27,15 @@ import math
 
 import numpy as np
 
-from ..control.backstepping import backstepping_floats
 from ..control.cmac import Cmac, thesis_config
-from ..control.resolved_rate import (manipulability_and_gradient, pseudo_inverse_rates, split_rates,
-                                     task_kinematics_floats)
+from ..control.resolved_rate import pseudo_inverse_rates, split_rates
 from ..control.sliding_mode import sliding_mode_force, sliding_surface
 from ..model import dynamics
 from ..model.arm import manipulability_max
-from ..model.reduced_scalar import forward_floats, reduced_floats
 from .ee_reference import ee_reference
 from .reference import time_grid
-from .integrate import rk4_step_floats
+from ._kernel import (backstepping_floats, forward_floats, manipulability_and_gradient, reduced_actuator_torques,
+                      reduced_floats, reduced_friction, rk4_step_floats, task_kinematics_floats)
 from .pretraining import pretrained
 from .trace import Trace
 
@@ -66,31 +64,6 @@ def _cmac_input(spec, nu_ref, nu_ref_rate, q):
     return list(nu_ref) + list(nu_ref_rate)
 
 
-def generalized_force(tau, params):
-    """Ebar tau for the MM: the sprockets' force and yaw moment, then the joint torques (DESIGN.md)."""
-    r, half = params.wheel_radius, 0.5 * params.track_width
-    return [(tau[0] + tau[1]) / r, half * (tau[0] - tau[1]) / r, tau[2], tau[3], tau[4]]
-
-
-def actuator_torques(force, params):
-    """Ebar^-1: the actuator torques for generalized forces [N, N m, N m x3]."""
-    r, half = params.wheel_radius, 0.5 * params.track_width
-    return [0.5 * r * (force[0] + force[1] / half), 0.5 * r * (force[0] - force[1] / half),
-            force[2], force[3], force[4]]
-
-
-def friction_force(nu, params):
-    """Fbar = Ebar tau_f(Ebar^T nu): actuator friction in the reduced coordinates."""
-    r, half = params.wheel_radius, 0.5 * params.track_width
-    rates = ((nu[0] + half * nu[1]) / r, (nu[0] - half * nu[1]) / r, nu[2], nu[3], nu[4])
-    torques = []
-    for k, u in enumerate(rates):
-        viscous, coulomb = (params.track_viscous, params.track_coulomb) if k < 2 else (
-            params.joint_viscous, params.joint_coulomb)
-        torques.append(viscous * u + coulomb * math.tanh(u / params.coulomb_smoothing) if (viscous or coulomb) else 0.0)
-    return generalized_force(torques, params)
-
-
 def unknown_dynamics_floats(q, nu, nu_ref_rate, rate_error, s, slope, params, epsilon=1e-6):
     """f = Mbar (nu_ref_dot + Lambda e_dot) + hbar + Fbar + Mbar_dot s / 2 at one state (Mbar_dot by central
     differences along qdot = S nu)."""
@@ -100,7 +73,7 @@ def unknown_dynamics_floats(q, nu, nu_ref_rate, rate_error, s, slope, params, ep
     behind = [a - epsilon * b for a, b in zip(q, qdot)]
     m_ahead, _ = reduced_floats(ahead, nu, params)
     m_behind, _ = reduced_floats(behind, nu, params)
-    fric = friction_force(nu, params)
+    fric = reduced_friction(nu, params)
     f = []
     for i in range(5):
         acc = sum(mbar[i][j] * (nu_ref_rate[j] + slope[j] * rate_error[j]) for j in range(5))
@@ -178,7 +151,7 @@ class _Controller(object):
         if self.online:
             self.cmac.adapt(active, s, rows)
         self.zeta_ref = [z + dt * r for z, r in zip(self.zeta_ref, nu_ref)]
-        raw = actuator_torques(force, self.nominal)
+        raw = reduced_actuator_torques(force, self.nominal)
         tau = [min(max(x, -limit), limit) for x, limit in zip(raw, self.limits)]
         saturated = any(a != b for a, b in zip(tau, raw))
         return tau, (ee, nu_ref, nu_ref_rate, error, rate_error, s, feedforward, feedback, w, share, saturated,

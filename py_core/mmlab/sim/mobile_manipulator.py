@@ -17,7 +17,7 @@ from ..control.joint_pd import pd_gravity_torques
 from ..control.open_loop import torque_profile
 from ..model import dynamics
 from ..model.kinematics import ee_position_unchecked, mobile_geometry_unchecked
-from ..model.reduced_scalar import forward_floats, reduced_floats
+from ._kernel import forward_floats, reduced_floats
 from ..scenarios.schema import robot_params
 from .integrate import rk4_step
 from .trace import Trace

@@ -1,0 +1,138 @@
+"""The fast twins in :mod:`mmlab.sim._kernel` equal the formulas they copy, to 1e-12, over random
+states, for every preset: the closed-loop runs use the twins, the MuJoCo tests check the NumPy
+model, so this is what ties the runs to the checked model."""
+import numpy as np
+import pytest
+
+from mmlab import dynamics, kinematics
+from mmlab.control.backstepping import (kanayama_command_rate_unchecked, kanayama_command_unchecked,
+                                        tracking_error_unchecked)
+from mmlab.params import PRESETS
+from mmlab.sim import _kernel
+from mmlab.sim.integrate import rk4_step
+
+TOLERANCE = dict(rtol=1e-12, atol=1e-12)
+SAMPLES = 40
+
+
+def _states(seed, count=SAMPLES):
+    """Random configurations (the arm anywhere in its range), velocities and torques."""
+    rng = np.random.RandomState(seed)
+    q = np.column_stack([rng.uniform(-2, 2, count), rng.uniform(-2, 2, count), rng.uniform(-np.pi, np.pi, count),
+                         rng.uniform(-np.pi, np.pi, count), rng.uniform(-1.5, 1.5, count), rng.uniform(-2.5, 2.5, count)])
+    nu = rng.uniform(-1.0, 1.0, (count, 5))
+    tau = rng.uniform(-20.0, 20.0, (count, 5))
+    return q, nu, tau
+
+
+def _with_friction(params):
+    """The preset, and the preset with friction on every actuator (the kernels branch on it)."""
+    return [params, params.replace(track_viscous=0.8, track_coulomb=1.5, joint_viscous=0.3, joint_coulomb=0.2)]
+
+
+PRESET_NAMES = sorted(PRESETS)
+
+
+@pytest.mark.parametrize("name", PRESET_NAMES)
+def test_reduced_and_forward_floats_are_the_reduced_model(name):
+    for params in _with_friction(PRESETS[name]):
+        q, nu, tau = _states(1)
+        mbar, hbar, _ = dynamics.reduced(q, nu, params)
+        nu_dot = dynamics.forward(q, nu, tau, params)
+        for k in range(SAMPLES):
+            fast_m, fast_h = _kernel.reduced_floats(q[k], nu[k], params)
+            np.testing.assert_allclose(fast_m, mbar[k], **TOLERANCE)
+            np.testing.assert_allclose(fast_h, hbar[k], **TOLERANCE)
+            np.testing.assert_allclose(_kernel.forward_floats(q[k], nu[k], tau[k], params), nu_dot[k], **TOLERANCE)
+
+
+@pytest.mark.parametrize("name", PRESET_NAMES)
+def test_the_actuator_twins_are_the_input_matrix_and_friction(name):
+    for params in _with_friction(PRESETS[name]):
+        _, nu, tau = _states(2)
+        ebar = dynamics.reduced_input_matrix(params)
+        friction = dynamics.actuator_friction(dynamics.actuator_rates(nu, params), params) @ ebar.T
+        for k in range(SAMPLES):
+            force = _kernel.reduced_generalized_force(tau[k], params)
+            np.testing.assert_allclose(force, ebar @ tau[k], **TOLERANCE)
+            np.testing.assert_allclose(_kernel.reduced_actuator_torques(force, params), tau[k], **TOLERANCE)
+            np.testing.assert_allclose(_kernel.reduced_friction(nu[k], params), friction[k], **TOLERANCE)
+
+
+@pytest.mark.parametrize("name", PRESET_NAMES)
+def test_the_locked_base_is_the_reduced_model_with_the_arm_held(name):
+    for params in _with_friction(PRESETS[name]):
+        q, nu, tau = _states(3)
+        ebar = dynamics.reduced_input_matrix(params)
+        for k in range(SAMPLES):
+            arm = tuple(q[k, 3:])
+            model = _kernel.locked_base(params, arm)
+            state = np.concatenate(([0.0, 0.0, q[k, 2]], arm))
+            velocity = np.array([nu[k, 0], nu[k, 1], 0.0, 0.0, 0.0])
+            mbar, hbar, _ = dynamics.reduced(state, velocity, params)
+            drive = np.array([tau[k, 0], tau[k, 1], 0.0, 0.0, 0.0])
+            friction = dynamics.actuator_friction(dynamics.actuator_rates(velocity, params), params) @ ebar.T
+            rhs = (ebar @ drive - hbar - friction)[:2]
+            expected = np.linalg.solve(mbar[:2, :2], rhs)
+            np.testing.assert_allclose(model.mass_matrix, mbar[:2, :2], **TOLERANCE)
+            np.testing.assert_allclose(_kernel.base_bias(model, nu[k, 0], nu[k, 1]), hbar[:2], **TOLERANCE)
+            np.testing.assert_allclose(_kernel.base_friction(model, nu[k, 0], nu[k, 1]), friction[:2], **TOLERANCE)
+            np.testing.assert_allclose(_kernel.base_acceleration(model, nu[k, 0], nu[k, 1], tau[k, 0], tau[k, 1]),
+                                       expected, **TOLERANCE)
+            rate = _kernel.closed_form_rate(model)(0.0, [0.0, 0.0, q[k, 2], nu[k, 0], nu[k, 1]], tau[k, :2])
+            np.testing.assert_allclose(rate[3:], expected, **TOLERANCE)
+            np.testing.assert_allclose(rate[:3], [nu[k, 0] * np.cos(q[k, 2]), nu[k, 0] * np.sin(q[k, 2]), nu[k, 1]],
+                                       **TOLERANCE)
+            np.testing.assert_allclose(_kernel.sprocket_rates(model, nu[k, 0], nu[k, 1]),
+                                       dynamics.actuator_rates(velocity, params)[:2], **TOLERANCE)
+            force = _kernel.base_generalized_force(model, tau[k, 0], tau[k, 1])
+            np.testing.assert_allclose(force, (ebar @ drive)[:2], **TOLERANCE)
+            np.testing.assert_allclose(_kernel.sprocket_torques(model, force[0], force[1]), tau[k, :2], **TOLERANCE)
+
+
+@pytest.mark.parametrize("name", PRESET_NAMES)
+def test_task_kinematics_and_manipulability_floats_are_the_kinematics(name):
+    params = PRESETS[name]
+    q, _, _ = _states(4)
+    ee, jac = kinematics.ee_position(q, params), kinematics.task_jacobian(q, params)
+    w = kinematics.arm_manipulability(q, params)
+    step = 1e-6
+    for k in range(SAMPLES):
+        fast_ee, fast_jac = _kernel.task_kinematics_floats(q[k], params)
+        np.testing.assert_allclose(fast_ee, ee[k], **TOLERANCE)
+        np.testing.assert_allclose(fast_jac, jac[k], **TOLERANCE)
+        fast_w, gradient = _kernel.manipulability_and_gradient(q[k, 4], q[k, 5], params)
+        assert fast_w == pytest.approx(float(w[k]), rel=1e-12, abs=1e-12)
+        for index in (4, 5):  # the gradient against central differences of the NumPy manipulability
+            ahead, behind = q[k].copy(), q[k].copy()
+            ahead[index] += step
+            behind[index] -= step
+            numeric = (kinematics.arm_manipulability(ahead, params) - kinematics.arm_manipulability(behind, params)) / (
+                2 * step)
+            assert gradient[index - 4] == pytest.approx(float(numeric), rel=1e-6, abs=1e-9)
+
+
+def test_backstepping_floats_are_kanayamas_law():
+    rng = np.random.RandomState(5)
+    for _ in range(SAMPLES):
+        pose, reference = rng.uniform(-1, 1, 3), rng.uniform(-1, 1, 3)
+        velocity, reference_velocity = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+        reference_acceleration, gains = rng.uniform(-1, 1, 2), rng.uniform(0.5, 5.0, 3)
+        error, command, command_rate = _kernel.backstepping_floats(pose, velocity, reference, reference_velocity,
+                                                                   reference_acceleration, gains)
+        want_error = tracking_error_unchecked(pose, reference)
+        np.testing.assert_allclose(error, want_error, **TOLERANCE)
+        np.testing.assert_allclose(command, kanayama_command_unchecked(want_error, reference_velocity, gains),
+                                   **TOLERANCE)
+        np.testing.assert_allclose(command_rate, kanayama_command_rate_unchecked(
+            want_error, velocity, reference_velocity, reference_acceleration, gains), **TOLERANCE)
+
+
+def test_rk4_step_floats_is_rk4_step():
+    def rate(t, x, control):
+        return [x[1], -control * x[0] + np.sin(t)]
+
+    state = [0.3, -0.2]
+    fast = _kernel.rk4_step_floats(rate, 0.1, state, 0.05, 2.0)
+    slow = rk4_step(lambda t, x: np.array(rate(t, x, 2.0)), 0.1, np.array(state), 0.05)
+    np.testing.assert_allclose(fast, slow, **TOLERANCE)
