@@ -18,8 +18,8 @@ import numpy
 
 from mmlab.scenarios import load_file
 from mmlab.sim import pretraining
-from mmlab.sim.runner import run
-from mmlab.viz.page import widget_payload
+from mmlab.sim import run
+from mmlab.worker import widget_payload
 from timing import samples
 
 SCENARIOS = pathlib.Path(__file__).resolve().parents[1] / "scenarios"

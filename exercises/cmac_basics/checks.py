@@ -3,7 +3,7 @@ import numpy as np
 
 from mmlab.control.cmac import Cmac, thesis_config
 from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, random_inputs
-from mmlab.sim._kernel import base_bias, locked_base
+from mmlab import dynamics
 from mmlab.params import preset
 
 TITLE = "CMAC addressing and the update rule"
@@ -18,7 +18,7 @@ RATE, DECAY = 0.2, 0.001
 CONFIG = thesis_config(2, 2, HASH_SIZE, LOW, HIGH, layers=LAYERS, divisions=DIVISIONS, seed=1)
 NET = Cmac(CONFIG)  # its tables are read-only; the runs below use fresh weight memories
 OFFSETS, HASH_TABLE = np.array(NET.offsets), np.array(NET.hash_table)
-UGV = locked_base(preset("thesis-ugv"))  # hbar = [-m d omega^2, m d v omega], m d = 50 kg x 0.2 m
+UGV = preset("thesis-ugv")  # the base alone: hbar = [-m d omega^2, m d v omega], m d = 50 kg x 0.2 m
 TRAINING_STEPS, TRAINING_SEED, RMS_LIMIT = 1500, 41, 4.0  # the lab's update reaches 2.70 on this run
 PERSISTENT_STEPS, PERSISTENT_DECAY, PERSISTENT_S, PERSISTENT_X = 200, 0.1, [4.0, -3.0], [0.3, -0.5]
 
@@ -141,7 +141,8 @@ def _drive_updates(student, net, x_list, target, rate, decay):
 
 
 def _bias(x):
-    return np.array(base_bias(UGV, x[0], x[1]))
+    """The base's centripetal and Coriolis terms hbar(v, omega) (the reduced model's first two rows)."""
+    return dynamics.reduced(np.zeros(6), [x[0], x[1], 0.0, 0.0, 0.0], UGV)[1][:2]
 
 
 @check("training: 1500 samples of the base's centripetal terms bring the grid RMS error below 4", points=3,

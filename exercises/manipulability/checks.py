@@ -69,7 +69,7 @@ def manipulability_fixed(student):
              [0.4, 1.2, -2.0], [0.0, q2_best, q3_best]]
     for pose in poses:
         got, call = _w(student, pose, LENGTHS)
-        expect_close(got, arm.arm_manipulability(pose, THESIS), call, rtol=1e-9, atol=W_ATOL)
+        expect_close(got, arm.manipulability(pose, THESIS), call, rtol=1e-9, atol=W_ATOL)
 
 
 @check("manipulability: 40 random configurations and link lengths", points=1,
@@ -77,7 +77,7 @@ def manipulability_fixed(student):
 def manipulability_random(student):
     for angles, lengths in zip(_random_angles(71, 40), _random_lengths(72, 40)):
         got, call = _w(student, angles, lengths)
-        expect_close(got, arm.arm_manipulability(angles, _params(lengths)), call, rtol=1e-9, atol=W_ATOL)
+        expect_close(got, arm.manipulability(angles, _params(lengths)), call, rtol=1e-9, atol=W_ATOL)
 
 
 @check("manipulability vanishes on the elbow and the shoulder singular sets, and nowhere else; the waist "
@@ -97,7 +97,7 @@ def zero_exactly_on_singular_sets(student):
             got, call = _w(student, pose, lengths)
             expect(abs(got) <= 1e-6 * scale, "{} returned {}; this configuration is at {}, so w must be 0 "
                    "(within {:.2g} m^3)".format(call, short(got), where, 1e-6 * scale))
-        want = float(arm.arm_manipulability(angles, _params(lengths)))
+        want = float(arm.manipulability(angles, _params(lengths)))
         elbow_margin, reach = arm.arm_singularity_margins(angles, _params(lengths))
         if elbow_margin > 0.1 and reach > 0.1 * (lengths[1] + lengths[2]):
             for waist in (q1, q1 + 2.0, -1.3):
@@ -169,7 +169,7 @@ def max_manipulability_values(student):
         want = arm.manipulability_max(lengths[1], lengths[2])[0]
         expect_close(w_got, want, call + " (its w_max)", rtol=1e-6, atol=0.0)
         expect(0.0 < q3 < PI, "{} returned q3 = {!r}; expected 0 < q3 < pi".format(call, q3))
-        reached = float(arm.arm_manipulability([0.0, q2, q3], _params(lengths)))
+        reached = float(arm.manipulability([0.0, q2, q3], _params(lengths)))
         expect(abs(reached - want) <= 1e-6 * want,
                "{} returned (q2, q3) = ({!r}, {!r}), where w = {:.9g} m^3; the largest w is {:.9g} m^3".format(
                    call, q2, q3, reached, want))

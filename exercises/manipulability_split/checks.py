@@ -4,9 +4,10 @@ import math
 import numpy as np
 
 from mmlab.control import resolved_rate
-from mmlab.sim import _kernel
+from mmlab import kinematics
 from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, finite_number, random_inputs
 from mmlab.model import base
+from mmlab.model import arm
 from mmlab.model.arm import manipulability_max
 from mmlab.params import preset
 from mmlab.sim.ee_reference import smooth_curve
@@ -50,16 +51,16 @@ def _shown(values):
 
 
 def _jacobian(q):
-    return [list(row) for row in _kernel.task_kinematics_floats(q, THESIS)[1]]
+    return kinematics.task_jacobian(q, THESIS).tolist()
 
 
 def _reference_w(q2, q3):
-    return _kernel.manipulability_and_gradient(q2, q3, THESIS)[0]
+    return float(arm.manipulability([0.0, q2, q3], THESIS))
 
 
 def _reference_base(theta, planar, share, offset):
     q = [0.0, 0.0, theta, 0.0, 0.3, 0.9]
-    jac = _kernel.task_kinematics_floats(q, THESIS)[1]
+    jac = kinematics.task_jacobian(q, THESIS).tolist()
     return resolved_rate.split_rates(q, jac, [planar[0], planar[1], 0.0], share, DAMPING, offset)[:2]
 
 
@@ -172,7 +173,7 @@ def closed_loop(student):
         t = k * DT
         position, velocity = smooth_curve(t, **CURVE)
         position, velocity = position.tolist(), velocity.tolist()
-        ee, jac = _kernel.task_kinematics_floats(q, THESIS)
+        ee, jac = kinematics.ee_position(q, THESIS).tolist(), kinematics.task_jacobian(q, THESIS).tolist()
         error = math.sqrt(sum((position[i] - ee[i]) ** 2 for i in range(3)))
         if start is None:
             start = error
@@ -199,7 +200,7 @@ def closed_loop(student):
                      rtol=1e-9, atol=1e-12)
         q = _move(q, rates.tolist(), DT)
     final = math.sqrt(sum((a - b) ** 2 for a, b in zip(smooth_curve(DURATION, **CURVE)[0].tolist(),
-                                                         _kernel.task_kinematics_floats(q, THESIS)[0])))
+                                                         kinematics.ee_position(q, THESIS))))
     summary = "started {:.3g} m off; {:.3g} m off at {:g} s".format(start, final, DURATION)
     expect(worst <= EE_TOLERANCE, "between {:g} s and {:g} s the end-effector error reached {:.3g} m at t = {:.2f} s; "
            "expected at most {:g} m ({})".format(SETTLE_FROM, DURATION, worst, worst_t, EE_TOLERANCE, summary))

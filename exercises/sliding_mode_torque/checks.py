@@ -7,7 +7,10 @@ import numpy as np
 from mmlab.control import sliding_mode
 from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, random_inputs
 from mmlab.model.base import compose_pose
-from mmlab.sim._kernel import backstepping_floats, closed_form_rate, locked_base, rk4_step_floats, sprocket_torques
+from mmlab import dynamics
+from mmlab.control import backstepping
+from mmlab.sim.integrate import rk4_step
+from mmlab.sim.plant import locked_base, locked_base_rate
 from mmlab.params import preset
 from mmlab.sim.base_dynamic import unknown_dynamics
 from mmlab.sim.reference import circle
@@ -41,8 +44,8 @@ def _rounded(array):
 
 def _reference_torques(feedforward, s, gains, d_max, boundary, robot):
     force, _ = sliding_mode.sliding_mode_force(feedforward, s, gains, d_max, boundary)
-    model = SimpleNamespace(wheel_radius=robot["wheel_radius"], track_width=robot["track_width"])
-    return sprocket_torques(model, force[0], force[1])
+    actuators = SimpleNamespace(wheel_radius=robot["wheel_radius"], track_width=robot["track_width"])
+    return dynamics.actuator_torques([force[0], force[1], 0.0, 0.0, 0.0], actuators)[:2]
 
 
 @check("sliding_surface: a hand case and 30 random errors and slopes", points=1,
@@ -153,7 +156,7 @@ def torques_random(student):
             "a positive s_v must push forward) and at the boundary layer")
 def closed_loop(student):
     model = locked_base(UGV)
-    rate = closed_form_rate(model)  # no friction in this preset, no disturbance
+    rate = locked_base_rate(model)  # no friction in this preset, no disturbance
     steps = int(round(DURATION / DT))
     t = np.arange(steps + 1) * DT
     ref = circle(t, RADIUS, ANGULAR_RATE)
@@ -166,8 +169,10 @@ def closed_loop(student):
         if not all(math.isfinite(x) for x in state):
             raise CheckFailed("the robot's state became non-finite at t = {:.2f} s".format(t[k]))
         pose, nu = state[:3], state[3:]
-        error, command, command_rate = backstepping_floats(pose, nu, ref_pose[k], ref_velocity[k],
-                                                           ref_acceleration[k], KINEMATIC_GAINS)
+        error = backstepping.tracking_error(pose, ref_pose[k])
+        command = backstepping.kanayama_command(error, ref_velocity[k], KINEMATIC_GAINS)
+        command_rate = backstepping.kanayama_command_rate_unchecked(error, np.array(nu), np.array(ref_velocity[k]),
+                                                                    np.array(ref_acceleration[k]), KINEMATIC_GAINS)
         velocity_error = [command[0] - nu[0], command[1] - nu[1]]
         judged = sliding_mode.sliding_surface(integral, velocity_error, SLOPE)  # the check's own s, for V
         v_s = sliding_mode.lyapunov_surface(judged, model.mass_matrix)
@@ -189,7 +194,8 @@ def closed_loop(student):
         expect(np.all(np.isfinite(tau)), "{} returned {}, which is not finite (t = {:.2f} s)".format(
             call, tau.tolist(), t[k]))
         integral = [integral[0] + velocity_error[0] * DT, integral[1] + velocity_error[1] * DT]
-        state = rk4_step_floats(rate, t[k], state, DT, (float(tau[0]), float(tau[1])))
+        held = (float(tau[0]), float(tau[1]))
+        state = rk4_step(lambda time, x: np.array(rate(time, x, held)), t[k], state, DT).tolist()
     final = history[-1]
     position = math.hypot(error[0], error[1])
     summary = "V fell from {:.4g} to {:.3g}; position error {:.3g} m at {:g} s".format(

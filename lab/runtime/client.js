@@ -157,7 +157,7 @@ export class PythonRuntime extends EventTarget {
   }
 
   /**
-   * Run a request (see mmlab.viz.page.handle_request) within the time limit.
+   * Run a request (see mmlab.worker.handle_request) within the time limit.
    * Resolves with {response, elapsedMs}; rejects with RuntimeError (kind: load, timeout, cancelled, python...).
    */
   async run(request) {

@@ -8,7 +8,7 @@
 //   main -> worker  {type: "init", id, runtime, indexURL, coreURL}
 //   worker -> main  {type: "progress", stage}            while loading
 //                   {type: "ready", id, info}            runtime, Python and NumPy versions
-//   main -> worker  {type: "run", id, request}           request: JSON text for mmlab.viz.page.handle_request
+//   main -> worker  {type: "run", id, request}           request: JSON text for mmlab.worker.handle_request
 //                   {type: "check", id, request}         request: JSON text for mmlab.grading.page.check_request
 //                                                        (an exercise's public checks on the editor's code)
 //   worker -> main  {type: "result", id, response, elapsedMs}   response: JSON text (to either request)
@@ -63,8 +63,8 @@ async function init({ id, runtime, indexURL, coreURL }) {
     const infoJson = pyodide.runPython([
       "import sys, json",
       "sys.path.insert(0, '/tmp/mmlab.zip')",
-      "import mmlab, mmlab.viz.page",
-      "json.dumps(dict(mmlab.viz.page.runtime_info(), mmlab=mmlab.__version__))",
+      "import mmlab, mmlab.worker",
+      "json.dumps(dict(mmlab.worker.runtime_info(), mmlab=mmlab.__version__))",
     ].join("\n"));
     const info = JSON.parse(infoJson);
     info.runtime = runtime;
@@ -77,7 +77,7 @@ async function init({ id, runtime, indexURL, coreURL }) {
 
 // The Python entry of each request type: a function of one JSON text that returns JSON text.
 const ENTRIES = {
-  run: ["mmlab.viz.page", "handle_request"],
+  run: ["mmlab.worker", "handle_request"],
   check: ["mmlab.grading.page", "check_request"],
 };
 

@@ -1,6 +1,6 @@
 // Controls for scenario fields: number box and slider, unit, allowed range and provenance.
 // Units, ranges and labels come from the scenario schema; defaults and provenance from the
-// scenario file (both packed by mmlab.viz.page.control_specs).  A value outside the range
+// scenario file (both packed by mmlab.worker.control_specs).  A value outside the range
 // is refused here, with the allowed range shown, and never sent to Python.
 
 import { unitText } from "../views/tables.js";

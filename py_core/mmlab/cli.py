@@ -8,6 +8,8 @@
       print or write the JSON Schema of scenario files.
   bake SCENARIO.yaml [--control path ...] --out payload.json
       the data a page widget shows before Python loads in the browser.
+  bake-batch REQUESTS.json|-
+      bake for each request of a JSON list ({"scenario", "out", "controls", "views", "label"}), in one process.
   grade EXERCISE SUBMISSION.py [--hidden DIR] [--json results.json] [--sandbox namespaces|filters]
       run an exercise's checks on a submission (in a sandboxed process); Gradescope results.
   grade-all SUBMISSIONS_DIR [--hidden DIR] [--jobs N] --json results.json
@@ -30,7 +32,7 @@ import sys
 
 from .grading.exercise import ExerciseError
 from .scenarios.load import ScenarioError, load_file, parse_override
-from .scenarios.schema import export_json_schema
+from .scenarios.registry import export_json_schema
 
 EXIT_INVALID = 2
 
@@ -61,6 +63,9 @@ def _parser():
     bake.add_argument("--view", action="append", default=[], metavar="NAME",
                       help="a view to show, in order (repeatable; default: the kind's own views)")
     bake.add_argument("--out", required=True)
+    bake_batch = commands.add_parser("bake-batch", help="precompute many widgets' data in one process")
+    bake_batch.add_argument("requests", help='a JSON file (or - for standard input): a list of {"scenario", "out", '
+                                             '"controls", "views", "label"}, each as bake takes it')
 
     results = commands.add_parser("results", help="measure a table of runs (the results chapter)")
     results.add_argument("spec", help='a JSON file: {"runs": [{"label", "scenario", "set"}], "metrics": [...]}')
@@ -105,8 +110,8 @@ def _report(error):
         print(problem.format(error.source), file=sys.stderr)
 
 
-def _warn(scenario):
-    for warning in scenario.warnings:
+def _warn(scenario, warnings):
+    for warning in warnings:
         print("warning: " + warning.format(scenario.source), file=sys.stderr)
 
 
@@ -116,14 +121,13 @@ def _write_json(path, data):
 
 
 def cmd_run(args):
-    from .sim.runner import SIMULATED, run
+    from .sim.registry import SIMULATED, run
 
     scenario = load_file(args.scenario, _overrides(args.overrides))
-    _warn(scenario)
+    trace = run(scenario)
+    _warn(scenario, trace.warnings)
     if scenario.kind not in SIMULATED:
-        from .viz.payloads import PAYLOADS
-
-        values = PAYLOADS[scenario.kind](scenario)["metrics"]
+        values = trace.metrics
         print("{}: {}".format(scenario.source, scenario.values["title"]))
         for key in sorted(values):
             print("  {:<26} {}".format(key, values[key]))
@@ -131,7 +135,6 @@ def cmd_run(args):
             _write_json(args.out, {"scenario": {"source": scenario.source, "kind": scenario.kind,
                                                 "overrides": scenario.overrides}, "metrics": values})
         return 0
-    trace = run(scenario)
     metrics = trace.metrics
     print("{}: {}".format(scenario.source, scenario.values["title"]))
     for key in sorted(metrics):
@@ -145,7 +148,7 @@ def cmd_run(args):
                                "metrics": metrics, "status": trace.status, "series": series, "units": units})
         print("trace written to {}".format(args.out))
     if args.save_cmac:
-        cmac = getattr(trace, "cmac", None)
+        cmac = trace.cmac
         if cmac is None:
             raise ValueError("--save-cmac: this run has no CMAC (its feed-forward is not cmac)")
         cmac.save(args.save_cmac)
@@ -156,11 +159,13 @@ def cmd_run(args):
 def cmd_validate(args):
     """Every file is reported, whatever happens to another: 2 if any is invalid, else 1 if one hit a bug."""
     from .scenarios.limits import cut, one_line
+    from .sim import preflight
 
     invalid = internal = False
     for name in args.files:
         try:
             scenario = load_file(name)
+            warnings = preflight(scenario)
         except ScenarioError as error:
             _report(error)
             invalid = True
@@ -170,7 +175,7 @@ def cmd_validate(args):
                                                                       one_line(cut(str(error), 200))), file=sys.stderr)
             internal = True
             continue
-        _warn(scenario)
+        _warn(scenario, warnings)
         print("{}: valid {} scenario".format(one_line(name), scenario.kind))
     return EXIT_INVALID if invalid else 1 if internal else 0
 
@@ -186,23 +191,89 @@ def cmd_schema(args):
 
 
 def cmd_bake(args):
-    from .viz.page import widget_payload
+    from .worker import widget_payload
 
     scenario = load_file(args.scenario)
-    _warn(scenario)
     payload = widget_payload(scenario, args.control, args.view or None)
+    for warning in payload["scenario"]["warnings"]:
+        print("warning: {}: {}: {}".format(scenario.source, warning["path"], warning["message"]), file=sys.stderr)
     payload["request"] = {"scenario": scenario.raw, "source": scenario.source, "controls": args.control,
                           "views": payload["view_order"]}
     _write_json(args.out, payload)
     return 0
 
 
-def cmd_results(args):
-    from .viz.results import results_table
+def cmd_bake_batch(args):
+    """``bake`` for each request of a JSON list, in this one process (the site build's widgets).
 
+    A request is {"scenario": FILE, "out": FILE, "controls": [PATH, ...], "views": [NAME, ...],
+    "label": TEXT}; controls, views and label may be left out.  One line per widget goes to stderr.
+    The first request that fails stops the batch, with bake's exit code.
+    """
+    import time
+
+    try:
+        if args.requests == "-":
+            requests = json.load(sys.stdin)
+        else:
+            with open(args.requests, encoding="utf-8") as handle:
+                requests = json.load(handle)
+    except ValueError as error:
+        print("mmlab bake-batch: {}: not JSON: {}".format(args.requests, error), file=sys.stderr)
+        return EXIT_INVALID
+    fields = {"scenario": "text", "out": "text", "controls": "a list of text", "views": "a list of text",
+              "label": "text"}
+
+    def problem(number, request):
+        if not isinstance(request, dict):
+            return "request {}: not a mapping".format(number)
+        for key in ("scenario", "out"):
+            if key not in request:
+                return 'request {}: needs "{}"'.format(number, key)
+        for key, value in request.items():
+            if key not in fields:
+                return 'request {}: unknown field "{}"; allowed: {}'.format(number, key, ", ".join(fields))
+            ok = isinstance(value, str) if fields[key] == "text" else (
+                isinstance(value, list) and all(isinstance(v, str) for v in value))
+            if not ok:
+                return 'request {}: "{}" must be {}'.format(number, key, fields[key])
+        return None
+
+    problems = ["the requests must be a JSON list"] if not isinstance(requests, list) else [
+        p for p in (problem(i + 1, r) for i, r in enumerate(requests)) if p]
+    if problems:
+        print("mmlab bake-batch: {}: {}".format(args.requests, problems[0]), file=sys.stderr)
+        return EXIT_INVALID
+    for index, request in enumerate(requests):
+        label = request.get("label") or "{} -> {}".format(request["scenario"], request["out"])
+        started = time.perf_counter()
+        bake = argparse.Namespace(scenario=request["scenario"], out=request["out"],
+                                  control=list(request.get("controls", [])), view=list(request.get("views", [])))
+        try:
+            cmd_bake(bake)
+        except Exception:
+            print("mmlab bake-batch: [{}/{}] {}: failed".format(index + 1, len(requests), label), file=sys.stderr)
+            raise
+        print("mmlab bake-batch: [{}/{}] {} ({:.0f} ms)".format(
+            index + 1, len(requests), label, 1000 * (time.perf_counter() - started)), file=sys.stderr)
+    return 0
+
+
+def measure_results(spec, scenarios_dir):
+    """A results chapter's table: every run of ``spec`` (label, scenario file, overrides) run, then formatted."""
+    from .sim import run
+    from .viz.results import check_spec, results_table
+
+    check_spec(spec)  # before any run
+    traces = [run(load_file(os.path.join(scenarios_dir, entry["scenario"]), entry.get("set") or {}))
+              for entry in spec["runs"]]
+    return results_table(spec, traces)
+
+
+def cmd_results(args):
     with open(args.spec, encoding="utf-8") as handle:
         spec = json.load(handle)
-    _write_json(args.out, results_table(spec, args.scenarios))
+    _write_json(args.out, measure_results(spec, args.scenarios))
     return 0
 
 
@@ -377,7 +448,7 @@ def cmd_exercises(args):
 
 
 COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
-            "results": cmd_results, "grade": cmd_grade, "grade-all": cmd_grade_all, "exercises": cmd_exercises}
+            "bake-batch": cmd_bake_batch, "results": cmd_results, "grade": cmd_grade, "grade-all": cmd_grade_all, "exercises": cmd_exercises}
 
 
 def main(argv=None):

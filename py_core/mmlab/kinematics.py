@@ -10,16 +10,16 @@ The functions live in :mod:`mmlab.model.kinematics` and :mod:`mmlab.model.arm`
 documented entry point.
 """
 from .model.arm import (  # noqa: F401
-    arm_jacobian, arm_jacobian_determinant, arm_joint_rates, arm_joint_torques, arm_position,
-    arm_singularity_margins, arm_transforms, dh_transform, manipulability_max, thesis_printed_manipulability,
+    ManipulabilityPeak, arm_jacobian, arm_jacobian_determinant, arm_joint_rates, arm_joint_torques, arm_position,
+    arm_singularity_margins, arm_transforms, dh_transform, manipulability, manipulability_max,
 )
 from .model.kinematics import (  # noqa: F401
-    arm_manipulability, base_transform, ee_jacobian, ee_position, task_jacobian, world_frames,
+    base_transform, ee_jacobian, ee_position, task_jacobian, world_frames,
 )
 
 __all__ = [
-    "ee_position", "ee_jacobian", "task_jacobian", "arm_manipulability", "base_transform", "world_frames",
+    "ee_position", "ee_jacobian", "task_jacobian", "base_transform", "world_frames",
     "arm_position", "arm_jacobian", "arm_jacobian_determinant", "arm_transforms", "dh_transform",
-    "arm_joint_rates", "arm_joint_torques", "arm_singularity_margins", "manipulability_max",
-    "thesis_printed_manipulability",
+    "arm_joint_rates", "arm_joint_torques", "arm_singularity_margins", "manipulability", "manipulability_max",
+    "ManipulabilityPeak",
 ]

@@ -129,11 +129,6 @@ class Params(_ParamsTuple):
         return Params(values, tags, name=self.name + "+changes")
 
     @property
-    def total_mass(self):
-        """m_base + m1 + m2 + m3 [kg]."""
-        return self.m_base + self.m1 + self.m2 + self.m3
-
-    @property
     def has_arm(self):
         """Whether the arm has any mass or inertia (False for the base-only preset)."""
         return (self.m1 + self.m2 + self.m3 + self.I1 + self.I2 + self.I3) > 0.0

@@ -6,9 +6,9 @@ import pytest
 
 from mmlab.kinematics import (
     arm_jacobian, arm_jacobian_determinant, arm_joint_rates, arm_joint_torques, arm_position,
-    arm_singularity_margins, arm_transforms, dh_transform, manipulability_max, thesis_printed_manipulability,
+    arm_singularity_margins, arm_transforms, dh_transform, manipulability_max,
 )
-from mmlab.model.arm import arm_manipulability, arm_manipulability_yoshikawa
+from mmlab.model.arm import manipulability
 from mmlab.params import preset
 
 P = preset("thesis")
@@ -63,20 +63,20 @@ def test_jacobian_equals_finite_differences():
 def test_determinant_and_manipulability():
     jac = arm_jacobian(Q_ARM, P)
     np.testing.assert_allclose(arm_jacobian_determinant(Q_ARM, P), np.linalg.det(jac), atol=1e-15)
-    np.testing.assert_allclose(arm_manipulability(Q_ARM, P), arm_manipulability_yoshikawa(Q_ARM, P), atol=1e-12)
+    np.testing.assert_allclose(manipulability(Q_ARM, P), manipulability(Q_ARM, P, "yoshikawa"), atol=1e-12)
     # digest section 9: det J at (0, 0, pi/2) is -0.008 m^3, where the printed formula gives 0
     assert arm_jacobian_determinant([0, 0, math.pi / 2], P) == pytest.approx(-0.008, abs=1e-15)
-    assert thesis_printed_manipulability([0, 0, math.pi / 2], P) == pytest.approx(0.0, abs=1e-15)
+    assert manipulability([0, 0, math.pi / 2], P, "thesis_printed") == pytest.approx(0.0, abs=1e-15)
     # and the printed formula is not zero where the arm is stretched (q3 = 0), a true singularity
-    assert abs(thesis_printed_manipulability([0, 0.3, 0.0], P)) > 0.01
-    assert arm_manipulability([0, 0.3, 0.0], P) == 0.0
+    assert abs(manipulability([0, 0.3, 0.0], P, "thesis_printed")) > 0.01
+    assert manipulability([0, 0.3, 0.0], P) == 0.0
 
 
 def test_both_singularities():
     # elbow: stretched (q3 = 0) or folded (q3 = pi); shoulder: the end effector on the waist axis
     shoulder = np.array([0.4, math.pi / 4, math.pi / 2])  # l2 = l3: c2 + c23 = cos 45 - sin 45 = 0
     for q in ([0.2, 0.5, 0.0], [0.2, 0.5, math.pi], shoulder):
-        assert arm_manipulability(q, P) < 1e-15
+        assert manipulability(q, P) < 1e-15
         # rank 2, or 1 when folded: with l2 = l3 the folded arm also puts the wrist on the waist axis
         assert np.linalg.matrix_rank(arm_jacobian(q, P), tol=1e-10) < 3
     elbow, reach = arm_singularity_margins(shoulder, P)
@@ -90,10 +90,10 @@ def test_manipulability_max_against_a_grid_search(l2, l3):
     w_max, q3, q2 = manipulability_max(l2, l3)
     grid = np.linspace(-math.pi, math.pi, 721)
     q2s, q3s = np.meshgrid(grid, grid)
-    w = arm_manipulability(np.stack((np.zeros_like(q2s), q2s, q3s), axis=-1), p)
+    w = manipulability(np.stack((np.zeros_like(q2s), q2s, q3s), axis=-1), p)
     assert w.max() <= w_max * (1 + 1e-12)
     assert w.max() == pytest.approx(w_max, rel=1e-4)
-    assert arm_manipulability([0.0, q2, q3], p) == pytest.approx(w_max, rel=1e-12)
+    assert manipulability([0.0, q2, q3], p) == pytest.approx(w_max, rel=1e-12)
 
 
 def test_manipulability_max_digest_value():

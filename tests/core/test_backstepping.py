@@ -6,7 +6,7 @@ import pytest
 
 from mmlab.control import backstepping as bs
 from mmlab.scenarios import load_file
-from mmlab.sim.runner import run
+from mmlab.sim import run
 
 from conftest import SCENARIOS
 
@@ -60,13 +60,17 @@ def test_converges_for_several_radii(radius):
 
 
 def test_nonholonomic_constraint_holds_along_the_path(default_scenario):
-    from mmlab.model.base import constraint_matrix, pose_rate
-
+    # the run's own poses, not A(q) S(q) nu (zero for any nu): with the command held over a step the base
+    # follows an arc, whose chord points along the mean of the step's two headings, so the sideways part of
+    # each step, -sin(theta_mid) dx + cos(theta_mid) dy, is zero when the axle never slips sideways
     trace = run(default_scenario)
     pose = trace.series["pose"]
-    qdot = pose_rate(pose, trace.series["command"])
-    residual = (constraint_matrix(pose) @ qdot[:, :, None])[:, 0, 0]
-    assert np.max(np.abs(residual)) < 1e-12
+    step = np.diff(pose, axis=0)
+    theta_mid = pose[:-1, 2] + 0.5 * step[:, 2]
+    sideways = -np.sin(theta_mid) * step[:, 0] + np.cos(theta_mid) * step[:, 1]
+    assert np.max(np.hypot(step[:, 0], step[:, 1])) > 5e-3  # steps of up to 7.4 mm: the check has something to see
+    # measured 1.2e-16 m (rounding); an explicit Euler step leaves 3.2e-6 m, a 1 mm/s sideways slip 1e-5 m
+    assert np.max(np.abs(sideways)) < 1e-12
 
 
 def test_too_slow_a_control_period_diverges_and_says_when(default_scenario):

@@ -16,7 +16,7 @@ from mmlab.sim._kernel import backstepping_floats, base_acceleration, closed_for
 from mmlab.params import preset
 from mmlab.scenarios import ScenarioError, load_file
 from mmlab.sim import reference
-from mmlab.sim.runner import run
+from mmlab.sim import preflight, run
 
 from conftest import SCENARIOS
 
@@ -126,17 +126,34 @@ def test_robust_term_and_its_boundary_layer():
 
 # --- the thesis's claims -----------------------------------------------------------------------
 
+def after_transient(trace, start=10.0):
+    """Position error RMS and max [m], heading error max [rad] of a base run from ``start`` [s] on."""
+    after = trace.series["t"] >= start
+    position = np.hypot(*trace.series["error"][after, :2].T)
+    return np.sqrt(np.mean(position ** 2)), np.max(position), np.max(np.abs(trace.series["error"][after, 2]))
+
+
 @pytest.mark.parametrize("radius", [0.5, 1.0, 2.0])
-def test_c6_circle_errors_settle_below_1cm_and_001rad_with_disturbances(radius):
-    trace = circle_run(**dict(OFFSET, **{"reference.radius": radius}))
-    m = trace.metrics
-    assert not m["diverged"]
-    # settle_time: the first time after which |e| < 1 cm and |e3| < 0.01 rad for the rest of the run
-    assert m["settle_time"] is not None and m["settle_time"] < 10.0
-    after = trace.series["t"] > m["settle_time"]
-    assert np.max(np.hypot(*trace.series["error"][after, :2].T)) < 0.01
-    assert np.max(np.abs(trace.series["error"][after, 2])) < 0.01
-    assert load_file(CIRCLE).get("disturbance.amplitude") > 0.0  # the disturbances were on
+def test_c6_sliding_mode_with_the_cmac_settles_below_1cm_and_001rad_with_disturbances(radius):
+    # C6: S8-1's controller (sliding mode with the CMAC) converges on the circle at every radius tried,
+    # with the disturbances and the heavier real robot on; the lab's band: 1 cm, 0.01 rad after a 10 s transient
+    overrides = dict(OFFSET, **{"reference.radius": radius})
+    scenario = load_file(CIRCLE, overrides)
+    assert scenario.get("disturbance.amplitude") > 0.0 and scenario.get("plant.mass_scale") != 1.0
+    assert scenario.get("controller.feedforward") == "cmac"
+    trace = run(scenario)
+    assert not trace.metrics["diverged"]
+    rms, position_max, heading_max = after_transient(trace)
+    # measured after 10 s (R = 0.5, 1, 2 m): 9.32, 8.99, 8.91 mm and 4.70, 1.15, 0.75 mrad
+    assert position_max < 0.01 and heading_max < 0.01
+    # the band alone does not need the CMAC: sliding mode alone stays in it too (9.66, 9.36, 9.44 mm and
+    # 5.73, 1.40, 1.50 mrad). What the CMAC adds, at every radius: after the transient its position RMS is
+    # 0.943, 0.955, 0.942 of sliding mode alone's (seeds 2 and 3 of its hash: 0.86-0.96) and its largest
+    # heading error 0.82, 0.82, 0.50 (seeds 2, 3: 0.59-0.84); with the CMAC off both ratios are 1
+    alone_rms, _, alone_heading_max = after_transient(run(load_file(CIRCLE, dict(overrides, **{
+        "controller.feedforward": "none"}))))
+    assert rms < 0.98 * alone_rms
+    assert heading_max < 0.9 * alone_heading_max
 
 
 def test_c7_circle_completes_the_turn_to_the_stated_final_pose():
@@ -150,35 +167,56 @@ def test_c7_circle_completes_the_turn_to_the_stated_final_pose():
 
 
 def test_c8_spiral_errors_bounded_and_orientation_error_the_largest():
-    trace = run(load_file(SCENARIOS / "base_smc_cmac_spiral.yaml"))
+    scenario = load_file(SCENARIOS / "base_smc_cmac_spiral.yaml")
+    trace = run(scenario)
     m = trace.metrics
     assert not m["diverged"]
     ex, ey, etheta = m["world_error_max"]
-    assert max(ex, ey) < 0.03  # bounded: a few centimetres on a 2 m spiral
-    assert etheta > ex and etheta > ey  # m and rad as the thesis's figure 8.7 plots them
+    assert max(ex, ey) < 0.03  # bounded: a few centimetres on a 2 m spiral (measured 10.1 and 10.3 mm)
+    # like with like: each error as the length it weighs in Kanayama's V = (e_x^2 + e_y^2)/2 + (1 - cos e3)/K2
+    # [m^2], the measure the backstepping design drives down; its heading term is l^2/2 with
+    # l = 2 sin(|e3|/2)/sqrt(K2), 0.5 m per rad at K2 = 4 1/m^2 (the thesis's Fig. 8.7 plots rad against m)
+    heading_length = 2.0 * math.sin(0.5 * etheta) / math.sqrt(scenario.get("controller.gains.K2"))
+    # measured: 11.30 mm (22.6 mrad, at the spiral's tight start) against 10.07 and 10.25 mm, x 1.10; with the
+    # along-track gain K1 halved to 1 the position errors dominate (11.28 against 12.05 mm), which rad against m
+    # (22.6 against 12.8) did not see
+    assert heading_length > ex and heading_length > ey
     end = trace.series["pose"][-1, :2]
     assert np.hypot(end[0] + 0.5, end[1] + 2.0) < 0.02  # it arrives at the stated (-0.5, -2)
 
 
-def test_c9_lap_error_does_not_grow_over_repeated_laps_while_the_cmac_learns():
-    trace = run(load_file(SCENARIOS / "base_smc_cmac_laps.yaml"))
+def test_c9_lap_error_falls_lap_by_lap_while_the_cmac_learns():
+    laps_file = SCENARIOS / "base_smc_cmac_laps.yaml"  # three laps from the offset start, the CMAC from zero
+    trace = run(load_file(laps_file))
     laps = trace.metrics["lap_error_rms"]
     assert len(laps) == 3
-    assert laps[1] <= laps[0] and laps[2] <= laps[1]
+    # lap 0 holds the start transient (38.2 mm RMS against 6 mm after it), so it is not compared; the laps
+    # after it repeat the same reference and disturbance, and differ by what the CMAC has learned.
+    # measured: 6.017 then 5.816 mm, x 0.967 (seeds 2-5 of the CMAC's hash: x 0.954-0.964; over six laps it
+    # keeps falling, x 0.97-0.98 a lap); with the CMAC off the two laps repeat to 3e-9 m (x 1.0000004)
+    assert laps[2] < 0.98 * laps[1]
+    # and what it learned is an improvement: sliding mode alone repeats 6.637 mm a lap; the CMAC's second
+    # lap is 0.876 of it
+    alone = run(load_file(laps_file, {"controller.feedforward": "none"})).metrics["lap_error_rms"]
+    assert laps[2] < 0.95 * alone[2]
     norm = trace.series["weight_norm"]
     assert norm[-1] > 0.0 and trace.metrics["cmac_clipped_share"] == 0.0
 
 
-def test_c10_cmac_beats_sliding_mode_alone_and_the_kinematic_baseline():
+def test_c10_the_cmac_pretrained_offline_beats_sliding_mode_alone_and_the_kinematic_baseline():
+    # C10 as the lab shows it: for the CMAC pretrained on the nominal model before the run (S8-1's setting).
+    # measured RMS against sliding mode alone: 0.809 pretrained and learning online, 0.807 pretrained and
+    # frozen, 0.961 for a CMAC that starts from zero and learns only online (which the 5 % below fails)
     scenario = load_file(CIRCLE)
     assert scenario.get("plant.mass_scale") != 1.0 and scenario.get("disturbance.amplitude") > 0.0
     with_cmac = run(scenario).metrics["tracking_error_rms"]
     alone = circle_run(**{"controller.feedforward": "none"}).metrics["tracking_error_rms"]
     kinematic = run(load_file(SCENARIOS / "base_kinematic_pd_circle.yaml")).metrics["tracking_error_rms"]
     exact = circle_run(**{"controller.feedforward": "exact_model"}).metrics["tracking_error_rms"]
-    assert with_cmac < 0.95 * alone  # at least 5 % better
-    assert alone < 0.5 * kinematic
+    assert with_cmac < 0.95 * alone  # at least 5 % better (measured 6.39 mm against 7.89 mm)
+    assert alone < 0.5 * kinematic  # measured 7.89 mm against 38.4 mm (x 0.21)
     assert exact <= with_cmac  # the exact model is the best case
+    assert scenario.get("controller.cmac.pretraining") == "nominal_model"  # the claim's CMAC
 
 
 def test_c16_lyapunov_decreases_wherever_s_is_outside_its_ultimate_bound():
@@ -245,13 +283,13 @@ def test_an_arm_with_mass_must_say_where_it_is_locked():
 
 def test_stability_conditions_give_warnings():
     scenario = load_file(CIRCLE, {"controller.feedback_gain.v": 12000.0, "controller.boundary_layer": 0.0})
-    paths = [w.path for w in scenario.warnings]
+    paths = [w.path for w in preflight(scenario)]
     assert "controller.feedback_gain.v" in paths and "controller.boundary_layer" in paths
-    message = next(w.message for w in scenario.warnings if w.path == "controller.feedback_gain.v")
+    message = next(w.message for w in preflight(scenario) if w.path == "controller.feedback_gain.v")
     # 12000 N s/m x 0.01 s over the nominal 50 kg
     assert message.startswith("the sampled loop's gain dt M^-1 K reaches 2.40 with the control period 0.01 s, "
                               "mostly in the v channel")
-    assert not load_file(CIRCLE).warnings
+    assert not preflight(load_file(CIRCLE))
 
 
 def test_the_pretraining_cache_changes_nothing_but_the_time():

@@ -93,13 +93,24 @@ def test_learns_a_smooth_2d_function_offline():
     assert net.rms_error(test, smooth_2d(test)) < 0.01
 
 
-def test_learns_a_smooth_4d_function_offline():
+def test_the_base_runs_cmac_learns_a_smooth_4d_function_offline():
+    from conftest import SCENARIOS
+    from mmlab.scenarios import load_file
+    from mmlab.sim.base_dynamic import make_base_cmac as make_cmac
+
+    # the CMAC of the base runs (S8-1 and S8-2 share it): spline field, not normalised, Table 7.1's 5000 rows
+    spec = load_file(SCENARIOS / "base_smc_cmac_circle.yaml").get("controller.cmac")
+    net = make_cmac(spec)
+    assert (net.config.field, net.config.normalised, net.config.hash_size) == ("spline", False, 5000)
+    high = np.array(net.config.input_high)  # its input ranges (speed, yaw rate, accelerations)
     rng = np.random.RandomState(0)
     train, test = rng.uniform(-1, 1, (10000, 4)), rng.uniform(-1, 1, (500, 4))
-    net = Cmac(thesis_config(4, 2, 50000, [-1] * 4, [1] * 4, field="binary"))  # Table 7.2's hash size
-    net.train_offline(train, smooth_4d(train), epochs=4, shuffle_seed=1)
-    # the function's RMS is 0.65; held-out points to about 10 % of it (the hashed memory limits the capacity)
-    assert net.rms_error(test, smooth_4d(test)) < 0.07
+    history = net.train_offline(train * high, smooth_4d(train), epochs=4, shuffle_seed=1)
+    assert history[-1] < history[0]
+    # the function's RMS is 0.68; measured on held-out points 0.295 (44 % of it; training points 0.194). The
+    # table limits it: 5000 rows give each of the 150 layers 33 rows for its 6^4 = 1296 cells (a binary field
+    # with 50000 rows reaches 0.06). 1 to 12 epochs stay within 0.29-0.32, other draws of the points 0.27-0.28
+    assert net.rms_error(test * high, smooth_4d(test)) < 0.33
 
 
 def test_online_adaptation_drives_the_output_towards_a_target_and_decay_bounds_it():

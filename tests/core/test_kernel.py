@@ -95,7 +95,7 @@ def test_task_kinematics_and_manipulability_floats_are_the_kinematics(name):
     params = PRESETS[name]
     q, _, _ = _states(4)
     ee, jac = kinematics.ee_position(q, params), kinematics.task_jacobian(q, params)
-    w = kinematics.arm_manipulability(q, params)
+    w = kinematics.manipulability(q[:, 3:], params)
     step = 1e-6
     for k in range(SAMPLES):
         fast_ee, fast_jac = _kernel.task_kinematics_floats(q[k], params)
@@ -107,7 +107,7 @@ def test_task_kinematics_and_manipulability_floats_are_the_kinematics(name):
             ahead, behind = q[k].copy(), q[k].copy()
             ahead[index] += step
             behind[index] -= step
-            numeric = (kinematics.arm_manipulability(ahead, params) - kinematics.arm_manipulability(behind, params)) / (
+            numeric = (kinematics.manipulability(ahead[3:], params) - kinematics.manipulability(behind[3:], params)) / (
                 2 * step)
             assert gradient[index - 4] == pytest.approx(float(numeric), rel=1e-6, abs=1e-9)
 

@@ -1,4 +1,4 @@
-"""The mobile manipulator's tracking controller: redundancy resolution, and the thesis's claims C3, C11, C13, C14.
+"""The mobile manipulator's tracking controller: redundancy resolution, and the thesis's claims C3, C11-C14.
 
 Claims as in digest seed_thesis_control.md section 6; the bands are the lab's (the thesis reports no numbers).
 """
@@ -14,7 +14,7 @@ from mmlab.model import arm
 from mmlab.params import preset
 from mmlab.scenarios import ScenarioError, load_file
 from mmlab.sim.ee_reference import cornered_path, smooth_curve
-from mmlab.sim.runner import run
+from mmlab.sim import preflight, run
 
 from conftest import SCENARIOS
 
@@ -56,7 +56,7 @@ def test_manipulability_gradient_is_the_derivative():
     for _ in range(20):
         q2, q3 = rng.uniform(0.1, 1.4), rng.uniform(-2.5, -0.3)
         w, (d2, d3) = manipulability_and_gradient(q2, q3, PARAMS)
-        assert w == pytest.approx(float(arm.arm_manipulability(np.array([0.0, q2, q3]), PARAMS)), rel=1e-12)
+        assert w == pytest.approx(float(arm.manipulability(np.array([0.0, q2, q3]), PARAMS)), rel=1e-12)
         h = 1e-6
         assert d2 == pytest.approx((manipulability_and_gradient(q2 + h, q3, PARAMS)[0]
                                     - manipulability_and_gradient(q2 - h, q3, PARAMS)[0]) / (2 * h), rel=1e-6)
@@ -110,16 +110,20 @@ def test_c11_case_i_end_effector_tracks_the_smooth_curve():
     assert exact < m["ee_error_rms"] < alone
 
 
-def test_c13_case_ii_z_error_is_far_below_the_xy_error():
+def test_c13_case_ii_z_error_stays_below_half_the_xy_error():
     m = run(load_file(CASE_II)).metrics
     assert not m["diverged"]
-    assert m["ee_error_xy_rms"] < 0.02  # the corners cost centimetres at most
-    assert m["ee_error_z_rms"] < m["ee_error_xy_rms"] / 2.0  # the arm alone keeps the height
+    assert m["ee_error_xy_rms"] < 0.02  # the corners cost centimetres at most (measured 7.48 mm)
+    # the arm alone keeps the height. Measured: z 2.93 mm RMS against 7.48 mm in x-y, a ratio of 0.39 (0.32
+    # with the boundary layer at 1.0, where the elbow chatters in Case II, hence the earlier third; 0.332 at
+    # 1.1 with a roughness of 0.37, above a third from 1.15 up). The z error comes at the corners, where the
+    # height's rate flips too (0.25 away from them); with the shoulder's gain cut to 2 the ratio is 2.0
+    assert m["ee_error_z_rms"] < m["ee_error_xy_rms"] / 2.0
 
 
 def test_c14_an_unreachable_path_stays_bounded():
     scenario = load_file(SCENARIOS / "mm_case2_infeasible.yaml")
-    assert [w.path for w in scenario.warnings] == ["reference.start.z"]
+    assert [w.path for w in preflight(scenario)] == ["reference.start.z"]
     trace = run(scenario)
     s, m = trace.series, trace.metrics
     assert not m["diverged"]
@@ -163,20 +167,41 @@ def test_mm_scenarios_refuse_what_does_not_fit():
 
 def test_a_sliding_gain_past_the_sampled_loop_limit_is_warned():
     scenario = load_file(CASE_I, {"controller.feedback_gain.q3": 20.0})
-    message = next(w.message for w in scenario.warnings if w.path == "controller.feedback_gain.q3")
+    message = next(w.message for w in preflight(scenario) if w.path == "controller.feedback_gain.q3")
     # the coupled arm's lightest mode, not the elbow's diagonal inertia, sets the limit
     assert message.startswith("the sampled loop's gain dt M^-1 K reaches 6.17 (with the robust term's slope "
                               "d_max/delta = 1)")
-    assert not load_file(CASE_I).warnings
+    assert not preflight(load_file(CASE_I))
+
+
+def roughness_away_from_corners(trace, leg_time, window=0.5):
+    """joint_rate_roughness with the second differences within ``window`` [s] of a corner left out."""
+    t, rates = trace.series["t"], trace.series["nu"][:, 2:]
+    late = slice(len(t) // 10, None)  # as the metric: after the first tenth of the run
+    t, rates = t[late], rates[late]
+    corners = np.arange(leg_time, t[-1] + 1e-9, leg_time)
+    far = np.min(np.abs(t[1:-1, None] - corners[None, :]), axis=1) > window
+    second = np.diff(rates, 2, axis=0)[far]
+    return float(np.max(np.sqrt(np.mean(second ** 2, axis=0)) / np.sqrt(np.mean(rates ** 2, axis=0))))
 
 
 @pytest.mark.parametrize("path", [CASE_I, CASE_II])
 def test_c12_joint_motion_is_smooth_without_chattering(path):
-    m = run(load_file(path)).metrics
-    assert m["joint_rate_roughness"] < 0.2 and "chattering_note" not in m
+    scenario = load_file(path)
+    trace = run(scenario)
+    m = trace.metrics
+    assert "chattering_note" not in m
+    if path == CASE_I:  # the claim's case
+        assert m["joint_rate_roughness"] < 0.05  # measured 0.0002; chattering is 2-4
+    else:
+        # measured 0.089: the elbow's rate bends at each corner, where the reference's velocity turns at
+        # once (99.9 % of its squared second difference lies within 0.5 s of a corner); between them, 0.0033
+        # (with the boundary layer at 1.0, chattering: 3.52 in all, 3.43 between the corners)
+        assert m["joint_rate_roughness"] < 0.2
+        assert roughness_away_from_corners(trace, scenario.get("reference.leg_time")) < 0.05
     # the digest's boundary layer (0.05) makes the elbow's sampled loop chatter, and the warning says so
     thin = load_file(path, {"controller.boundary_layer": 0.05})
-    assert any(w.path == "controller.feedback_gain.q3" and "d_max/delta = 40" in w.message for w in thin.warnings)
+    assert any(w.path == "controller.feedback_gain.q3" and "d_max/delta = 40" in w.message for w in preflight(thin))
     chattering = run(thin).metrics
     assert chattering["joint_rate_roughness"] > 2.0 and "chatters" in chattering["chattering_note"]
 

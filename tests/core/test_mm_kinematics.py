@@ -49,7 +49,7 @@ def test_task_jacobian_gives_the_end_effector_velocity():
 def test_two_redundant_directions_away_from_singularities():
     jac = kinematics.task_jacobian(Q, P)
     assert jac.shape == (300, 3, 5)
-    ok = kinematics.arm_manipulability(Q, P) > 1e-3
+    ok = kinematics.manipulability(Q[..., 3:], P) > 1e-3
     ranks = np.linalg.matrix_rank(jac[ok])
     assert np.all(ranks == 3)  # so the null space has 5 - 3 = 2 dimensions
 

@@ -7,7 +7,7 @@ import yaml
 
 from mmlab import dynamics
 from mmlab.scenarios import ScenarioError, from_dict, load_file
-from mmlab.sim.runner import run
+from mmlab.sim import run
 
 from conftest import SCENARIOS
 

@@ -42,8 +42,8 @@ def test_track_maps_are_inverse_on_batches():
 def test_constraint_and_nullspace():
     rng = np.random.default_rng(2)
     poses = rng.uniform(-5, 5, size=(100, 3))
-    a = base.constraint_matrix(poses)
-    s = base.nullspace(poses)
+    a = base.base_constraint_matrix(poses)
+    s = base.base_nullspace(poses)
     assert a.shape == (100, 1, 3) and s.shape == (100, 3, 2)
     np.testing.assert_allclose(a @ s, 0.0, atol=1e-15)
     # S has full column rank: its columns are independent everywhere
@@ -52,7 +52,7 @@ def test_constraint_and_nullspace():
     nu = rng.uniform(-1, 1, size=(100, 2))
     np.testing.assert_allclose((s @ nu[:, :, None])[:, :, 0], base.pose_rate(poses, nu), atol=1e-15)
     # sideways motion violates the constraint: at heading 0, ydot = 1 gives A qdot = 1
-    np.testing.assert_allclose(base.constraint_matrix([0.0, 0.0, 0.0]) @ [0.0, 1.0, 0.0], [1.0])
+    np.testing.assert_allclose(base.base_constraint_matrix([0.0, 0.0, 0.0]) @ [0.0, 1.0, 0.0], [1.0])
 
 
 def test_compose_pose():

@@ -3,7 +3,7 @@ import json
 
 import yaml
 
-from mmlab.viz.page import handle_request
+from mmlab.worker import handle_request
 
 from conftest import SCENARIOS
 

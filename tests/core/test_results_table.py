@@ -2,8 +2,8 @@
 import pytest
 
 from mmlab.scenarios import load_file
-from mmlab.sim.runner import run
-from mmlab.viz.results import results_table
+from mmlab.sim import run
+from mmlab.cli import measure_results as results_table
 
 from conftest import SCENARIOS
 

@@ -18,7 +18,7 @@ from mmlab.scenarios import ScenarioError, from_dict, load_file
 from mmlab.scenarios.limits import (MAX_DEPTH, MAX_EXTENDS, MAX_FILE_BYTES, MAX_INT, MAX_KEY_LENGTH, MAX_TEXT_LENGTH,
                                     MAX_VALUES)
 from mmlab.scenarios.load import read_yaml
-from mmlab.viz.page import handle_request
+from mmlab.worker import handle_request
 
 from conftest import ROOT, SCENARIOS
 

@@ -10,7 +10,8 @@ import yaml
 
 from mmlab.scenarios import ScenarioError, from_dict, load_file
 from mmlab.scenarios.load import read_yaml
-from mmlab.scenarios.schema import SCHEMAS, export_json_schema
+from mmlab.scenarios.registry import SCHEMAS, export_json_schema
+from mmlab.sim import preflight
 
 from conftest import ROOT, SCENARIOS
 
@@ -104,8 +105,8 @@ def test_overrides_apply_and_are_recorded():
 
 def test_speed_beyond_the_thesis_assumption_warns():
     scenario = from_dict(raw(), "x.yaml", {"reference.radius": 4.0, "reference.angular_rate": 0.5})
-    assert [w.path for w in scenario.warnings] == ["reference.radius"]
-    assert "5 km/h" in scenario.warnings[0].message
+    assert [w.path for w in preflight(scenario)] == ["reference.radius"]
+    assert "5 km/h" in preflight(scenario)[0].message
 
 
 def test_json_schema_agrees_with_the_validator():

@@ -38,7 +38,6 @@ Pyodide (wasm32), whatever the NumPy version; Python's ``hash()`` is never used.
 from __future__ import annotations
 
 import copy
-import io
 import json
 import math
 from collections import namedtuple
@@ -341,9 +340,3 @@ class Cmac(object):
             fields = json.loads(str(data["config"]))
             fields["input_low"], fields["input_high"] = tuple(fields["input_low"]), tuple(fields["input_high"])
             return cls(CmacConfig(**fields), data["weights"])
-
-    def to_bytes(self):
-        """:meth:`save` into bytes (for the page's downloads)."""
-        buffer = io.BytesIO()
-        self.save(buffer)
-        return buffer.getvalue()

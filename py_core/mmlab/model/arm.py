@@ -26,6 +26,9 @@ import numpy as np
 from ._arrays import as_float_array, stack_last
 
 ArmGeometry = namedtuple("ArmGeometry", "c1 s1 c2 s2 c23 s23 rho2 zeta2 rho3 zeta3 sigma kappa")
+ManipulabilityPeak = namedtuple("ManipulabilityPeak", "w q3 q2")
+ManipulabilityPeak.__doc__ = """The arm's largest manipulability ``w`` [m^3] and where it is reached: elbow ``q3`` [rad] > 0
+and shoulder ``q2`` [rad] (any waist angle)."""
 ArmGeometry.__doc__ = """Trigonometry and lengths shared by the arm's kinematics and the dynamics.
 
 rho2 = l2 c2 and zeta2 = l2 s2: horizontal reach and height of the elbow above the shoulder;
@@ -120,33 +123,41 @@ def arm_jacobian_determinant(q_arm, params):
     return -params.l2 * params.l3 * np.sin(q_arm[..., 2]) * g.rho3
 
 
-def arm_manipulability(q_arm, params):
-    """Yoshikawa's manipulability ``w = sqrt(det(J J^T)) = |det J|`` [m^3]. (...,).
+MANIPULABILITY_METHODS = ("determinant", "yoshikawa", "thesis_printed")
 
-    It vanishes at the elbow singularity (sin q3 = 0: arm stretched or folded)
-    and at the shoulder singularity (l2 c2 + l3 c23 = 0: the end effector on
-    the waist axis).  The thesis names only the second, and its printed
-    formula ``l3 l2 (l2 c2 + l3 c23)(-c3)`` uses cos q3: see
-    :func:`thesis_printed_manipulability`.
+
+def manipulability(q_arm, params, method="determinant"):
+    """The arm's manipulability w [m^3] at q_arm (..., 3): (...,).
+
+    method:
+
+    * ``"determinant"``: ``w = |det J| = l2 l3 |sin q3| |l2 c2 + l3 c23|`` (section 4.5 corrected).
+      It vanishes at the elbow singularity (sin q3 = 0: arm stretched or folded) and at the
+      shoulder singularity (l2 c2 + l3 c23 = 0: the end effector on the waist axis).  The thesis
+      names only the second.
+    * ``"yoshikawa"``: Yoshikawa's ``sqrt(det(J J^T))`` computed from the Jacobian itself; equal to
+      |det J| for this square J, and the definition that carries over to non-square Jacobians.
+    * ``"thesis_printed"``: the formula as printed in the thesis, ``l3 l2 (l2 c2 + l3 c23)(-cos q3)``
+      (signed), kept to show why it is wrong: it vanishes at q3 = pi/2, where the arm is well
+      conditioned, and not at q3 = 0, where the arm is stretched and singular.
+
+        >>> from mmlab.params import preset
+        >>> p = preset("thesis")                                  # l2 = l3 = 0.2 m
+        >>> round(float(manipulability([0.0, 0.0, 1.2310], p)), 6)  # near the best elbow angle
+        0.012114
+        >>> float(manipulability([0.0, 0.3, 0.0], p))               # stretched: singular
+        0.0
     """
-    return np.abs(arm_jacobian_determinant(q_arm, params))
-
-
-def arm_manipulability_yoshikawa(q_arm, params):
-    """``sqrt(det(J J^T))`` computed from the Jacobian itself (equal to |det J| for this square J). (...,)."""
-    jac = arm_jacobian(q_arm, params)
-    return np.sqrt(np.abs(np.linalg.det(jac @ np.swapaxes(jac, -1, -2))))
-
-
-def thesis_printed_manipulability(q_arm, params):
-    """The manipulability formula as printed in the thesis, ``l3 l2 (l2 c2 + l3 c23)(-cos q3)`` [m^3].
-
-    Kept to show why it is wrong: it vanishes at q3 = pi/2, where the arm is
-    well conditioned, and not at q3 = 0, where the arm is stretched and singular.
-    """
-    q_arm = as_float_array(q_arm, "q_arm", (3,))
-    g = arm_geometry_unchecked(q_arm, params.l2, params.l3)
-    return params.l3 * params.l2 * g.rho3 * (-np.cos(q_arm[..., 2]))
+    if method == "determinant":
+        return np.abs(arm_jacobian_determinant(q_arm, params))
+    if method == "yoshikawa":
+        jac = arm_jacobian(q_arm, params)
+        return np.sqrt(np.abs(np.linalg.det(jac @ np.swapaxes(jac, -1, -2))))
+    if method == "thesis_printed":
+        q_arm = as_float_array(q_arm, "q_arm", (3,))
+        g = arm_geometry_unchecked(q_arm, params.l2, params.l3)
+        return params.l3 * params.l2 * g.rho3 * (-np.cos(q_arm[..., 2]))
+    raise ValueError("method: {!r} is not one of {}".format(method, ", ".join(MANIPULABILITY_METHODS)))
 
 
 def manipulability_max(l2, l3):
@@ -158,9 +169,13 @@ def manipulability_max(l2, l3):
     c = (sqrt(A^2 + 3 B^2) - A) / (3 B).  For l2 = l3 = l this is c3 = 1/3
     (q3 = 70.53 deg) and w_max = 8 l^3 / (3 sqrt 3) = 0.0123168 m^3 at l = 0.2 m.
 
-    Returns (w_max [m^3], q3 [rad] > 0, q2 [rad]) with q2 the shoulder angle
-    that puts the reach at its largest (the end effector level with the shoulder
-    when l2 = l3).
+    Returns a :data:`ManipulabilityPeak` (w [m^3], q3 [rad] > 0, q2 [rad]) with q2 the
+    shoulder angle that puts the reach at its largest (the end effector level with the
+    shoulder when l2 = l3).
+
+        >>> peak = manipulability_max(0.2, 0.2)
+        >>> round(peak.w, 7), round(math.degrees(peak.q3), 2)
+        (0.0123168, 70.53)
     """
     l2, l3 = float(l2), float(l3)
     if not (l2 > 0 and l3 > 0):
@@ -170,7 +185,7 @@ def manipulability_max(l2, l3):
     q3 = math.acos(c)
     w_max = l2 * l3 * math.sqrt((1.0 - c * c) * (a + b * c))
     q2 = -math.atan2(l3 * math.sin(q3), l2 + l3 * math.cos(q3))
-    return w_max, q3, q2
+    return ManipulabilityPeak(w_max, q3, q2)
 
 
 def arm_singularity_margins(q_arm, params):

@@ -83,13 +83,14 @@ def track_rates_from_body_velocity(body_velocity, wheel_radius, track_width):
     return stack_last((v + 0.5 * w * omega) / r, (v - 0.5 * w * omega) / r)
 
 
-def constraint_matrix(pose):
+def base_constraint_matrix(pose):
     """The nonholonomic (no lateral slip) constraint A(q), eq. 4.12.
 
     ``A(q) qdot = -sin(theta) xdot + cos(theta) ydot = 0``: the axle midpoint
     never moves sideways.  The thesis prints the same row with the opposite
     overall sign (``xdot sin - ydot cos = 0``); the constraint is identical.
-    pose: (..., 3).  Returns (..., 1, 3).
+    pose: (..., 3).  Returns (..., 1, 3).  The whole robot's A(q), 1x6, is
+    :func:`mmlab.model.dynamics.constraint_matrix`.
     """
     pose = as_float_array(pose, "pose", (3,))
     theta = pose[..., 2]
@@ -97,11 +98,12 @@ def constraint_matrix(pose):
     return np.stack((-np.sin(theta), np.cos(theta), zero), axis=-1)[..., np.newaxis, :]
 
 
-def nullspace(pose):
+def base_nullspace(pose):
     """A basis S(q) of the null space of A(q), so that ``qdot = S(q) nu``.
 
     ``S(q) = [[cos(theta), 0], [sin(theta), 0], [0, 1]]`` with nu = [v, omega]
-    (digest 3.2 and section 8 with zero reference-point offset); ``A S = 0``.
+    (the axle midpoint as the reference point); ``A S = 0``.  The whole robot's S(q), 6x5, is
+    :func:`mmlab.model.dynamics.nullspace`.
     pose: (..., 3).  Returns (..., 3, 2).
     """
     pose = as_float_array(pose, "pose", (3,))

@@ -34,6 +34,8 @@ from __future__ import annotations
 import numpy as np
 
 from ._arrays import as_float_array
+from .actuation import actuator_friction, actuator_rates, generalized_force, reduced_input_matrix
+from .base import pose_rate_unchecked
 from .kinematics import check_q, mobile_geometry_unchecked
 
 N_Q, N_NU, N_MASSES = 6, 5, 4
@@ -215,6 +217,11 @@ def nullspace_unchecked(q):
     return s
 
 
+def configuration_rate_unchecked(q, nu):
+    """qdot = S(q) nu without forming S: the base's pose rate (:func:`mmlab.model.base.pose_rate`), then the joints."""
+    return np.concatenate((pose_rate_unchecked(q[..., :3], nu[..., :2]), nu[..., 2:]), axis=-1)
+
+
 def nullspace(q, params=None):
     """S(q), with ``qdot = S nu`` for nu = [v, omega, dq1, dq2, dq3] and ``A S = 0``: (..., 6, 5).
 
@@ -253,56 +260,6 @@ def constraint_matrix_rate(q, qdot, params=None):
     return a
 
 
-def input_matrix(q, params):
-    """E(q): actuator torques to generalized forces on q, (..., 6, 5) (eq. 5.50 corrected, digest 7 #5, #8).
-
-    The tracks push along the heading with (tau_R + tau_L)/r and turn the base with
-    (W/2r)(tau_R - tau_L); the joint torques act on their joints.
-    """
-    q, params = check_q(q), _check_params(params)
-    r, w = params.wheel_radius, params.track_width
-    e = np.zeros(q.shape[:-1] + (N_Q, N_NU))
-    c, s = np.cos(q[..., 2]) / r, np.sin(q[..., 2]) / r
-    e[..., 0, 0] = e[..., 0, 1] = c
-    e[..., 1, 0] = e[..., 1, 1] = s
-    e[..., 2, 0], e[..., 2, 1] = w / (2.0 * r), -w / (2.0 * r)
-    e[..., 3, 2] = e[..., 4, 3] = e[..., 5, 4] = 1.0
-    return e
-
-
-def reduced_input_matrix(params):
-    """Ebar = S^T E = [[1/r, 1/r, 0], [W/(2r), -W/(2r), 0], [0, 0, I_3]] (5x5, constant; DESIGN.md)."""
-    params = _check_params(params)
-    r, w = params.wheel_radius, params.track_width
-    e = np.eye(N_NU)
-    e[0, 0] = e[0, 1] = 1.0 / r
-    e[1, 0], e[1, 1] = w / (2.0 * r), -w / (2.0 * r)
-    return e
-
-
-def actuator_rates(nu, params):
-    """Sprocket and joint rates u = T nu = [rate_R, rate_L, dq1, dq2, dq3] [rad/s] (T = Ebar^T). (..., 5)."""
-    nu = as_float_array(nu, "nu", (N_NU,))
-    return nu @ reduced_input_matrix(params)
-
-
-def actuator_friction(rates, params):
-    """Friction torques at the actuators, ``c_v u + c_c tanh(u / eps)`` [N m]: (..., 5)."""
-    params = _check_params(params)
-    rates = as_float_array(rates, "rates", (N_NU,))
-    viscous = np.array([params.track_viscous] * 2 + [params.joint_viscous] * 3)
-    coulomb = np.array([params.track_coulomb] * 2 + [params.joint_coulomb] * 3)
-    return viscous * rates + coulomb * np.tanh(rates / params.coulomb_smoothing)
-
-
-def friction(q, qdot, params):
-    """Generalized friction F = E tau_f(E^T qdot) on q: (..., 6); dissipative, qdot^T F >= 0."""
-    e = input_matrix(q, params)
-    qdot = as_float_array(qdot, "qdot", (N_Q,))
-    rates = (np.swapaxes(e, -1, -2) @ qdot[..., np.newaxis])[..., 0]
-    return (e @ actuator_friction(rates, params)[..., np.newaxis])[..., 0]
-
-
 def reduced_jacobians_unchecked(q, params, geometry=None):
     """B_i = J_i S: each mass's velocity per reduced velocity, (..., 4, 3, 5)."""
     g = geometry or mobile_geometry_unchecked(q, params)
@@ -319,7 +276,7 @@ def reduced_unchecked(q, nu, params):
     """(Mbar, hbar, Ebar) without argument checks; see :func:`reduced`."""
     g = mobile_geometry_unchecked(q, params)
     b = reduced_jacobians_unchecked(q, params, g)
-    qdot = np.concatenate((nu[..., :1] * g.ct[..., np.newaxis], nu[..., :1] * g.st[..., np.newaxis], nu[..., 1:]), axis=-1)
+    qdot = configuration_rate_unchecked(q, nu)
     acc = velocity_product_accelerations_unchecked(q, qdot, params, g)
     # J_i Sdot nu = v omega n(theta): the drive direction turning with the base
     turning = nu[..., 0] * nu[..., 1]
@@ -366,9 +323,9 @@ def _solve_active(matrix, rhs, params):
 
 
 def forward_unchecked(q, nu, tau, params, disturbance=None):
-    mbar, hbar, ebar = reduced_unchecked(q, nu, params)
+    mbar, hbar, _ = reduced_unchecked(q, nu, params)
     drive = tau if disturbance is None else tau + disturbance
-    rhs = (drive - actuator_friction(nu @ ebar, params)) @ ebar.T - hbar
+    rhs = generalized_force(drive - actuator_friction(actuator_rates(nu, params), params), params) - hbar
     return _solve_active(mbar, rhs, params)
 
 
@@ -398,10 +355,8 @@ def state_rate(state, tau, params, disturbance=None):
 def state_rate_unchecked(state, tau, params, disturbance=None):
     """d/dt [q, nu] = [S(q) nu, nu_dot] for the state (..., 11)."""
     q, nu = state[..., :N_Q], state[..., N_Q:]
-    theta = q[..., 2]
-    qdot = np.concatenate((nu[..., :1] * np.cos(theta)[..., np.newaxis], nu[..., :1] * np.sin(theta)[..., np.newaxis],
-                           nu[..., 1:]), axis=-1)
-    return np.concatenate((qdot, forward_unchecked(q, nu, tau, params, disturbance)), axis=-1)
+    return np.concatenate((configuration_rate_unchecked(q, nu), forward_unchecked(q, nu, tau, params, disturbance)),
+                          axis=-1)
 
 
 def constrained_accelerations(q, qdot, tau, params, disturbance=None):
@@ -427,16 +382,10 @@ def constrained_accelerations_unchecked(q, qdot, drive, params):
     mass = _weighted_gram(jac, m, jac) + rotational_mass_matrix(params)
     acc = velocity_product_accelerations_unchecked(q, qdot, params, g) + params.g * E_Z
     bias_force = np.einsum("...kin,k,...ki->...n", jac, m, acc)
-    # E (drive - friction), written out: E^T qdot gives the actuator rates (see input_matrix)
-    r, w = params.wheel_radius, params.track_width
-    forward_speed = qdot[..., 0] * g.ct + qdot[..., 1] * g.st
-    rates = np.concatenate(((forward_speed + 0.5 * w * qdot[..., 2])[..., np.newaxis] / r,
-                            (forward_speed - 0.5 * w * qdot[..., 2])[..., np.newaxis] / r, qdot[..., 3:]), axis=-1)
-    actuator = drive - actuator_friction(rates, params)
-    push = (actuator[..., 0] + actuator[..., 1]) / r
-    f = np.concatenate(((push * g.ct)[..., np.newaxis], (push * g.st)[..., np.newaxis],
-                        (0.5 * w * (actuator[..., 0] - actuator[..., 1]) / r)[..., np.newaxis], actuator[..., 2:]),
-                       axis=-1) - bias_force
+    # E (drive - friction) with E = S Ebar: E^T qdot = T (S^T qdot) gives the actuator rates
+    s = nullspace_unchecked(q)
+    rates = actuator_rates((np.swapaxes(s, -1, -2) @ qdot[..., np.newaxis])[..., 0], params)
+    f = (s @ generalized_force(drive - actuator_friction(rates, params), params)[..., np.newaxis])[..., 0] - bias_force
     a = np.zeros(q.shape)
     a[..., 0], a[..., 1] = -g.st, g.ct
     a_rate_qdot = -qdot[..., 2] * (g.ct * qdot[..., 0] + g.st * qdot[..., 1])

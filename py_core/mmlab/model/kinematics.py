@@ -91,13 +91,6 @@ def task_jacobian(q, params):
     return task_jacobian_unchecked(check_q(q), params)
 
 
-def arm_manipulability(q, params):
-    """The arm's manipulability |det J_arm| [m^3] at the full configuration q (..., 6). (...,)."""
-    q = check_q(q)
-    g = arm_geometry_unchecked(q[..., 3:6], params.l2, params.l3)
-    return np.abs(params.l2 * params.l3 * np.sin(q[..., 5]) * g.rho3)
-
-
 def base_transform(q):
     """^W T_B: the base frame (axle midpoint, x forward, z up) in the world, eq. 4.25. (..., 4, 4)."""
     q = check_q(q)

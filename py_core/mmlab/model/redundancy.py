@@ -11,15 +11,14 @@ Two directions in it have a physical meaning and vary smoothly with q:
 ``turn`` (P e_omega: the base turns, the arm turns back).  They are scaled so
 that the base drives 1 m (turns 1 rad) per unit of the motion parameter.
 Thesis chapters 3 and 6 resolve this redundancy by the pseudo-inverse and a
-manipulability split (digest ``seed_thesis_control.md`` 3.4).
+manipulability split.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..sim.integrate import rk4_step
 from .dynamics import nullspace_unchecked
-from .kinematics import check_q, ee_position_unchecked, task_jacobian_unchecked
+from .kinematics import task_jacobian_unchecked
 
 DIRECTIONS = {"drive": 0, "turn": 1}
 MIN_COMPENSATION = 1e-6  # below this share of the seed in the null space, the arm cannot take the motion back
@@ -57,22 +56,6 @@ def null_direction(q, params, direction):
     return projector[:, seed] / share
 
 
-def null_motion(q, params, direction, amount, steps=100):
-    """Follow a null direction from q for ``amount`` (m of driving, or rad of turning), with RK4.
-
-    Returns (s (steps+1,), q (steps+1, 6), end-effector drift (steps+1,) [m]): the drift is
-    only integration error, since every step is tangent to the set where the end effector is still.
-    """
-    q = check_q(q)
-    start = ee_position_unchecked(q, params)
-
-    def rate(_s, x):
-        return nullspace_unchecked(x) @ null_direction(x, params, direction)
-
-    ds = float(amount) / steps
-    path = [q]
-    for k in range(steps):
-        path.append(rk4_step(rate, k * ds, path[-1], ds))
-    path = np.array(path)
-    drift = np.linalg.norm(ee_position_unchecked(path, params) - start, axis=-1)
-    return np.arange(steps + 1) * ds, path, drift
+def null_motion_rate(q, params, direction):
+    """qdot = S(q) nu_null of the unit null motion at q: (6,); integrated by :func:`mmlab.sim.mm_configuration.null_motion`."""
+    return nullspace_unchecked(q) @ null_direction(q, params, direction)

@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import math
 
-from .limits import MAX_INT, MAX_SHOWN, cut, integer_size, one_line
+from .limits import (MAX_DEPTH, MAX_INT, MAX_SHOWN, MAX_VALUES, cut, integer_size, key_complaint, leaf_complaint,
+                     one_line, short_name)
 
 SOURCES = ("thesis", "paper", "assumed")
 PROVENANCE_KEYS = ("value", "source", "ref", "why", "note")
@@ -389,3 +390,47 @@ def _describe(field):
     if isinstance(field, Section):
         return "a section with fields: " + ", ".join(field.fields)
     return "text"
+
+
+def check_tree(data, path=""):
+    """The problems of ``data`` against the limits of :mod:`.limits` (nesting, size, names, texts, numbers).
+
+    Walks the tree with an explicit stack (no recursion, whatever its depth) and takes at most
+    MAX_VALUES values, so even a structure that shares its parts is checked in bounded time.
+    """
+    problems = []
+    stack = [(data, path, 0)]
+    budget = MAX_VALUES - 1  # values that may still be taken, beyond the root
+    while stack:
+        value, where, depth = stack.pop()
+        if isinstance(value, dict):
+            items = value.items()
+        elif isinstance(value, (list, tuple)):
+            items = (("[{}]".format(i), item) for i, item in enumerate(value))
+        else:
+            complaint = leaf_complaint(value)
+            if complaint:
+                problems.append(Problem(where, value, complaint))
+            continue
+        if len(value) > budget:
+            problems.append(Problem(path, None, "more than {} values (mappings, lists and leaves); a scenario "
+                                                "holds at most that many".format(MAX_VALUES), shown="(too large)"))
+            break
+        budget -= len(value)
+        if value and depth >= MAX_DEPTH:
+            problems.append(Problem(where, value, "nested more than {} levels deep; a scenario nests at most {}"
+                                    .format(MAX_DEPTH, MAX_DEPTH)))
+            continue
+        children = []
+        for key, item in items:
+            if isinstance(value, dict):
+                complaint = key_complaint(key)
+                if complaint:
+                    shown_key = short_name(key) if isinstance(key, str) else _show(key)
+                    problems.append(Problem(_join(where, shown_key), key, complaint))
+                    continue
+                children.append((item, _join(where, key), depth + 1))
+            else:
+                children.append((item, where + key, depth + 1))
+        stack.extend(reversed(children))
+    return problems

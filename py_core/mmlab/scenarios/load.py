@@ -11,9 +11,9 @@ from __future__ import annotations
 import copy
 import os
 
-from .fields import Problem, Quantity, Section
-from .limits import MAX_EXTENDS, MAX_FILE_BYTES, MAX_PROBLEMS, MAX_VALUES, check_tree, cut, key_complaint
-from .schema import CROSS_CHECKS, SCHEMAS
+from .fields import Problem, Quantity, Section, check_tree
+from .limits import MAX_EXTENDS, MAX_FILE_BYTES, MAX_PROBLEMS, MAX_VALUES, cut, key_complaint
+from .registry import CROSS_CHECKS, SCHEMAS
 
 
 class ScenarioError(Exception):
@@ -36,15 +36,16 @@ class Scenario(object):
     values: nested dict of plain values (numbers as float, choices as str);
     provenance: dotted path -> {source, ref|why, note} for every quantity;
     overrides: dotted path -> value set on top of the file (``--set`` or a page control);
-    warnings: Problems that do not stop a run (a broken modelling assumption);
     source: the file name, or a label for scenarios that came from elsewhere.
+
+    The modelling assumptions a valid scenario may break (warnings, not problems) are the
+    physics' to judge: :func:`mmlab.sim.preflight`.
     """
 
-    def __init__(self, values, provenance, overrides, warnings, source, raw):
+    def __init__(self, values, provenance, overrides, source, raw):
         self.values = values
         self.provenance = provenance
         self.overrides = overrides
-        self.warnings = warnings
         self.source = source
         self.raw = raw
 
@@ -146,13 +147,11 @@ def from_dict(data, source="<scenario>", overrides=None):
     out = _Collector()
     values = SCHEMAS[kind].validate(merged, "", out)
     problems = problems + out.problems
-    warnings = []
     if not problems:
-        more, warnings = CROSS_CHECKS[kind](values)
-        problems += more
+        problems += CROSS_CHECKS[kind](values)
     if problems:
         raise ScenarioError(problems, source)
-    return Scenario(values, out.provenance, overrides, warnings, source, merged)
+    return Scenario(values, out.provenance, overrides, source, merged)
 
 
 def read_yaml(path):

@@ -26,9 +26,11 @@ from ..control.backstepping import kanayama_lyapunov, wrap_angle
 from ..control.cmac import Cmac, thesis_config
 from ..control.sliding_mode import lyapunov_surface, sliding_mode_force, sliding_surface
 from ..model.base import compose_pose
-from ..scenarios.schema import base_model
+from ..scenarios.fields import Problem
 from .reference import base_reference, time_grid
-from .runner import base_metrics
+from .metrics import base_metrics
+from .plant import locked_base_model, robot_params
+from .preflight import boundary_layer_warning, discrete_loop_warnings, robust_slope, speed_warning
 from ._kernel import backstepping_floats, base_bias, base_friction, closed_form_rate, rk4_step_floats, sprocket_torques
 from .pretraining import pretrained
 from .trace import Trace
@@ -38,7 +40,7 @@ NORM_PERIOD = 0.1  # s: how often the trace samples the CMAC's weight norm
 PRETRAINING_PAIRS = 1000  # recorded pairs used for offline training, at most
 
 
-def make_cmac(spec):
+def make_base_cmac(spec):
     """The base's CMAC (4 inputs -> 2 outputs) from the scenario's cmac section."""
     ranges = spec["input_range"]
     high = (ranges["speed"], ranges["yaw_rate"], ranges["acceleration"], ranges["yaw_acceleration"])
@@ -160,6 +162,36 @@ def _simulate(values, nominal, plant, cmac, steps, dt, ref, bound):
     return recorded, reason
 
 
+def preflight(scenario):
+    """The sampled loops' stability, chattering without a boundary layer, the reference's top speed
+    against 5 km/h and against the CMAC's input range."""
+    values, warnings = scenario.values, []
+    controller = values["controller"]
+    base = locked_base_model(values, nominal=True)
+    for key in ("feedback_gain", "kp"):
+        if key in controller:
+            discrete_loop_warnings(controller[key], base.mass_matrix, values["simulation"]["dt"], "controller." + key,
+                                   ("v", "omega"), warnings, robust_slope(controller) if key == "feedback_gain" else 0.0)
+    if controller["type"] == "sliding_mode":
+        warnings.append(boundary_layer_warning(controller))
+    speed = reference_top_speed(values)
+    warnings.append(speed_warning("reference.type", values["reference"]["type"], speed, "the reference reaches"))
+    cmac = controller.get("cmac")
+    if cmac and speed > cmac["input_range"]["speed"]:
+        warnings.append(Problem("controller.cmac.input_range.speed", cmac["input_range"]["speed"], (
+            "the reference speed reaches {:.3f} m/s: commanded speeds beyond the range are clipped "
+            "(the trace reports the share)").format(speed)))
+    return [w for w in warnings if w is not None]
+
+
+def reference_top_speed(values):
+    ref, duration = values["reference"], values["simulation"]["duration"]
+    if ref["type"] == "circle":
+        return ref["radius"] * ref["angular_rate"]
+    phi = ref["angle_rate"] * duration
+    return ref["pitch"] * ref["angle_rate"] * math.sqrt(1.0 + phi * phi)
+
+
 def _pretrained_cmac(values, nominal, steps, dt, ref, bound):
     """A CMAC trained offline (NLMS) on pairs recorded along a run of the nominal robot under sliding mode alone.
 
@@ -167,7 +199,7 @@ def _pretrained_cmac(values, nominal, steps, dt, ref, bound):
     compute before meeting the real robot.  Returns (cmac, RMS error per epoch).
     """
     spec = values["controller"]["cmac"]
-    cmac = make_cmac(spec)
+    cmac = make_base_cmac(spec)
     training = dict(values, controller=dict(values["controller"], feedforward="none"),
                     disturbance={"amplitude": 0.0, "angular_frequency": 0.0})
     recorded, _ = _simulate(training, nominal, nominal, None, steps, dt, ref, bound)
@@ -179,13 +211,13 @@ def _pretrained_cmac(values, nominal, steps, dt, ref, bound):
     return cmac, history
 
 
-def run_base_dynamic(scenario):
+def run(scenario):
     """Simulate a base_dynamic scenario; a Trace with the signals the chapter pages plot."""
     values = scenario.values
     sim = values["simulation"]
     dt, steps, t = time_grid(sim)
     ref = base_reference(values["reference"], t)
-    nominal, plant = base_model(values, nominal=True), base_model(values, nominal=False)
+    nominal, plant = locked_base_model(values, nominal=True), locked_base_model(values, nominal=False)
     controller = values["controller"]
     cmac, pretraining = None, None
     if controller["type"] == "sliding_mode" and controller["feedforward"] == "cmac":
@@ -193,7 +225,7 @@ def run_base_dynamic(scenario):
             cmac, pretraining = pretrained("base_dynamic", values, lambda: _pretrained_cmac(
                 values, nominal, steps, dt, ref, sim["error_bound"]))
         else:
-            cmac = make_cmac(controller["cmac"])
+            cmac = make_base_cmac(controller["cmac"])
     recorded, reason = _simulate(values, nominal, plant, cmac, steps, dt, ref, sim["error_bound"])
     n = len(recorded["state"])
     state = recorded["state"]
@@ -230,9 +262,8 @@ def run_base_dynamic(scenario):
               "reason": reason}
     metrics = base_metrics(series["t"], series["error"], status)
     metrics.update(_controller_metrics(series, recorded, values, pretraining))
-    trace = Trace("base_dynamic", series, metrics, status, columns)
-    trace.cmac = cmac
-    return trace
+    return Trace("base_dynamic", series, metrics, status, columns, params=robot_params(values), cmac=cmac,
+                 warnings=preflight(scenario))
 
 
 def lap_errors(t, position_error, angular_rate):

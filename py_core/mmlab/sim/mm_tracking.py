@@ -30,12 +30,15 @@ import numpy as np
 from ..control.cmac import Cmac, thesis_config
 from ..control.resolved_rate import pseudo_inverse_rates, split_rates
 from ..control.sliding_mode import sliding_mode_force, sliding_surface
-from ..model import dynamics
+from ..model import actuation, dynamics
 from ..model.arm import manipulability_max
+from ..scenarios.fields import Problem
 from .ee_reference import ee_reference
 from .reference import time_grid
 from ._kernel import (backstepping_floats, forward_floats, manipulability_and_gradient, reduced_actuator_torques,
                       reduced_floats, reduced_friction, rk4_step_floats, task_kinematics_floats)
+from .plant import plant_params, robot_params
+from .preflight import boundary_layer_warning, discrete_loop_warnings, robust_slope
 from .pretraining import pretrained
 from .trace import Trace
 
@@ -45,7 +48,7 @@ NORM_PERIOD = 0.25  # s: how often the trace samples the CMAC's weight norm (2 M
 PRETRAINING_PAIRS = 1000
 
 
-def make_cmac(spec):
+def make_mm_cmac(spec):
     """The MM's CMAC (10 inputs -> 5 outputs) from the scenario's cmac section."""
     r = spec["input_range"]
     high = [r["speed"], r["yaw_rate"], r["joint_rate"], r["joint_rate"], r["joint_rate"]]
@@ -209,14 +212,13 @@ def _simulate(values, nominal, plant, cmac, steps, dt, ee_ref, ee_ref_velocity, 
 
 
 def _controller_params(values):
-    from ..scenarios.schema import plant_params, robot_params
     return robot_params(values), plant_params(values)
 
 
 def _pretrained_cmac(values, nominal, steps, dt, ee_ref, ee_ref_velocity, bound):
     """Offline NLMS on pairs recorded along a run of the nominal robot under its exact model (computed torque)."""
     spec = values["controller"]["cmac"]
-    cmac = make_cmac(spec)
+    cmac = make_mm_cmac(spec)
     training = dict(values, controller=dict(values["controller"], feedforward="exact_model"))
     quiet = {"track_amplitude": 0.0, "track_frequency": 0.0, "joint_amplitude": 0.0, "joint_frequency": 0.0}
     recorded, _ = _simulate(training, nominal, nominal, None, steps, dt, ee_ref, ee_ref_velocity, bound, quiet)
@@ -231,7 +233,27 @@ def _pretrained_cmac(values, nominal, steps, dt, ee_ref, ee_ref_velocity, bound)
     return cmac, history
 
 
-def run_mm_tracking(scenario):
+def preflight(scenario):
+    """Chattering without a boundary layer, the sampled loop's stability at the start, the reference's reach."""
+    values, warnings = scenario.values, []
+    controller, ref = values["controller"], values["reference"]
+    params = robot_params(values)
+    warnings.append(boundary_layer_warning(controller))
+    q0 = [values["initial"]["q"][k] for k in Q_NAMES]
+    mbar, _ = reduced_floats(q0, [0.0] * 5, params)
+    discrete_loop_warnings(controller["feedback_gain"], mbar, values["simulation"]["dt"], "controller.feedback_gain",
+                           CHANNELS, warnings, robust_slope(controller))
+    lowest = params.platform_height + params.l1 - params.l2 - params.l3
+    top = params.platform_height + params.l1 + params.l2 + params.l3
+    start = ref["start"]
+    if start["z"] > top or start["z"] < lowest:
+        warnings.append(Problem("reference.start.z", start["z"], (
+            "out of the arm's vertical reach ({:.3f} to {:.3f} m with this robot): the end effector cannot get "
+            "there, and the run shows how the controller copes (thesis Case II)").format(lowest, top)))
+    return [w for w in warnings if w is not None]
+
+
+def run(scenario):
     """Simulate an mm_tracking scenario; a Trace of what the chapter pages plot."""
     values = scenario.values
     sim = values["simulation"]
@@ -245,7 +267,7 @@ def run_mm_tracking(scenario):
             cmac, pretraining = pretrained("mm_tracking", values, lambda: _pretrained_cmac(
                 values, nominal, steps, dt, ee_ref, ee_ref_velocity, sim["error_bound"]))
         else:
-            cmac = make_cmac(spec["cmac"])
+            cmac = make_mm_cmac(spec["cmac"])
     recorded, reason = _simulate(values, nominal, plant, cmac, steps, dt, ee_ref, ee_ref_velocity,
                                  sim["error_bound"], values["disturbance"])
     if recorded is None:
@@ -260,8 +282,7 @@ def run_mm_tracking(scenario):
     mbar, hbar, _ = dynamics.reduced_unchecked(q, nu, plant)
     slope = np.array([spec["slope"][k] for k in CHANNELS])
     mbar_rate = np.gradient(mbar, t[:n], axis=0) if n > 1 else np.zeros_like(mbar)
-    ebar = dynamics.reduced_input_matrix(plant)
-    friction = dynamics.actuator_friction(nu @ ebar, plant) @ ebar.T  # Fbar = Ebar tau_f(Ebar^T nu)
+    friction = actuation.reduced_friction(nu, plant)
     s = recorded["s"]
     accel = recorded["nu_ref_rate"] + slope * recorded["rate_error"]
     series["f_true"] = (np.einsum("nij,nj->ni", mbar, accel) + hbar + friction
@@ -284,11 +305,8 @@ def run_mm_tracking(scenario):
     }
     status = {"diverged": reason is not None, "diverged_at": float(t[n]) if reason is not None and n < len(t)
               else None, "reason": reason}
-    trace = Trace("mm_tracking", series, {}, status, columns)
-    trace.metrics = mm_tracking_metrics(trace, recorded, spec, pretraining)
-    trace.params = nominal
-    trace.cmac = cmac
-    return trace
+    return Trace("mm_tracking", series, mm_tracking_metrics(series, status, recorded, spec, pretraining), status,
+                 columns, params=nominal, cmac=cmac, warnings=preflight(scenario))
 
 
 def joint_rate_roughness(rates):
@@ -303,9 +321,8 @@ def joint_rate_roughness(rates):
     return float(np.max(second / np.maximum(size, 1e-12)))
 
 
-def mm_tracking_metrics(trace, recorded, spec, pretraining):
+def mm_tracking_metrics(s, status, recorded, spec, pretraining):
     """End-effector errors (all, x-y, z; after the first tenth of the run too), torques, the CMAC, mu."""
-    s = trace.series
     error = s["ee_error"]
     n = len(error)
     norm = np.linalg.norm(error, axis=-1)
@@ -324,8 +341,8 @@ def mm_tracking_metrics(trace, recorded, spec, pretraining):
         "saturated_share": float(np.mean(recorded["saturated"])),
         "manipulability_min": float(np.min(s["manipulability"])),
         "mu_mean": float(np.mean(s["mu"])),
-        "diverged": bool(trace.status["diverged"]),
-        "diverged_at": trace.status["diverged_at"],
+        "diverged": bool(status["diverged"]),
+        "diverged_at": status["diverged_at"],
         "duration_simulated": float(s["t"][-1]),
     }
     if metrics["saturated_share"] > 0.0:

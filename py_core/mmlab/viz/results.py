@@ -1,33 +1,16 @@
-"""A table of measured results over several runs, for the results chapter (computed by the build).
+"""A table of measured results over several runs, for the results chapter (``mmlab results`` runs them).
 
 The spec lists runs (a label, a scenario file, overrides) and the metrics to show; every cell is
 measured by running the scenario, never written by hand.  The thesis reports no numbers
-(digest seed_thesis_control.md section 6), so the table has nothing of the thesis's to compare.
+for these runs, so the table has nothing of the thesis's to compare.
 """
 from __future__ import annotations
 
 import math
-import os
 
-from ..scenarios.load import load_file
-from ..sim.runner import run
+from .registry import METRIC_LABELS
 
-METRICS = {
-    "tracking_error_rms": ("RMS position error", "m"),
-    "tracking_error_max": ("largest position error", "m"),
-    "tracking_error_final": ("final position error", "m"),
-    "heading_error_max": ("largest heading error", "rad"),
-    "settle_time": ("settles into 1 cm / 0.01 rad at", "s"),
-    "lap_error_rms": ("RMS position error, lap by lap", "m"),
-    "ee_error_rms": ("RMS end-effector error", "m"),
-    "ee_error_rms_after_transient": ("RMS end-effector error after the first tenth", "m"),
-    "ee_error_xy_rms": ("RMS error in x-y", "m"),
-    "ee_error_z_rms": ("RMS error in z", "m"),
-    "ee_error_max": ("largest end-effector error", "m"),
-    "saturated_share": ("share of steps at a torque limit", ""),
-    "joint_rate_roughness": ("joint-rate roughness (0 smooth, 4 chattering)", ""),
-    "cmac_weight_norm_final": ("final CMAC weight norm", ""),
-}
+METRICS = METRIC_LABELS  # key -> (label, unit), from each kind's mmlab.viz module
 
 
 def _cell(value):
@@ -42,16 +25,22 @@ def _cell(value):
     return "{:.3g}".format(value)
 
 
-def results_table(spec, scenarios_dir):
-    """{"columns": [(key, label, unit)], "rows": [{"label", "scenario", "cells": [...], "diverged"}]}."""
-    metrics = spec["metrics"]
-    unknown = [key for key in metrics if key not in METRICS]
+def check_spec(spec):
+    """ValueError naming the metrics a table spec asks for that no kind measures."""
+    unknown = [key for key in spec["metrics"] if key not in METRICS]
     if unknown:
         raise ValueError("metrics: unknown {}; known: {}".format(", ".join(unknown), ", ".join(METRICS)))
+
+
+def results_table(spec, traces):
+    """The table of ``spec``'s runs, one finished Trace each (in the order of ``spec["runs"]``).
+
+    {"columns": [(key, label, unit)], "rows": [{"label", "scenario", "set", "cells": [...], "diverged"}]}.
+    """
+    check_spec(spec)
+    metrics = spec["metrics"]
     rows = []
-    for entry in spec["runs"]:
-        path = os.path.join(scenarios_dir, entry["scenario"])
-        trace = run(load_file(path, entry.get("set") or {}))
+    for entry, trace in zip(spec["runs"], traces):
         m = trace.metrics
         rows.append({"label": entry["label"], "scenario": entry["scenario"], "set": entry.get("set") or {},
                      "cells": [_cell(m.get(key)) if key in m else "n/a" for key in metrics],

@@ -39,3 +39,23 @@ def line_view(title, series, x="t", x_label="time", x_unit="s", marker="playback
 
 def curve(key, label, unit, axis="left"):
     return {"key": key, "label": label, "unit": unit, "axis": axis}
+
+
+BASE_PATH_COLORS = {"reference": "#d1495b", "robot": "#00798c"}
+
+
+def feedforward_view(what, channel, unit):
+    """One channel's unknown dynamics f (from the real robot), the feed-forward f_hat and the feedback."""
+    return line_view("{}: the unknown dynamics f, the feed-forward, the feedback".format(what), [
+        curve("f_" + channel, "f (true)", unit), curve("ff_" + channel, "feed-forward", unit),
+        curve("fb_" + channel, "feedback K_s s + robust", unit)])
+
+
+def run_notes(metrics):
+    """What a student should be told about a run that finished: saturation, chattering, clipped CMAC inputs."""
+    notes = [metrics[key] for key in ("saturation_note", "chattering_note") if metrics.get(key)]
+    clipped = metrics.get("cmac_clipped_share") or 0.0
+    if clipped > 0.0:
+        notes.append("{:.1f} % of the CMAC's inputs fell outside its input ranges and were clipped".format(
+            100.0 * clipped))
+    return notes

@@ -1,11 +1,11 @@
-"""What a page widget receives: one function shared by the build (CPython) and the worker (Pyodide).
+"""The page's worker entry, and what a page widget receives: shared by the build (CPython) and the
+worker (Pyodide).
 
-``widget_payload`` runs (or evaluates) a scenario and packs what the widget
-draws: the series for the plots, the meshcat commands and frames for the 3D
-view, the metrics, the status, the named views (:mod:`mmlab.viz.payloads`)
-and the control specs (unit and range from the schema, default and
-provenance from the scenario).  ``handle_request`` is the worker's entry
-point: JSON in, JSON out, errors carried back as data.
+``widget_payload`` runs (or evaluates) a scenario (:func:`mmlab.sim.run`) and packs what the
+widget draws (:mod:`mmlab.viz`): the series for the plots, the meshcat commands and frames for
+the 3D view, the metrics, the status, the warnings, the named views and the control specs (unit
+and range from the schema, default and provenance from the scenario).  ``handle_request`` is the
+worker's entry point: JSON in, JSON out, errors carried back as data.
 """
 from __future__ import annotations
 
@@ -17,9 +17,11 @@ import traceback
 
 import numpy as np
 
-from ..scenarios.fields import Choice, Flag, Quantity
-from ..scenarios.load import ScenarioError, from_dict
-from .payloads import PAYLOADS
+from .scenarios.fields import Choice, Flag, Quantity
+from .scenarios.load import ScenarioError, from_dict
+from .sim import run
+from .viz.registry import PAYLOADS
+
 
 def control_specs(scenario, paths):
     """For each dotted path: label, unit, range and step from the schema; value and provenance from the scenario."""
@@ -55,7 +57,8 @@ def widget_payload(scenario, controls=(), views=None):
     name is a ValueError that lists the kind's views.
     """
     started = time.perf_counter()
-    payload = PAYLOADS[scenario.kind](scenario)
+    trace = run(scenario)
+    payload = PAYLOADS[scenario.kind](scenario, trace)
     computed = time.perf_counter()
     chosen = list(views) if views else payload["default_views"]
     unknown = [name for name in chosen if name not in payload["views"]]
@@ -64,7 +67,7 @@ def widget_payload(scenario, controls=(), views=None):
             ", ".join(unknown), scenario.kind, ", ".join(payload["views"])))
     payload.update({
         "scenario": {"title": scenario.values["title"], "kind": scenario.kind, "source": scenario.source,
-                     "overrides": scenario.overrides, "warnings": [w.as_dict() for w in scenario.warnings]},
+                     "overrides": scenario.overrides, "warnings": [w.as_dict() for w in trace.warnings]},
         "controls": control_specs(scenario, controls),
         "view_order": chosen,
         "runtime": runtime_info(),

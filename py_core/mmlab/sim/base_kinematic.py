@@ -1,9 +1,6 @@
-"""Closed-loop runs of scenarios.
+"""A ``base_kinematic`` run: the base under Kanayama backstepping with a kinematic plant (thesis 7.1).
 
-``run(scenario)`` dispatches on the scenario kind.  Every runner uses fixed
-steps and returns a :class:`~mmlab.sim.trace.Trace`; a run that diverges
-(non-finite state, or an error beyond the scenario's bound) stops there and
-says when and why.
+Its file format is :mod:`mmlab.scenarios.base_kinematic`, its page :mod:`mmlab.viz.base_kinematic`.
 """
 from __future__ import annotations
 
@@ -13,15 +10,22 @@ import numpy as np
 
 from ..control.backstepping import kanayama_command_unchecked, tracking_error_unchecked
 from ..model.base import compose_pose, pose_rate_unchecked, track_rates_from_body_velocity
-from .reference import base_reference, time_grid
 from .integrate import rk4_step
+from .metrics import base_metrics
+from .preflight import speed_warning
+from .reference import base_reference, time_grid
 from .trace import Trace
 
-SETTLE_POSITION = 0.01  # m; the thesis claim C6 band (digest seed_thesis_control.md section 6)
-SETTLE_HEADING = 0.01  # rad
+
+def preflight(scenario):
+    """The reference speed against the thesis's 5 km/h assumption."""
+    ref = scenario.values["reference"]
+    warning = speed_warning("reference.radius", ref["radius"], ref["radius"] * ref["angular_rate"],
+                            "the reference speed radius x angular_rate is")
+    return [warning] if warning else []
 
 
-def run_base_kinematic(scenario):
+def run(scenario):
     """Simulate the base under Kanayama backstepping with a kinematic plant.
 
     The command (v_c, omega_c) of eq. 7.7 is computed from the sampled pose at
@@ -81,45 +85,5 @@ def run_base_kinematic(scenario):
     status = {"diverged": reason is not None,
               "diverged_at": float(t[n]) if reason is not None else None,
               "reason": reason}
-    return Trace("base_kinematic", series, base_metrics(series["t"], series["error"], status), status, columns)
-
-
-def base_metrics(t, error, status):
-    """Tracking metrics of a base run.
-
-    tracking_error = sqrt(e1^2 + e2^2) [m] (frame-independent: the same as the
-    world-frame position error), heading error |e3| [rad].  ``settle_time`` is
-    the first time after which the position error stays below 1 cm and the
-    heading error below 0.01 rad (the band of thesis claim C6), or None.
-    """
-    position = np.hypot(error[:, 0], error[:, 1]) if len(t) else np.zeros(0)
-    heading = np.abs(error[:, 2]) if len(t) else np.zeros(0)
-    inside = (position < SETTLE_POSITION) & (heading < SETTLE_HEADING)
-    settle_time = None
-    if len(t) and inside[-1] and not status["diverged"]:
-        outside = np.nonzero(~inside)[0]
-        settle_time = float(t[outside[-1] + 1]) if len(outside) else float(t[0])
-    return {
-        "tracking_error_rms": float(np.sqrt(np.mean(position ** 2))) if len(t) else None,
-        "tracking_error_max": float(np.max(position)) if len(t) else None,
-        "tracking_error_final": float(position[-1]) if len(t) else None,
-        "heading_error_final": float(heading[-1]) if len(t) else None,
-        "settle_time": settle_time,
-        "diverged": bool(status["diverged"]),
-        "diverged_at": status["diverged_at"],
-        "duration_simulated": float(t[-1]) if len(t) else 0.0,
-    }
-
-
-SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking")  # the other kinds are single configurations, evaluated by mmlab.viz
-
-
-def run(scenario):
-    """Run a validated scenario of a simulated kind (see SIMULATED); returns a Trace."""
-    from .base_dynamic import run_base_dynamic
-    from .mm_tracking import run_mm_tracking
-    from .mobile_manipulator import run_mm_dynamic
-
-    runners = {"base_kinematic": run_base_kinematic, "base_dynamic": run_base_dynamic, "mm_dynamic": run_mm_dynamic,
-               "mm_tracking": run_mm_tracking}
-    return runners[scenario.kind](scenario)
+    return Trace("base_kinematic", series, base_metrics(series["t"], series["error"], status), status, columns,
+                 warnings=preflight(scenario))

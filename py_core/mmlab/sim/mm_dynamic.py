@@ -15,11 +15,11 @@ import numpy as np
 
 from ..control.joint_pd import pd_gravity_torques
 from ..control.open_loop import torque_profile
-from ..model import dynamics
+from ..model import actuation, dynamics
 from ..model.kinematics import ee_position_unchecked, mobile_geometry_unchecked
 from ._kernel import forward_floats, reduced_floats
-from ..scenarios.schema import robot_params
 from .integrate import rk4_step
+from .plant import robot_params
 from .trace import Trace
 
 Q_NAMES = ("x", "y", "theta", "q1", "q2", "q3")
@@ -38,7 +38,7 @@ def make_controller(spec, params):
     setpoint = np.array([spec["setpoint"][k] for k in ZETA_NAMES])
     kp = np.array([spec["kp"][k] for k in ZETA_NAMES])
     kd = np.array([spec["kd"][k] for k in ZETA_NAMES])
-    ebar_inverse = np.linalg.inv(dynamics.reduced_input_matrix(params))
+    ebar_inverse = np.linalg.inv(actuation.reduced_input_matrix(params))
     compensate = spec["gravity_compensation"]
     zero = np.zeros(5)
 
@@ -107,19 +107,24 @@ def _integrate(model, params, controller, state, dt, steps, bound):
 
 def _energy_terms(params, q, nu, tau, dt):
     """Kinetic and potential energy, and the work done by the actuators and lost to friction (trapezoid rule)."""
-    mbar, _, ebar = dynamics.reduced_unchecked(q, nu, params)
+    mbar, _, _ = dynamics.reduced_unchecked(q, nu, params)
     kinetic = 0.5 * np.einsum("ti,tij,tj->t", nu, mbar, nu)
     potential = dynamics.potential_energy(q, params)
-    rates = nu @ ebar
+    rates = actuation.actuator_rates(nu, params)
     mean_rates = 0.5 * (rates[1:] + rates[:-1])
     # the torque is held over each step, so the work of step k is tau_k . (mean rate) dt
     work_in = np.concatenate(([0.0], np.cumsum(np.sum(tau[:-1] * mean_rates, axis=-1) * dt)))
-    power_loss = np.sum(dynamics.actuator_friction(rates, params) * rates, axis=-1)
+    power_loss = np.sum(actuation.actuator_friction(rates, params) * rates, axis=-1)
     work_lost = np.concatenate(([0.0], np.cumsum(0.5 * (power_loss[1:] + power_loss[:-1]) * dt)))
     return kinetic, potential, work_in, work_lost
 
 
-def run_mm_dynamic(scenario):
+def preflight(scenario):
+    """No modelling assumption to check before an mm_dynamic run (its energy balance is checked after)."""
+    return []
+
+
+def run(scenario):
     """Simulate the mobile manipulator under the scenario's torques; a Trace for plots and metrics."""
     values = scenario.values
     params = robot_params(values, scenario.provenance)
@@ -178,15 +183,12 @@ def run_mm_dynamic(scenario):
 
     reason = next((r for r in reasons if r), None)
     status = {"diverged": reason is not None, "diverged_at": float(n * dt) if reason else None, "reason": reason}
-    trace = Trace("mm_dynamic", series, {}, status, columns)
-    trace.metrics = mm_metrics(trace, values, params)
-    trace.params = params
-    return trace
+    return Trace("mm_dynamic", series, mm_metrics(series, status, values, params), status, columns, params=params,
+                 warnings=preflight(scenario))
 
 
-def mm_metrics(trace, values, params):
+def mm_metrics(s, status, values, params):
     """Energy balance, end-effector and setpoint figures of an MM run."""
-    s = trace.series
     balance = s["total_energy"] - s["work_in"] + s["work_friction"]
     scale = max(float(np.max(np.abs(s["kinetic"]))), float(np.ptp(s["potential"])), 1e-9)
     metrics = {
@@ -194,8 +196,8 @@ def mm_metrics(trace, values, params):
         "total_energy_change": float(s["total_energy"][-1] - s["total_energy"][0]),
         "ee_final": [float(v) for v in s["ee"][-1]],
         "max_constraint_force": float(np.max(np.abs(s["lambda"]))),
-        "diverged": bool(trace.status["diverged"]),
-        "diverged_at": trace.status["diverged_at"],
+        "diverged": bool(status["diverged"]),
+        "diverged_at": status["diverged_at"],
         "duration_simulated": float(s["t"][-1]),
     }
     if "model_difference" in s:

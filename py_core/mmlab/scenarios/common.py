@@ -1,0 +1,204 @@
+"""Pieces of the scenario format that several kinds share: sections, field helpers, and the checks
+between fields that no single field can make.
+
+Only the file format lives here (this package imports nothing above :mod:`mmlab.params`): what a
+run does with the values is :mod:`mmlab.sim`'s.  The ranges are what the lab accepts, not what the
+thesis used: they bound the values to where the models hold and the runs stay meaningful, and they
+are the ranges of the page controls.
+"""
+from __future__ import annotations
+
+import math
+
+from ..params import FIELDS as PARAM_FIELDS
+from ..params import PRESETS
+from .fields import Choice, Flag, Problem, Quantity, Section, Text
+
+MAX_STEPS = 200000  # fixed steps per run; keeps a run (and its trace) to a few seconds and megabytes
+
+TRACKED_BASE = Section({
+    "wheel_radius": Quantity("m", "Radius of the track sprockets, modelled as wheels.", 0.0, 0.5,
+                             exclusive_minimum=True, label="wheel radius"),
+    "track_width": Quantity("m", "Distance between the centre lines of the two tracks (full width).", 0.0, 3.0,
+                            exclusive_minimum=True, label="track width"),
+    "appearance": Section({
+        "body_length": Quantity("m", "Length of the drawn body box.", 0.0, 3.0, exclusive_minimum=True),
+        "body_height": Quantity("m", "Height of the drawn body box.", 0.0, 1.0, exclusive_minimum=True),
+        "track_belt_width": Quantity("m", "Width of each drawn track belt.", 0.0, 0.5, exclusive_minimum=True),
+        "track_length": Quantity("m", "Length of each drawn track.", 0.0, 3.0, exclusive_minimum=True),
+    }, "Dimensions used only to draw the base in the 3D view."),
+}, "The tracked base (thesis Table 8.1).")
+
+
+def header(kind, doc, robot=None):
+    """The fields every scenario starts with: its kind, title, description (and the robot)."""
+    fields = {"kind": Choice([kind], doc), "title": Text("Title shown on pages and in reports."),
+              "description": Text("What the scenario shows, in a sentence or two.")}
+    if robot is not None:
+        fields["robot"] = robot
+    return fields
+
+
+KANAYAMA_GAINS = Section({
+    "K1": Quantity("1/s", "Gain on the along-track error e1.", 0.0, 20.0, exclusive_minimum=True,
+                   label="K1", step=0.1),
+    "K2": Quantity("1/m^2", "Gain on the lateral error e2 (scaled by v_r).", 0.0, 100.0,
+                   exclusive_minimum=True, label="K2", step=0.1),
+    "K3": Quantity("1/m", "Gain on the heading error e3 (scaled by v_r).", 0.0, 40.0,
+                   exclusive_minimum=True, label="K3", step=0.1),
+}, "Backstepping gains, all > 0 (thesis eq. 7.7).")
+
+
+INITIAL_OFFSET = Section({
+    "along": Quantity("m", "Start offset ahead of the reference start pose.", -2.0, 2.0,
+                      label="start offset ahead", step=0.01),
+    "lateral": Quantity("m", "Start offset to the left of the reference start pose.", -2.0, 2.0,
+                        label="start offset left", step=0.01),
+    "heading": Quantity("rad", "Start heading minus the reference start heading.", -math.pi, math.pi,
+                        label="start heading offset", step=0.01),
+}, "Where the base starts (at rest), relative to the reference start pose.")
+
+
+_PARAM_MAXIMA = {"m": 10.0, "kg": 10000.0, "kg m^2": 10000.0, "m/s^2": 100.0, "N m s/rad": 10000.0, "N m": 10000.0,
+                 "rad/s": 100.0}
+
+
+ROBOT_PRESET = Section({
+    "preset": Choice(list(PRESETS), "The parameter set to start from (mmlab.params): Table 8.1 and stated assumptions."),
+    "parameters": Section({
+        name: Quantity(unit, description[0].upper() + description[1:] + ".", low, _PARAM_MAXIMA[unit],
+                       exclusive_minimum=exclusive, label=name)
+        for name, unit, low, exclusive, description in PARAM_FIELDS
+    }, "Values that replace the preset's, each with its own provenance.", optional=[f[0] for f in PARAM_FIELDS]),
+}, "The robot: a preset, and any parameters changed from it.", optional=("parameters",))
+
+
+def joint_section(doc, units, low, high, label):
+    """A section with one quantity per coordinate; angles (rad) are bounded by +-pi, the rest by low..high."""
+    names = ("x", "y", "theta", "q1", "q2", "q3") if len(units) == 6 else ("v", "omega", "dq1", "dq2", "dq3")
+    fields = {}
+    for name, unit in zip(names, units):
+        bounds = (-math.pi, math.pi) if unit == "rad" else (low, high)
+        fields[name] = Quantity(unit, "{} {}.".format(doc, name), bounds[0], bounds[1], label="{} {}".format(label, name),
+                                step=0.01)
+    return Section(fields, doc + ".")
+
+
+ZETA = ("distance", "heading", "q1", "q2", "q3")
+
+
+def zeta_section(doc, units, low, high):
+    return Section({name: Quantity(unit, "{}: {}.".format(doc, name), low, high, label=name, step=0.01)
+                    for name, unit in zip(ZETA, units)}, doc + ".")
+
+
+ANGLE = dict(minimum=-math.pi, maximum=math.pi, step=0.01)
+
+
+def arm_angles(docs, labels, doc):
+    """A section of the three joint angles q1, q2, q3 [rad], each within +-pi."""
+    return Section({name: Quantity("rad", text, label=label, **ANGLE)
+                    for name, text, label in zip(("q1", "q2", "q3"), docs, labels)}, doc)
+
+
+def control_simulation(error, smallest_dt):
+    """The simulation section of the controller kinds: duration, control period, divergence bound."""
+    return Section({
+        "duration": Quantity("s", "Simulated time.", 0.0, 600.0, exclusive_minimum=True, label="duration"),
+        "dt": Quantity("s", "Control period and RK4 step: the torques are held over each step.", smallest_dt, 0.05,
+                       label="control period", step=0.0005),
+        "error_bound": Quantity("m", "A run whose {} exceeds this bound is stopped as diverged.".format(error),
+                                0.0, 1000.0, exclusive_minimum=True, label="divergence bound"),
+    }, "How the run is simulated.")
+
+
+def pair(doc, names_units, low, high, label, exclusive=False, step=None):
+    """A section of one quantity per channel, e.g. {v: (m/s), omega: (rad/s)}."""
+    return Section({name: Quantity(unit, "{}: {} channel.".format(doc, name), low, high, exclusive_minimum=exclusive,
+                                   label="{} {}".format(label, name), step=step)
+                    for name, unit in names_units}, doc + ".")
+
+
+def span(unit, inputs, largest, label):
+    """A CMAC input range: the inputs span +-this (> 0)."""
+    verb = "spans" if inputs.startswith("Input ") else "span"
+    return Quantity(unit, "{} {} +-this.".format(inputs, verb), 0.0, largest, exclusive_minimum=True, label=label)
+
+
+def cmac_section(what):
+    """The CMAC's parameters (mmlab.control.cmac; Tables 7.1 and 7.2)."""
+    return Section({
+        "layers": Quantity("", "Number of layers L (each input activates one cell per layer).", 1, 1000,
+                           integer=True, label="CMAC layers"),
+        "divisions": Quantity("", "Divisions Q of each input per layer.", 2, 100, integer=True, label="CMAC divisions"),
+        "hash_size": Quantity("", "Rows of the hashed weight memory.", 1, 10000000, integer=True, label="hash size"),
+        "learning_rate": Quantity("", "Online rate per control step (W += rate (phi s - decay |s| W)) and the "
+                                      "offline NLMS step.", 0.0, 100.0, label="learning rate", step=0.01),
+        "decay": Quantity("1/(unit of s)", "e-modification: the weights leak at decay |s| (Table 7.1's decay rate).",
+                          0.0, 10.0, label="decay rate", step=0.0001),
+        "field": Choice(["spline", "binary"], "Receptive field: a smooth spline bump per cell, or Albus's binary one."),
+        "normalised": Flag("Divide the basis by its sum (a partition of unity)."),
+        "seed": Quantity("", "Seed of the offsets and hash table.", 0, 2 ** 31 - 1, integer=True, label="seed"),
+        "online": Flag("Adapt the weights during the run (eq. 7.26/7.49)."),
+        "pretraining": Choice(["none", "nominal_model"], "Start from zero weights, or from weights trained offline "
+                                                         "(NLMS) on pairs recorded along a run on the nominal "
+                                                         "model (the robot the controller assumes)."),
+        "pretraining_epochs": Quantity("", "Passes of offline training over the recorded pairs.", 1, 50, integer=True,
+                                       label="pretraining epochs"),
+        "input_range": what,
+    }, "The CMAC feed-forward (thesis section 7.2, Tables 7.1-7.2; internals digest section 4.2).",
+        optional=("pretraining_epochs",))
+
+
+def channels(doc, units, low, high, label, exclusive=False, step=None):
+    return pair(doc, tuple(zip(("distance", "heading", "q1", "q2", "q3"), units)), low, high, label,
+                 exclusive=exclusive, step=step)
+
+
+def vector3(doc, label, low, high, step=0.01):
+    return Section({axis: Quantity("m", "{}: {}.".format(doc, axis), low, high, label="{} {}".format(label, axis),
+                                   step=step) for axis in ("x", "y", "z")}, doc + ".")
+
+
+def step_count(values, problems):
+    sim = values["simulation"]
+    steps = sim["duration"] / sim["dt"]
+    if steps > MAX_STEPS:
+        problems.append(Problem("simulation.dt", sim["dt"], (
+            "with duration {:g} s this is {:.0f} steps; at most {} are allowed "
+            "(raise dt to at least {:g} s or shorten the run)").format(
+                sim["duration"], steps, MAX_STEPS, sim["duration"] / MAX_STEPS)))
+
+
+def fields_match(section, path, needed, why, problems, allowed=()):
+    """The fields of ``section`` other than ``type`` must be ``needed`` plus any of ``allowed``."""
+    for name in sorted(set(needed) - set(section)):
+        problems.append(Problem("{}.{}".format(path, name), None, "needed {}".format(why), missing=True))
+    for name in sorted(set(section) - set(needed) - set(allowed) - {"type"}):
+        problems.append(Problem("{}.{}".format(path, name), section[name], "not used {}; remove it".format(why)))
+
+
+def cmac_fields(cmac, path, problems):
+    if cmac and cmac.get("pretraining") == "nominal_model" and "pretraining_epochs" not in cmac:
+        problems.append(Problem(path + ".pretraining_epochs", None, "needed with pretraining: nominal_model",
+                                missing=True))
+
+
+def _robot(values):
+    robot = values["robot"]
+    changes = robot.get("parameters") or {}
+    return PRESETS[robot["preset"]].replace(**changes) if changes else PRESETS[robot["preset"]]
+
+
+def robot_problems(values):
+    """Problems of the robot section: the preset with the listed parameters must make a physical robot."""
+    try:
+        _robot(values)
+    except ValueError as error:
+        return [Problem("robot.parameters", None, str(error))]
+    return []
+
+
+def robot_has_arm(values):
+    """Whether the robot section's arm has mass (call after :func:`robot_problems` found none)."""
+    return _robot(values).has_arm

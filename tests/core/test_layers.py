@@ -1,0 +1,28 @@
+"""The Python core's structure holds: the import-linter contracts of py_core/pyproject.toml (layers,
+the file format below the model, physics-free views, the fenced kernel) and no import cycles."""
+import os
+import subprocess
+import sys
+
+import grimp
+
+from conftest import ROOT
+
+LINT_IMPORTS = os.path.join(os.path.dirname(sys.executable), "lint-imports")
+
+
+def test_the_import_contracts_are_kept():
+    done = subprocess.run([LINT_IMPORTS, "--no-cache"], cwd=str(ROOT / "py_core"), capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-2000:]
+    assert "0 broken" in done.stdout
+
+
+def test_no_module_of_mmlab_imports_itself_through_others():
+    graph = grimp.build_graph("mmlab")
+    cycles = []
+    for module in sorted(graph.modules):
+        for imported in sorted(graph.find_modules_directly_imported_by(module)):
+            back = graph.find_shortest_chain(importer=imported, imported=module)
+            if back:
+                cycles.append(" -> ".join((module,) + tuple(back)))
+    assert not cycles, "\n".join(cycles)
