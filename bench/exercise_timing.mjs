@@ -11,15 +11,16 @@
 //   node bench/exercise_timing.mjs [--runs 3] [--repeats 3] [--only NAME]     (after npm run build)
 
 import { exerciseFile, exerciseWidgets, launchBrowser, newPage, RUNTIME_TIMEOUT, startSite } from "../tests/e2e/helpers.mjs";
-import { median } from "./stats.mjs";
+import { benchOptions, median } from "./stats.mjs";
 
-function option(name, fallback) {
-  const i = process.argv.indexOf(name);
-  return i >= 0 ? process.argv[i + 1] : fallback;
-}
-const RUNS = Number(option("--runs", 3));
-const REPEATS = Number(option("--repeats", 3));
-const ONLY = option("--only", null);
+const options = benchOptions("exercise_timing", {
+  runs: { type: "string", default: "3", value: "N" },
+  repeats: { type: "string", default: "3", value: "N" },
+  only: { type: "string", value: "NAME" },
+});
+const RUNS = options.runs;
+const REPEATS = options.repeats;
+const ONLY = options.only ?? null;
 
 // Click Check and resolve, one frame after the results are drawn, with the time taken [ms].
 function clickCheck(page, id) {

@@ -6,10 +6,9 @@
 //   node bench/page_timing.mjs [--runs 5]      (after npm run build)
 
 import { launchBrowser, newPage, startSite, CHAPTER, WIDGET_STEP, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
-import { median } from "./stats.mjs";
+import { benchOptions, median } from "./stats.mjs";
 
-const runsArg = process.argv.indexOf("--runs");
-const RUNS = runsArg >= 0 ? Number(process.argv[runsArg + 1]) : 5;
+const { runs: RUNS } = benchOptions("page_timing", { runs: { type: "string", default: "5", value: "N" } });
 
 const site = await startSite();
 const browser = await launchBrowser();

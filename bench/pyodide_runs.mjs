@@ -9,14 +9,14 @@
 // only the disturbance or the real robot changes).
 
 import { launchBrowser, newPage, rawScenario, startSite, CHAPTER, RUNTIME_TIMEOUT } from "../tests/e2e/helpers.mjs";
-import { median } from "./stats.mjs";
+import { benchOptions, median } from "./stats.mjs";
 
-const arg = (name, fallback) => {
-  const at = process.argv.indexOf(name);
-  return at >= 0 ? process.argv[at + 1] : fallback;
-};
-const REPEAT = Number(arg("--repeat", 3));
-const ONLY = arg("--only", "");
+const options = benchOptions("pyodide_runs", {
+  repeat: { type: "string", default: "3", value: "N" },
+  only: { type: "string", default: "", value: "TEXT" },
+});
+const REPEAT = options.repeat;
+const ONLY = options.only;
 const CASES = [
   ["base circle, chapter 1 default", "base_circle.yaml", {}],
   ["MM joint PD, 20 s at 1 ms", "mm_pd_thesis.yaml", { "simulation.duration": 20, "simulation.dt": 0.001 }],

@@ -1,6 +1,7 @@
 // Entry point of every page: step navigation, the Python runtime, and the widgets.
 
 import { ChapterSteps } from "./chapter/steps.js";
+import { escapeHtml } from "./dom.js";
 import { chooseRuntime, PythonRuntime } from "./runtime/client.js";
 import { RuntimeStatus } from "./views/runtime_status.js";
 import { ScenarioWidget } from "./widgets/scenario_widget.js";
@@ -38,7 +39,7 @@ if (hosts.length) {
       await widget.mount();
     } catch (error) {
       host.dataset.state = "broken";
-      host.insertAdjacentHTML("beforeend", `<p class="widget-notice" role="alert">This widget could not be shown: ${error.message}</p>`);
+      host.insertAdjacentHTML("beforeend", `<p class="widget-notice" role="alert">This widget could not be shown: ${escapeHtml(error.message)}</p>`);
       console.warn(error);
     }
   });

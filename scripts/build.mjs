@@ -1,6 +1,7 @@
 // npm run build: set up, then build the static site into build/.
-//   npm run build -- [--out DIR] [--runtime auto|cdn|bundled]
+//   npm run build -- [--out DIR] [--runtime auto|cdn|bundled] [--python PATH]
 
+import { OptionError } from "../lab/build/options.mjs";
 import { setup } from "./setup.mjs";
 
 try {
@@ -9,5 +10,5 @@ try {
   build(process.argv.slice(2));
 } catch (error) {
   console.error(`npm run build failed: ${error.message}`);
-  process.exit(1);
+  process.exit(error instanceof OptionError ? 2 : 1);
 }

@@ -8,13 +8,16 @@
 //   4. with --sandbox: bubblewrap (the grader's sandbox) and gcc (its tests), Debian packages, when missing;
 //   5. with --browser: Chromium for the end-to-end tests (Debian package, when missing).
 //
-// Only Node's built-in modules are used here, because this runs before npm install.
+// Only Node's built-in modules are used here (and lab/build/options.mjs, which uses only them),
+// because this runs before npm install.
 
 import { spawnSync } from "node:child_process";
 import { createHash } from "node:crypto";
 import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
+
+import { OptionError, parseOptions } from "../lab/build/options.mjs";
 
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 export const VENV_PYTHON = path.join(ROOT, ".venv", "bin", "python");
@@ -170,9 +173,11 @@ export function setup({ withBrowser = false, withSandbox = false } = {}) {
 
 if (path.resolve(process.argv[1] || "") === fileURLToPath(import.meta.url)) {
   try {
-    setup({ withBrowser: process.argv.includes("--browser"), withSandbox: process.argv.includes("--sandbox") });
+    const { browser: withBrowser, sandbox: withSandbox } = parseOptions(process.argv.slice(2),
+      { browser: { type: "boolean", default: false }, sandbox: { type: "boolean", default: false } });
+    setup({ withBrowser, withSandbox });
   } catch (error) {
     console.error(`setup failed: ${error.message}`);
-    process.exit(1);
+    process.exit(error instanceof OptionError ? 2 : 1);
   }
 }

@@ -3,22 +3,16 @@
 //   npm start [-- --port 8000] [--host 127.0.0.1] [--runtime auto|cdn|bundled]
 //   (PORT=9000 npm start also sets the port)
 
+import { integerOption, OptionError, parseOptions } from "../lab/build/options.mjs";
 import { setup, SetupError } from "./setup.mjs";
 
 function parseArgs(argv) {
-  const options = { port: Number(process.env.PORT || 8000), host: "127.0.0.1", runtime: "auto" };
-  for (let i = 0; i < argv.length; i++) {
-    const [key, inline] = argv[i].split("=", 2);
-    const value = inline !== undefined ? inline : argv[++i];
-    if (key === "--port") options.port = Number(value);
-    else if (key === "--host") options.host = value;
-    else if (key === "--runtime") options.runtime = value;
-    else throw new SetupError(`unknown option ${argv[i]}; allowed: --port N, --host HOST, --runtime auto|cdn|bundled`);
-  }
-  if (!Number.isInteger(options.port) || options.port < 0 || options.port > 65535) {
-    throw new SetupError(`--port must be an integer 0-65535, got ${options.port}`);
-  }
-  return options;
+  const options = parseOptions(argv, {
+    port: { type: "string", default: String(process.env.PORT || 8000), value: "N" },
+    host: { type: "string", default: "127.0.0.1", value: "HOST" },
+    runtime: { type: "string", default: "auto", choices: ["auto", "cdn", "bundled"] },
+  });
+  return { ...options, port: integerOption("port", options.port, 0, 65535) };
 }
 
 try {
@@ -34,5 +28,5 @@ try {
   console.log(`\nMobile Manipulator Lab is served at http://${address.address}:${address.port}/  (Ctrl+C stops)`);
 } catch (error) {
   console.error(`npm start failed: ${error.message}`);
-  process.exit(1);
+  process.exit(error instanceof OptionError ? 2 : 1);
 }

@@ -9,14 +9,15 @@
 import { spawnSync } from "node:child_process";
 import path from "node:path";
 
+import { OptionError, parseOptions } from "../lab/build/options.mjs";
 import { chromiumPath, ROOT, setup, VENV_PYTHON } from "./setup.mjs";
 
-const only = (() => {
-  const i = process.argv.indexOf("--only");
-  return i >= 0 ? process.argv[i + 1] : null;
-})();
-if (only && !["core", "e2e"].includes(only)) {
-  console.error(`npm test: --only ${only}: allowed: core, e2e`);
+let only;
+try {
+  ({ only } = parseOptions(process.argv.slice(2), { only: { type: "string", choices: ["core", "e2e"] } }));
+} catch (error) {
+  if (!(error instanceof OptionError)) throw error;
+  console.error(`npm test: ${error.message}`);
   process.exit(2);
 }
 

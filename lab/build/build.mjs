@@ -1,5 +1,6 @@
 // The site builder: chapters (pages/*.md) into static HTML with relative URLs, each
-// widget's default scenario baked under CPython, and the runtime assets copied in.
+// widget's default scenario baked under CPython (all widgets in one process, `mmlab bake-batch`),
+// and the runtime assets copied in.
 //
 //   node lab/build/build.mjs [--out build] [--runtime auto|cdn|bundled] [--python PATH]
 //
@@ -12,7 +13,9 @@ import path from "node:path";
 import { fileURLToPath } from "node:url";
 
 import { createRenderer, PageError, renderInline, renderStatement, renderStep, splitFrontMatter, splitSteps } from "./markdown.mjs";
-import { chapterPage, escapeHtml, indexPage } from "./templates.mjs";
+import { escapeHtml } from "../dom.js";
+import { chapterPage, indexPage } from "./templates.mjs";
+import { OptionError, parseOptions } from "./options.mjs";
 import { collectVendorModules, moduleFiles, writeVendorModules } from "./vendor_modules.mjs";
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
@@ -22,22 +25,17 @@ export const PYODIDE_CDN = "0.29.5";
 export const CDN_URL = `https://cdn.jsdelivr.net/pyodide/v${PYODIDE_CDN}/full/`;
 // The files of the offline distribution the lab uses: the runtime and NumPy, nothing else.
 const PYODIDE_FILES = ["pyodide.js", "pyodide.asm.js", "pyodide.asm.wasm", "pyodide.asm.data", "packages.json", "numpy.js", "numpy.data"];
-const BROWSER_DIRS = ["page.js", "chapter", "runtime", "views", "widgets"];
+const BROWSER_DIRS = ["page.js", "dom.js", "chapter", "runtime", "views", "widgets"];
+
+/** The builder's options (lab/build/options.mjs); also the ones npm run build takes. */
+export const BUILD_OPTIONS = {
+  out: { type: "string", default: "build", value: "DIR" },
+  runtime: { type: "string", default: "auto", choices: RUNTIMES },
+  python: { type: "string", default: path.join(ROOT, ".venv", "bin", "python"), value: "PATH" },
+};
 
 function parseArgs(argv) {
-  const options = { out: "build", runtime: "auto", python: path.join(ROOT, ".venv", "bin", "python") };
-  for (let i = 0; i < argv.length; i++) {
-    const [key, inline] = argv[i].split("=", 2);
-    const value = inline !== undefined ? inline : argv[++i];
-    if (key === "--out") options.out = value;
-    else if (key === "--runtime") options.runtime = value;
-    else if (key === "--python") options.python = value;
-    else throw new Error(`unknown option ${argv[i]}; allowed: --out DIR, --runtime ${RUNTIMES.join("|")}, --python PATH`);
-    if (value === undefined) throw new Error(`${key} needs a value`);
-  }
-  if (!RUNTIMES.includes(options.runtime)) {
-    throw new Error(`--runtime ${options.runtime}: allowed: ${RUNTIMES.join(", ")}`);
-  }
+  const options = parseOptions(argv, BUILD_OPTIONS);
   options.out = path.resolve(ROOT, options.out);
   return options;
 }
@@ -97,16 +95,25 @@ function packCore(options, out) {
   return `py/mmlab.zip?v=${hashOf(fs.readFileSync(zip))}`;
 }
 
-function bakeWidget(options, out, page, widget) {
+/** A scenario widget's request to `mmlab bake-batch` (its scenario file checked here), added to `requests`; returns the payload's URL. */
+function bakeRequest(out, page, widget, requests) {
   const where = `${page.file}:${widget.line}: widget "${widget.id}"`;
   const scenario = path.join("scenarios", widget.scenario);
   if (!fs.existsSync(path.join(ROOT, scenario))) throw new Error(`${where}: no scenario file ${scenario}`);
   const name = `${page.slug}--${widget.id}.json`;
-  const args = ["bake", scenario, "--out", path.join(out, "data", name)];
-  for (const control of widget.controls || []) args.push("--control", control);
-  for (const view of widget.views || []) args.push("--view", view);
-  python(options, args, where);
+  requests.push({ label: `${where} from ${scenario}`, scenario, out: path.join(out, "data", name),
+    controls: widget.controls || [], views: widget.views || [] });
   return `data/${name}`;
+}
+
+/** Bake every scenario widget in one Python process (`mmlab bake-batch`, which prints a line per widget). */
+function bakeAll(options, requests) {
+  const result = spawnSync(options.python, ["-m", "mmlab", "bake-batch", "-"],
+    { cwd: ROOT, input: JSON.stringify(requests), stdio: ["pipe", "inherit", "inherit"] });
+  if (result.error) throw new Error(`baking the widgets: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
+  if (result.status !== 0) {
+    throw new Error(`baking the widgets: mmlab bake-batch failed (${result.status === null ? result.signal : `exit ${result.status}`}) at the widget named above`);
+  }
 }
 
 /** Measure a results widget's table under CPython (mmlab results) and render it as static HTML. */
@@ -121,13 +128,12 @@ function resultsTable(options, out, page, widget) {
   python(options, ["results", spec, "--out", result], where);
   fs.rmSync(spec);
   const table = JSON.parse(fs.readFileSync(result, "utf8"));
-  const escape = (text) => String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
   const head = table.columns.map(([key, label, unit]) =>
-    `<th scope="col" data-metric="${escape(key)}">${escape(label)}${unit ? ` [${escape(unit)}]` : ""}</th>`).join("");
+    `<th scope="col" data-metric="${escapeHtml(key)}">${escapeHtml(label)}${unit ? ` [${escapeHtml(unit)}]` : ""}</th>`).join("");
   const rows = table.rows.map((row) => {
     const changes = Object.entries(row.set).map(([k, v]) => `${k} = ${v}`).join(", ");
-    return `<tr${row.diverged ? ' class="diverged"' : ""}><th scope="row">${escape(row.label)}<br><code>${escape(row.scenario)}</code>` +
-      `${changes ? `<br><small>${escape(changes)}</small>` : ""}</th>${row.cells.map((c) => `<td>${escape(c)}</td>`).join("")}</tr>`;
+    return `<tr${row.diverged ? ' class="diverged"' : ""}><th scope="row">${escapeHtml(row.label)}<br><code>${escapeHtml(row.scenario)}</code>` +
+      `${changes ? `<br><small>${escapeHtml(changes)}</small>` : ""}</th>${row.cells.map((c) => `<td>${escapeHtml(c)}</td>`).join("")}</tr>`;
   }).join("\n");
   return `<div class="results-table" id="widget-${widget.id}"><table><thead><tr><th scope="col">run</th>${head}</tr></thead>` +
     `<tbody>${rows}</tbody></table><p class="results-note">Measured when this site was built, by running each scenario ` +
@@ -215,14 +221,20 @@ export function build(argv = []) {
   const md = createRenderer({ exercises });
   const chapters = readChapters(md);
   const writtenExercises = new Map();
+  const bakes = []; // every scenario widget's bake request, run at once after the pages (bakeAll)
   chapters.forEach((chapter, index) => {
     const widgets = [];
+    const anchors = []; // explicit {#id} anchors of the chapter's headings, unique in the chapter
     chapter.htmlSteps = chapter.steps.map((step) => {
       const first = widgets.length;
-      const html = renderStep(md, step, chapter.file, widgets);
+      const html = renderStep(md, step, chapter.file, widgets, anchors);
       for (const widget of widgets.slice(first)) widget.stepTitle = step.title;
       return { ...step, html, titleHtml: renderInline(md, step.title, chapter.file, step.line) };
     });
+    for (const anchor of anchors) {
+      const step = chapter.steps.find((s) => s.id === anchor.id || `${s.id}-title` === anchor.id);
+      if (step) throw new PageError(chapter.file, anchor.line, `{#${anchor.id}}: the id of step ${step.number} ("${step.title}") already`);
+    }
     const ids = new Set();
     for (const widget of widgets) {
       if (ids.has(widget.id)) throw new PageError(chapter.file, widget.line, `two widgets share the id "${widget.id}"`);
@@ -239,8 +251,7 @@ export function build(argv = []) {
         log(`measured ${chapter.file} results "${widget.id}" over ${widget.runs.length} runs (${Date.now() - t0} ms)`);
         continue;
       }
-      widget.payload = bakeWidget(options, options.out, chapter, widget);
-      log(`baked ${chapter.file} widget "${widget.id}" from scenarios/${widget.scenario} (${Date.now() - t0} ms)`);
+      widget.payload = bakeRequest(options.out, chapter, widget, bakes);
     }
     for (const step of chapter.htmlSteps) {
       step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
@@ -256,6 +267,9 @@ export function build(argv = []) {
     const html = chapterPage({ chapter, index, chapters, config, importMap });
     fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), html);
   });
+  const bakeStarted = Date.now();
+  bakeAll(options, bakes);
+  log(`baked ${bakes.length} widgets in one Python process (${Date.now() - bakeStarted} ms)`);
   fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config, importMap }));
   log(`${chapters.length} chapter(s) and the index written in ${((Date.now() - started) / 1000).toFixed(1)} s`);
   return { options, chapters };
@@ -266,6 +280,6 @@ if (process.argv[1] && path.resolve(process.argv[1]) === fileURLToPath(import.me
     build(process.argv.slice(2));
   } catch (error) {
     console.error(`build failed: ${error.message}`);
-    process.exit(error instanceof PageError ? 2 : 1);
+    process.exit(error instanceof PageError || error instanceof OptionError ? 2 : 1);
   }
 }

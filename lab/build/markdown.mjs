@@ -13,6 +13,14 @@
 //   controls: [controller.gains.K1, reference.radius]
 //   ```
 //
+// A heading below the step level (### and lower) may end with an explicit anchor, which becomes its
+// id, so that other pages can link to one item of a step (`[text](sources.html#surface-reading)`):
+//
+//   ### The sliding surface {#surface-reading}
+//
+// An id is lowercase letters, digits and single hyphens, starting with a letter, and is unique in
+// its chapter (the build also checks it against the step ids).  Headings without one get no id.
+//
 // An exercise widget names a folder of exercises/ (its statement is rendered into the chapter,
 // with an editor holding the starter code and a Check button running the public checks):
 //
@@ -41,6 +49,9 @@ const WIDGET_NEEDS = { scenario: ["type", "id", "scenario"], results: ["type", "
   exercise: ["type", "id", "exercise"] };
 const WIDGET_ONLY = { exercise: ["type", "id", "exercise", "caption"] }; // the fields a type takes, where it takes fewer
 const FRONT_KEYS = { title: "string", order: "number", summary: "string", slug: "string" };
+// an explicit anchor at the end of a heading, `### Title {#id}`, and the form an id must have
+const EXPLICIT_ID = /\s*\{#([^{}\s]*)\}\s*$/;
+export const ANCHOR_ID = /^[a-z][a-z0-9]*(-[a-z0-9]+)*$/;
 
 function checkKeys(object, allowed, where, file, line) {
   if (!object || typeof object !== "object" || Array.isArray(object)) {
@@ -83,6 +94,9 @@ export function splitSteps(body, firstLine, file) {
   lines.forEach((line, i) => {
     if (/^\s*(```|~~~)/.test(line)) fence = !fence;
     const heading = !fence && /^## (.+)$/.exec(line);
+    if (heading && EXPLICIT_ID.test(heading[1])) {
+      throw new PageError(file, firstLine + i, "a step's id comes from its '## ' title; explicit {#id} anchors go on ### (or lower) headings");
+    }
     if (heading) {
       current = { title: heading[1].trim(), lines: [], line: firstLine + i };
       steps.push(current);
@@ -112,6 +126,7 @@ function renderMath(tex, display, file, line) {
   }
 }
 
+// Our own tokenizer, not a markdown-it plugin: the kept one (@vscode/markdown-it-katex 1.1.2) renders the pages' math differently (skips `m$^2$`, lays out a list item's $$ block otherwise), prints KaTeX errors into the page instead of failing the build, and pins KaTeX 0.16.
 /**
  * Replace $$...$$ and $...$ outside code with placeholders; returns the text and the rendered math.
  * A literal dollar is written \$.
@@ -168,11 +183,45 @@ export function extractMath(markdown, file, firstLine) {
 }
 
 /**
+ * The core rule for explicit heading anchors: `### Title {#id}` gets `id="id"` and loses the marker.
+ * In a chapter step (env.anchors given) the ids found are pushed to env.anchors ({id, line}); an
+ * exercise statement, whose headings move two levels down, may anchor any of its headings.
+ */
+function explicitIds(state) {
+  const { tokens, env } = state;
+  const seen = new Set((env.anchors || []).map((a) => a.id));
+  tokens.forEach((token, i) => {
+    if (token.type !== "heading_open") return;
+    const inline = tokens[i + 1];
+    const match = EXPLICIT_ID.exec(inline.content);
+    if (!match) return;
+    const line = (env.firstLine || 1) + (token.map ? token.map[0] : 0);
+    const id = match[1];
+    if (env.anchors && (token.tag === "h1" || token.tag === "h2")) { // a chapter step: its ## lines are steps
+      throw new PageError(env.file, line, `{#${id}}: explicit anchors go on ### (or lower) headings; a step's id comes from its '## ' title`);
+    }
+    if (!ANCHOR_ID.test(id)) {
+      throw new PageError(env.file, line, `{#${id}}: an anchor is lowercase letters, digits and single hyphens, starting with a letter`);
+    }
+    if (seen.has(id)) throw new PageError(env.file, line, `{#${id}}: the anchor is used twice`);
+    const last = inline.children[inline.children.length - 1];
+    if (!last || last.type !== "text" || !EXPLICIT_ID.test(last.content)) {
+      throw new PageError(env.file, line, `{#${id}}: the anchor must end the heading, after its text`);
+    }
+    last.content = last.content.replace(EXPLICIT_ID, "");
+    token.attrSet("id", id);
+    seen.add(id);
+    if (env.anchors) env.anchors.push({ id, line });
+  });
+}
+
+/**
  * The Markdown renderer of the chapters.  exercises: {name: ...} of the exercise folders
  * (`mmlab exercises --json`), against which exercise widgets are checked.
  */
 export function createRenderer({ exercises = null } = {}) {
   const md = new MarkdownIt({ html: true, linkify: false, typographer: true });
+  md.core.ruler.push("explicit_ids", explicitIds);
   const defaultFence = md.renderer.rules.fence;
   md.renderer.rules.fence = (tokens, index, options, env, self) => {
     const token = tokens[index];
@@ -214,10 +263,13 @@ export function createRenderer({ exercises = null } = {}) {
   return md;
 }
 
-/** Render one step's Markdown; widgets found are appended to `widgets` and left as placeholders. */
-export function renderStep(md, step, file, widgets) {
+/**
+ * Render one step's Markdown; widgets found are appended to `widgets` and left as placeholders, and the
+ * explicit heading anchors to `anchors` ({id, line}; pass one array per chapter to keep them unique).
+ */
+export function renderStep(md, step, file, widgets, anchors = []) {
   const { text, math } = extractMath(step.markdown, file, step.bodyLine);
-  let html = md.render(text, { file, firstLine: step.bodyLine, widgets });
+  let html = md.render(text, { file, firstLine: step.bodyLine, widgets, anchors });
   html = html.replace(/<p>@@MATH(\d+)@@<\/p>/g, (_, k) => `<div class="math-display">${math[Number(k)]}</div>`);
   html = html.replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
   return html;

@@ -9,6 +9,8 @@ import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
 
+import { integerOption, OptionError, parseOptions } from "./options.mjs";
+
 const TYPES = {
   ".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8", ".mjs": "text/javascript; charset=utf-8",
   ".css": "text/css; charset=utf-8", ".json": "application/json; charset=utf-8", ".wasm": "application/wasm",
@@ -61,23 +63,23 @@ export function listen(server, { host, port }) {
 }
 
 function parseArgs(argv) {
-  const options = { dir: "build", host: "127.0.0.1", port: Number(process.env.PORT || 8000) };
-  for (let i = 0; i < argv.length; i++) {
-    const [key, inline] = argv[i].split("=", 2);
-    const value = inline !== undefined ? inline : argv[++i];
-    if (key === "--dir") options.dir = value;
-    else if (key === "--host") options.host = value;
-    else if (key === "--port") options.port = Number(value);
-    else throw new Error(`unknown option ${argv[i]}; allowed: --dir DIR, --host HOST, --port PORT`);
-  }
-  if (!Number.isInteger(options.port) || options.port < 0 || options.port > 65535) {
-    throw new Error(`--port must be an integer 0-65535, got ${options.port}`);
-  }
-  return options;
+  const options = parseOptions(argv, {
+    dir: { type: "string", default: "build", value: "DIR" },
+    host: { type: "string", default: "127.0.0.1", value: "HOST" },
+    port: { type: "string", default: String(process.env.PORT || 8000), value: "PORT" },
+  });
+  return { ...options, port: integerOption("port", options.port, 0, 65535) };
 }
 
 if (import.meta.url === `file://${process.argv[1]}`) {
-  const options = parseArgs(process.argv.slice(2));
+  let options;
+  try {
+    options = parseArgs(process.argv.slice(2));
+  } catch (error) {
+    if (!(error instanceof OptionError)) throw error;
+    console.error(`serve: ${error.message}`);
+    process.exit(2);
+  }
   if (!fs.existsSync(path.join(options.dir, "index.html"))) {
     console.error(`serve: ${options.dir}/index.html not found; build the site first (npm run build)`);
     process.exit(1);

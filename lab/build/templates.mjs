@@ -1,8 +1,6 @@
 // HTML templates of the site: the index and a chapter page.  Every URL is relative.
 
-export function escapeHtml(text) {
-  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
-}
+import { escapeHtml } from "../dom.js";
 
 // The import map sends the npm packages' names to their files (lab/build/vendor_modules.mjs); it must
 // come before the first module script.  "</" is escaped so no text in it can end the script element.

@@ -1,6 +1,7 @@
 // Step-by-step reading of a chapter: one step shown at a time, previous/next, a progress
-// marker, deep links (#<step-id>, or #step-<n>), and the steps visited so far remembered
-// per chapter and content version.  Without JavaScript every step shows, in order.
+// marker, deep links (#<step-id>, #step-<n>, or the id of an element inside a step, such as an
+// anchored heading: its step is shown and the element scrolled to), and the steps visited so far
+// remembered per chapter and content version.  Without JavaScript every step shows, in order.
 
 export class ChapterSteps {
   constructor(article) {
@@ -60,7 +61,16 @@ export class ChapterSteps {
     this.links.forEach((link, i) => link.classList.toggle("visited", this.visited.has(this.steps[i].id)));
     this.announce();
     this.steps[index].dispatchEvent(new CustomEvent("step-shown", { bubbles: true }));
-    if (scroll && this.article.classList.contains("stepwise")) this.article.scrollIntoView({ block: "start" });
+    const target = this.innerTarget(index);
+    if (target) target.scrollIntoView({ block: "start" });
+    else if (scroll && this.article.classList.contains("stepwise")) this.article.scrollIntoView({ block: "start" });
+  }
+
+  /** The element inside step `index` that the hash names (an anchored item), or null for the step itself. */
+  innerTarget(index) {
+    const hash = decodeURIComponent(location.hash.slice(1));
+    if (!hash || /^step-\d+$/.test(hash)) return null;
+    return this.steps[index].querySelector(`[id="${CSS.escape(hash)}"]`);
   }
 
   announce() {

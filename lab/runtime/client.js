@@ -1,6 +1,6 @@
 // The page's handle on the Python worker: picks the runtime, loads it, runs requests.
 //
-// Runtimes (DESIGN.md, "In-browser runtime"):
+// Runtimes (README.md, "In-browser runtime"):
 //   cdn      the pinned modern Pyodide from its official CDN
 //   bundled  the offline Pyodide 0.17.1 served with the site
 //   auto     cdn when its CDN answers within `probeTimeoutMs`, else bundled;

@@ -1,9 +1,7 @@
 // Tabular views: a matrix with row and column labels, and a list of labelled values.
 // They show numbers computed in Python; nothing here computes them.
 
-function escapeHtml(text) {
-  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
-}
+import { escapeHtml } from "../dom.js";
 
 export function formatNumber(value) {
   if (value === null || value === undefined) return "never";

@@ -3,6 +3,7 @@
 // scenario file (both packed by mmlab.worker.control_specs).  A value outside the range
 // is refused here, with the allowed range shown, and never sent to Python.
 
+import { escapeHtml } from "../dom.js";
 import { unitText } from "../views/tables.js";
 
 const short = (x) => String(Number(x.toPrecision(6)));
@@ -25,10 +26,6 @@ function provenanceText(p) {
   if (!p) return "";
   const detail = p.source === "assumed" ? p.why : p.ref;
   return `${p.source}${detail ? ": " + detail : ""}${p.note ? " (" + p.note + ")" : ""}`;
-}
-
-function escapeHtml(text) {
-  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
 }
 
 export class ControlPanel {

@@ -9,15 +9,12 @@
 // reset to.  A Check has a time limit, the sum of its checks' limits plus a margin; past it the
 // worker is terminated (the editor keeps the code) and the next Check restarts Python.
 
+import { escapeHtml } from "../dom.js";
 import { CodeEditor } from "../views/code_editor.js";
 
 export const STORAGE_PREFIX = "mmlab:exercise:";
 export const CHECK_MARGIN_MS = 3000; // compiling the checks and loading the student's file, on top of the checks' limits
 const SAVE_DELAY_MS = 400;
-
-function escapeHtml(text) {
-  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
-}
 
 function formatPoints(value) {
   return Number.isInteger(value) ? String(value) : String(Number(value.toFixed(2)));

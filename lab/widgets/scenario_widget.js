@@ -6,15 +6,12 @@
 // in flight, and only the latest pending change runs next.  A diverged, refused or failed
 // run never replaces the last good result.  Every number shown comes from Python.
 
+import { escapeHtml } from "../dom.js";
 import { MeshcatView } from "../views/meshcat_view.js";
 import { LinePlot, PathPlot } from "../views/plots.js";
 import { Playback } from "../views/playback.js";
 import { MatrixView, ValuesView } from "../views/tables.js";
 import { ControlPanel } from "./control_panel.js";
-
-function escapeHtml(text) {
-  return String(text).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
-}
 
 function nearestIndex(values, target) {
   let lo = 0, hi = values.length - 1;
