@@ -8,4 +8,4 @@ robot:
 configuration:
   q1: {value: 0.3, source: assumed, why: "a lab choice: the waist turned a little, so the view shows depth"}
   q2: {value: -0.6, source: assumed, why: "a lab choice: near the best shoulder angle for this elbow (-q3/2)"}
-  q3: {value: 1.2, source: assumed, why: "a lab choice: near the best elbow angle, 70.5 deg = 1.23 rad (digest 3.4)"}
+  q3: {value: 1.2, source: assumed, why: "a lab choice: near the best elbow angle, 70.5 deg = 1.23 rad (sources.html#manipulability)"}

@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=scenario.schema.json
 # The tracked base following a circle under Kanayama backstepping (thesis eq. 7.7),
-# started off the path so that convergence is visible (digest gap G17).
+# started off the path so that convergence is visible (sources.html#offset-starts).
 # Every number carries its provenance: thesis (with ref) or assumed (with why).
 kind: base_kinematic
 title: Tracked base on a circle, kinematic backstepping
@@ -14,7 +14,7 @@ robot:
     value: 0.3
     source: thesis
     ref: "Table 8.1 (distance between the two wheels)"
-    note: "read as the full centre-to-centre width (digest gap G10)"
+    note: "read as the full centre-to-centre width (sources.html#track-width)"
   appearance:
     body_length: {value: 0.5, source: assumed, why: "not in the thesis; long enough to carry the arm base 0.2 m ahead of the axle"}
     body_height: {value: 0.12, source: assumed, why: "not in the thesis; drawing only"}
@@ -23,20 +23,20 @@ robot:
 
 reference:
   type: circle
-  radius: {value: 1.0, source: assumed, why: "the thesis tries several radii but gives none (digest 5.3 default)"}
-  angular_rate: {value: 0.25, source: assumed, why: "not in the thesis; 0.25 m/s at 1 m, well under its 5 km/h limit (digest 5.3)"}
+  radius: {value: 1.0, source: assumed, why: "the thesis tries several radii but gives none (sources.html#circle-reference)"}
+  angular_rate: {value: 0.25, source: assumed, why: "not in the thesis; 0.25 m/s at 1 m, well under its 5 km/h limit (sources.html#circle-reference)"}
 
 initial_offset:
-  along: {value: -0.2, source: assumed, why: "the thesis starts on the path; an offset start shows convergence (digest G17, 5.3)"}
-  lateral: {value: -0.2, source: assumed, why: "the thesis starts on the path; an offset start shows convergence (digest G17, 5.3)"}
-  heading: {value: 0.3, source: assumed, why: "the thesis starts on the path; an offset start shows convergence (digest G17, 5.3)"}
+  along: {value: -0.2, source: assumed, why: "the thesis starts on the path; an offset start shows convergence (sources.html#offset-starts)"}
+  lateral: {value: -0.2, source: assumed, why: "the thesis starts on the path; an offset start shows convergence (sources.html#offset-starts)"}
+  heading: {value: 0.3, source: assumed, why: "the thesis starts on the path; an offset start shows convergence (sources.html#offset-starts)"}
 
 controller:
   type: kanayama
   gains:
-    K1: {value: 2.0, source: assumed, why: "the thesis says only K1 > 0 (eq. 7.7); digest 5.4 default"}
-    K2: {value: 4.0, source: assumed, why: "the thesis says only K2 > 0; K2 = K3^2/4 damps the lateral error critically (digest 3.2)"}
-    K3: {value: 4.0, source: assumed, why: "the thesis says only K3 > 0 (eq. 7.7); digest 5.4 default"}
+    K1: {value: 2.0, source: assumed, why: "the thesis says only K1 > 0 (eq. 7.7); a lab choice (sources.html#kanayama-law)"}
+    K2: {value: 4.0, source: assumed, why: "the thesis says only K2 > 0; K2 = K3^2/4 damps the lateral error critically (sources.html#kanayama-law)"}
+    K3: {value: 4.0, source: assumed, why: "the thesis says only K3 > 0 (eq. 7.7); a lab choice (sources.html#kanayama-law)"}
 
 simulation:
   duration: {value: 26.0, source: assumed, why: "the thesis ends the circle at theta = 6.5 rad (section 8.3.1): 26 s at 0.25 rad/s"}

@@ -2,7 +2,7 @@
 # Thesis run S8-3 (section 8.5, Case I, Figs. 8.9-8.15): the end effector follows a smooth 3-D curve
 # from (1, 0.5, 1) m that stays in the workspace, under the five-channel sliding-mode law with the CMAC
 # feed-forward, with disturbances on the actuators and a real robot heavier than the nominal one.
-# The thesis gives no formula, gains or durations: those are digest defaults (seed_thesis_control.md 5.3-5.4).
+# The thesis gives no formula, gains or durations: those are the lab's choices (sources.html#case-i-curve, sources.html#controller-defaults).
 kind: mm_tracking
 title: "S8-3, Case I: the end effector on a smooth curve, sliding mode with the CMAC"
 description: >-
@@ -12,12 +12,12 @@ description: >-
 robot:
   preset: thesis
 plant:
-  mass_scale: {value: 1.2, source: assumed, why: "the thesis's uncertainty is qualitative; +20 % mass (digest 5.4)"}
-  inertia_scale: {value: 1.2, source: assumed, why: "the same +20 % on the inertias (digest 5.4)"}
+  mass_scale: {value: 1.2, source: assumed, why: "the thesis's uncertainty is qualitative; +20 % mass (sources.html#disturbances)"}
+  inertia_scale: {value: 1.2, source: assumed, why: "the same +20 % on the inertias (sources.html#disturbances)"}
   track_viscous: {value: 0.01, source: assumed, why: "not in the thesis; as in the base runs"}
   track_coulomb: {value: 0.2, source: assumed, why: "not in the thesis; as in the base runs"}
-  joint_viscous: {value: 0.05, source: assumed, why: "not in the thesis; digest 5.4 default"}
-  joint_coulomb: {value: 0.1, source: assumed, why: "not in the thesis; digest 5.4 default"}
+  joint_viscous: {value: 0.05, source: assumed, why: "not in the thesis; a lab choice (sources.html#disturbances)"}
+  joint_coulomb: {value: 0.1, source: assumed, why: "not in the thesis; a lab choice (sources.html#disturbances)"}
 initial:
   q:
     x: {value: 0.6581, source: assumed, why: "puts the end effector at the thesis's start (1, 0.5, 1) m with the arm below"}
@@ -32,62 +32,71 @@ reference:
     x: {value: 1.0, source: thesis, ref: "section 8.5 Case I: the end effector starts at (x=1, y=0.5, z=1)"}
     y: {value: 0.5, source: thesis, ref: "section 8.5 Case I: the end effector starts at (x=1, y=0.5, z=1)"}
     z: {value: 1.0, source: thesis, ref: "section 8.5 Case I: the end effector starts at (x=1, y=0.5, z=1)"}
-  forward_speed: {value: 0.04, source: assumed, why: "the thesis gives no formula (digest 5.3)"}
-  sway: {value: 0.25, source: assumed, why: "the thesis gives no formula (digest 5.3)"}
-  dip: {value: 0.05, source: assumed, why: "the thesis gives no formula (digest 5.3); z stays within the arm's reach"}
-  period: {value: 30.0, source: assumed, why: "the thesis gives no formula (digest 5.3)"}
+  forward_speed: {value: 0.04, source: assumed, why: "the thesis gives no formula (sources.html#case-i-curve)"}
+  sway: {value: 0.25, source: assumed, why: "the thesis gives no formula (sources.html#case-i-curve)"}
+  dip: {value: 0.05, source: assumed, why: "the thesis gives no formula (sources.html#case-i-curve); z stays within the arm's reach"}
+  period: {value: 30.0, source: assumed, why: "the thesis gives no formula (sources.html#case-i-curve)"}
 controller:
   type: sliding_mode
   redundancy: pseudo_inverse
   base_channels: integrated
-  ee_gain: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 CLIK gain, against end-effector drift"}
-  damping: {value: 0.01, source: assumed, why: "not in the thesis; digest 5.4 DLS damping"}
+  ee_gain: {value: 2.0, source: assumed, why: "not in the thesis; a lab choice, against end-effector drift (sources.html#redundancy-resolution)"}
+  damping: {value: 0.01, source: assumed, why: "not in the thesis; a lab choice, the damped pseudo-inverse's damping (sources.html#redundancy-resolution)"}
   max_ee_speed: {value: 0.2, source: assumed, why: "not in the thesis; a lab choice, twice the paths' speed: an unreachable target must not ask for more (claim C14)"}
-  rate_filter: {value: 0.1, source: assumed, why: "not in the thesis; smooths the derivative of nu_ref at the reference's corners (digest 3.2: a filtered derivative)"}
+  rate_filter: {value: 0.1, source: assumed, why: "not in the thesis; smooths the derivative of nu_ref at the reference's corners (sources.html#command-rate)"}
   null_gain: {value: 0.0, source: assumed, why: "a lab choice: no null-space motion by default (the page turns it on)"}
   slope:
-    distance: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 Lambda = 5 I"}
-    heading: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 Lambda = 5 I"}
-    q1: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 Lambda = 5 I"}
-    q2: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 Lambda = 5 I"}
-    q3: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 Lambda = 5 I"}
+    distance: {value: 5.0, source: assumed, why: "not in the thesis; Lambda = 5 I, a lab choice (sources.html#controller-defaults)"}
+    heading: {value: 5.0, source: assumed, why: "not in the thesis; Lambda = 5 I, a lab choice (sources.html#controller-defaults)"}
+    q1: {value: 5.0, source: assumed, why: "not in the thesis; Lambda = 5 I, a lab choice (sources.html#controller-defaults)"}
+    q2: {value: 5.0, source: assumed, why: "not in the thesis; Lambda = 5 I, a lab choice (sources.html#controller-defaults)"}
+    q3: {value: 5.0, source: assumed, why: "not in the thesis; Lambda = 5 I, a lab choice (sources.html#controller-defaults)"}
   feedback_gain:
-    distance: {value: 285.0, source: assumed, why: "not in the thesis; 5 1/s times the nominal mass 57 kg (digest 5.4)"}
+    distance: {value: 285.0, source: assumed, why: "not in the thesis; 5 1/s times the nominal mass 57 kg (sources.html#controller-defaults)"}
     heading: {value: 20.0, source: assumed, why: "not in the thesis; 5 1/s times the nominal yaw inertia of about 3.9 kg m^2"}
     q1: {value: 2.0, source: assumed, why: "not in the thesis; about 25 1/s times the waist inertia of about 0.06 kg m^2"}
-    q2: {value: 10.0, source: assumed, why: "not in the thesis; about 25 1/s times the shoulder inertia of 0.41 kg m^2: the digest's 5 1/s cannot hold the arm's 3-8 N m of gravity while the CMAC is wrong"}
+    q2: {value: 10.0, source: assumed, why: "not in the thesis; about 25 1/s times the shoulder inertia of 0.41 kg m^2: the base channels' 5 1/s cannot hold the arm's 3-8 N m of gravity while the CMAC is wrong (sources.html#controller-defaults)"}
     q3: {value: 3.0, source: assumed, why: "not in the thesis; about 35 1/s times the elbow inertia of 0.087 kg m^2, for the same reason"}
-  d_max: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
-  boundary_layer: {value: 2.0, source: assumed, why: "not in the thesis; the digest's 0.05 makes the robust term's slope d_max/delta = 40 N m s/rad, which the light, coupled elbow cannot take at 100 Hz (its rates chatter); 2.0 keeps dt M^-1 K below 2 along Cases I and II"}
+  d_max: {value: 2.0, source: assumed, why: "not in the thesis; a lab choice (sources.html#controller-defaults)"}
+  boundary_layer: {value: 2.0, source: assumed, why: "not in the thesis; the base runs' 0.05 makes the robust term's slope d_max/delta = 40 N m s/rad, which the light, coupled elbow cannot take at 100 Hz (its rates chatter); 2.0 keeps dt M^-1 K below 2 along Cases I and II (sources.html#boundary-layer)"}
   feedforward: cmac
   cmac:
     layers: {value: 150, source: thesis, ref: "Table 7.2 (no. of layers)"}
     divisions: {value: 6, source: thesis, ref: "Table 7.2 (no. of divisions)"}
     hash_size: {value: 50000, source: thesis, ref: "Table 7.2 (hash size)"}
-    learning_rate: {value: 0.2, source: thesis, ref: "Table 7.2 (learning rate)", note: "read as the rate per control step (digest 4.2)"}
-    decay: {value: 0.001, source: thesis, ref: "Table 7.2 (decay rate)", note: "read as e-modification (digest G7)"}
+    learning_rate: {value: 0.2, source: thesis, ref: "Table 7.2 (learning rate)", note: "read as the rate per control step (sources.html#learning-rate)"}
+    decay: {value: 0.001, source: thesis, ref: "Table 7.2 (decay rate)", note: "read as e-modification (sources.html#decay-rate)"}
     field: spline
     normalised: true
     seed: {value: 1, source: assumed, why: "a lab choice: any seed; fixed so runs replay exactly"}
     online: true
     pretraining: nominal_model
-    pretraining_epochs: {value: 8, source: assumed, why: "the thesis trains offline first but gives no procedure (digest 4.3)"}
+    pretraining_epochs: {value: 8, source: assumed, why: "the thesis trains offline first but gives no procedure (sources.html#pretraining)"}
     inputs: reference_rates_and_arm_angles
     input_range:
-      speed: {value: 1.4, source: assumed, why: "the thesis's 5 km/h model limit (digest 5.4)"}
-      yaw_rate: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
-      joint_rate: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
-      acceleration: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
-      yaw_acceleration: {value: 2.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
-      joint_acceleration: {value: 5.0, source: assumed, why: "not in the thesis; digest 5.4 default"}
+      speed: {value: 1.4, source: assumed, why: "the thesis's 5 km/h model limit, section 4.2 (sources.html#cmac-inputs)"}
+      yaw_rate: {value: 2.0, source: assumed, why: "not in the thesis; a lab choice (sources.html#cmac-inputs)"}
+      joint_rate: {value: 2.0, source: assumed, why: "not in the thesis; a lab choice (sources.html#cmac-inputs)"}
+      acceleration: {value: 2.0, source: assumed, why: "not in the thesis; a lab choice (sources.html#cmac-inputs)"}
+      yaw_acceleration: {value: 2.0, source: assumed, why: "not in the thesis; a lab choice (sources.html#cmac-inputs)"}
+      joint_acceleration: {value: 5.0, source: assumed, why: "not in the thesis; a lab choice (sources.html#cmac-inputs)"}
   torque_limit:
     tracks: {value: 20.0, source: assumed, why: "the thesis gives no actuator limits; as in the base runs"}
     joints: {value: 30.0, source: assumed, why: "the thesis gives no actuator limits; about twice the arm's largest gravity torque"}
 disturbance:
-  track_amplitude: {value: 0.5, source: assumed, why: "the thesis says sinusoidal, not how large (digest 5.4)"}
-  track_frequency: {value: 2.0, source: assumed, why: "not in the thesis (digest 5.4)"}
-  joint_amplitude: {value: 0.1, source: assumed, why: "the thesis applies disturbances to the joint actuators, values not given (digest 5.4)"}
-  joint_frequency: {value: 1.0, source: assumed, why: "not in the thesis (digest 5.4)"}
+  angular_frequency: {value: 2.0, source: assumed, why: "not in the thesis (sources.html#disturbances); the base runs' frequency, one for every actuator so the phases fix how the channels relate"}
+  amplitude:
+    tau_R: {value: 0.5, source: assumed, why: "the thesis says sinusoidal, not how large (sources.html#disturbances); as in the base runs"}
+    tau_L: {value: 0.5, source: assumed, why: "the thesis says sinusoidal, not how large (sources.html#disturbances); as in the base runs"}
+    tau1: {value: 0.1, source: assumed, why: "the thesis applies disturbances to the joint actuators, values not given (sources.html#disturbances)"}
+    tau2: {value: 0.1, source: assumed, why: "the thesis applies disturbances to the joint actuators, values not given (sources.html#disturbances)"}
+    tau3: {value: 0.1, source: assumed, why: "the thesis applies disturbances to the joint actuators, values not given (sources.html#disturbances)"}
+  phase:
+    tau_R: {value: 0.0, source: assumed, why: "the right track's sine is the time reference (sources.html#disturbances)"}
+    tau_L: {value: 0.7854, source: assumed, why: "as in the base runs, pi/4 (sources.html#disturbances): the left track's sine an eighth of a period ahead of the right's, so the tracks both push the base and turn it, not only push"}
+    tau1: {value: 0.0, source: assumed, why: "a lab choice (sources.html#disturbances): the joints' sines a third of a period apart, so no two joints are pushed in step"}
+    tau2: {value: 2.0944, source: assumed, why: "a lab choice, 2 pi/3 (sources.html#disturbances): the joints' sines a third of a period apart, so no two joints are pushed in step"}
+    tau3: {value: -2.0944, source: assumed, why: "a lab choice, -2 pi/3 (sources.html#disturbances): the joints' sines a third of a period apart, so no two joints are pushed in step"}
 simulation:
   duration: {value: 30.0, source: assumed, why: "not in the thesis; one period of the curve"}
   dt: {value: 0.01, source: assumed, why: "not in the thesis; a 100 Hz loop, 20 times the fastest designed rate, quick enough to run live in the page"}

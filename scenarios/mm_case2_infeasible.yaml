@@ -1,4 +1,4 @@
-# S8-4 as the thesis states it: the start (3, 3, 3) m is 2 m above what the arm can reach (digest G15).
+# S8-4 as the thesis states it: the start (3, 3, 3) m is 2 m above what the arm can reach (sources.html#case-ii-reach).
 # The controller does "its best effort" (claim C14): the run must stay bounded (no NaN, torques at their
 # limits at most, CMAC weights bounded), not accurate.
 extends: mm_case2_corners.yaml

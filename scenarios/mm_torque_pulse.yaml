@@ -16,7 +16,7 @@ initial:
     x: {value: 0.0, source: assumed, why: "a lab choice: start at the origin"}
     y: {value: 0.0, source: assumed, why: "a lab choice: start at the origin"}
     theta: {value: 0.0, source: assumed, why: "a lab choice: heading along +x"}
-    q1: {value: 0.0, source: assumed, why: "a lab choice: the arm stretched forward (DESIGN.md q = 0)"}
+    q1: {value: 0.0, source: assumed, why: "a lab choice: the arm stretched forward, as at q = 0 (sources.html#coordinates)"}
     q2: {value: 0.3, source: assumed, why: "a lab choice: the arm slightly lifted"}
     q3: {value: -0.6, source: assumed, why: "a lab choice: the elbow bent"}
   nu:

@@ -14,8 +14,9 @@ THESIS = preset("thesis")  # l1 = 0.06 m, l2 = l3 = 0.2 m (thesis Table 8.1)
 LENGTHS = [THESIS.l1, THESIS.l2, THESIS.l3]
 PI = math.pi
 
-# Named poses [q1, q2, q3]: stretched, turned, raised, elbow bent, folded, the digest's test pose,
-# a pose where cos(q3) and cos(q2 + q3) differ, the wrist on the waist axis (shoulder singularity).
+# Named poses [q1, q2, q3]: stretched, turned, raised, elbow bent, folded, the sources chapter's test pose
+# (sources.html#arm-test-poses), a pose where cos(q3) and cos(q2 + q3) differ, the wrist on the waist axis
+# (shoulder singularity).
 POSES = [[0.0, 0.0, 0.0], [PI / 2, 0.0, 0.0], [0.0, PI / 2, 0.0], [0.0, 0.0, PI / 2], [0.3, 0.2, PI],
          [PI / 4, PI / 6, -PI / 3], [0.0, PI / 3, PI / 3], [-0.7, PI / 4, PI / 2]]
 FD_STEP = 1e-6  # rad, central differences
@@ -47,7 +48,7 @@ def dh_transform_values(student):
                      call_text("dh_transform", theta, d, a, alpha), labels=(DH_INDEX, DH_INDEX))
 
 
-@check("arm_position: stretched, turned, raised, bent, folded and the digest's test pose (thesis lengths)",
+@check("arm_position: stretched, turned, raised, bent, folded and the sources chapter's test pose (thesis lengths)",
        points=2, hint="the forearm's angle to the horizontal is q2 + q3: px = cos q1 (l2 cos q2 + l3 cos(q2 + q3)) "
                       "(eq. 4.20 prints cos q3 there); pz starts at the shoulder height l1")
 def arm_position_fixed(student):

@@ -1,4 +1,4 @@
-"""Reference solution: arm forward kinematics and Jacobian (thesis 4.4, corrected as in the digest)."""
+"""Reference solution: arm forward kinematics and Jacobian (thesis 4.4 corrected, sources.html#arm-position)."""
 import math
 
 import numpy as np

@@ -10,7 +10,7 @@ TITLE = "CMAC addressing and the update rule"
 FUNCTIONS = ("quantise", "spline_field", "cell_addresses", "cmac_output", "update_rows")
 
 # Inputs (v_c, omega_c) with the ranges of scenarios/base_smc_cmac_circle.yaml (assumed there: 5 km/h and
-# 2 rad/s, digest 5.4); Q = 6, learning rate 0.2 and decay 0.001 from thesis Table 7.1.  L = 16 layers and
+# 2 rad/s, sources.html#cmac-inputs); Q = 6, learning rate 0.2 and decay 0.001 from thesis Table 7.1.  L = 16 layers and
 # N = 1024 rows are this exercise's choice (small arrays; the thesis's base CMAC has 150 and 5000).
 LOW, HIGH = [-1.4, -2.0], [1.4, 2.0]
 LAYERS, HASH_SIZE, DIVISIONS = 16, 1024, 6

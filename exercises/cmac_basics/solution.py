@@ -1,4 +1,4 @@
-"""Reference solution: CMAC addressing and the e-modified update (digest seed_thesis_control.md, section 4.2)."""
+"""Reference solution: CMAC addressing and the e-modified update (sources.html#cmac-structure)."""
 import numpy as np
 
 

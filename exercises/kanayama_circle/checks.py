@@ -12,8 +12,8 @@ from mmlab.sim.reference import circle
 TITLE = "Kanayama backstepping on a circle"
 FUNCTIONS = ("tracking_error", "kanayama_command")
 
-# The closed loop of scenarios/base_circle.yaml (every value "assumed" there: digest 5.3-5.4 defaults,
-# the thesis gives no gains, no radius, and starts on the path).
+# The closed loop of scenarios/base_circle.yaml (every value "assumed" there: sources.html#circle-reference and
+# #kanayama-law; the thesis gives no gains, no radius, and starts on the path).
 RADIUS, ANGULAR_RATE = 1.0, 0.25           # m, rad/s: v_r = 0.25 m/s
 OFFSET = [-0.2, -0.2, 0.3]                 # along [m] (behind), lateral [m] (to the right), heading [rad] (left)
 GAINS = {"K1": 2.0, "K2": 4.0, "K3": 4.0}  # 1/s, 1/m^2, 1/m

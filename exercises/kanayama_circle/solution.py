@@ -1,4 +1,4 @@
-"""Reference solution: Kanayama backstepping (thesis eqs. 7.6-7.7 as restated in the digest, section 3.2)."""
+"""Reference solution: Kanayama backstepping (thesis eqs. 7.6-7.7; sources.html#kanayama-law)."""
 import math
 
 

@@ -55,14 +55,14 @@ def _w(student, angles, lengths):
     return finite_number(student.manipulability(angles, lengths), call), call
 
 
-@check("manipulability: the digest's test poses, the stretched and folded arm, and a pose where the printed "
+@check("manipulability: the sources chapter's test poses, the stretched and folded arm, and a pose where the printed "
        "formula fails", points=2,
        hint="w = |det J| = l2 l3 |sin q3| |l2 cos q2 + l3 cos(q2 + q3)|: sin q3, not the cos q3 the thesis prints; "
             "if you take sqrt(det(J J^T)), clip the determinant at 0 (it rounds below 0 at singular poses)")
 def manipulability_fixed(student):
     _, q3_best, q2_best = arm.manipulability_max(THESIS.l2, THESIS.l3)  # note the order: (w, q3, q2)
-    poses = [[PI / 4, PI / 6, -PI / 3],  # digest 9: det J = 0.012 m^3
-             [0.0, 0.0, PI / 2],  # digest 9: det J = -0.008 m^3; the printed formula gives 0
+    poses = [[PI / 4, PI / 6, -PI / 3],  # sources.html#arm-test-poses: det J = 0.012 m^3
+             [0.0, 0.0, PI / 2],  # sources.html#arm-test-poses: det J = -0.008 m^3; the printed formula gives 0
              [0.0, 0.0, 0.0], [1.0, 0.5, PI],  # stretched, folded
              [0.0, PI / 2, 0.0],  # pointing straight up: both singularities
              [0.0, PI / 4, PI / 2],  # end effector on the waist axis

@@ -1,4 +1,4 @@
-"""Reference solution: manipulability and singularities of the arm (thesis 4.5, corrected as in the digest)."""
+"""Reference solution: manipulability and singularities of the arm (sources.html#manipulability)."""
 import math
 
 

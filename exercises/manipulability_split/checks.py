@@ -19,7 +19,7 @@ THESIS = preset("thesis")  # Table 8.1: l2 = l3 = 0.2 m, arm_offset a = 0.2 m; p
 ARM = {"l2": THESIS.l2, "l3": THESIS.l3}
 A = THESIS.arm_offset
 W_MAX, BEST_Q3, BEST_Q2 = manipulability_max(THESIS.l2, THESIS.l3)  # 0.01232 m^3 at q3 = 70.5 deg
-# scenarios/mm_case1_smooth.yaml (assumed values there, digest 5.3-5.4): the Case I curve, its start
+# scenarios/mm_case1_smooth.yaml (assumed values there, sources.html#case-i-curve): the Case I curve, its start
 # posture, the end-effector gain and the damping.
 CURVE = dict(start=(1.0, 0.5, 1.0), forward_speed=0.04, sway=0.25, dip=0.05, period=30.0)
 Q_START = [0.6581 - 0.05, 0.5, 0.0, 0.0, 1.5754, -0.8 - 0.1]  # the scenario's start, moved 5 cm back, elbow bent

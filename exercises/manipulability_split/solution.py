@@ -1,4 +1,4 @@
-"""Reference solution: the chapter-6 manipulability split (digest seed_thesis_control.md, section 2.3 and G19)."""
+"""Reference solution: the chapter-6 manipulability split (sources.html#manipulability-split)."""
 import math
 
 import numpy as np

@@ -20,7 +20,8 @@ Q_COLUMNS = ("x", "y", "theta", "q1", "q2", "q3")
 NU_COLUMNS = ("v", "omega", "dq1", "dq2", "dq3")
 
 # Named configurations: home (arm stretched forward), the base turned, the arm turned back to world +x,
-# the arm raised, the digest's test configuration, the shoulder singularity, the arm folded behind.
+# the arm raised, the sources chapter's test configuration (sources.html#robot-test-pose), the shoulder
+# singularity, the arm folded behind.
 POSES = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, PI / 2, 0.0, 0.0, 0.0], [1.0, 2.0, PI / 2, -PI / 2, 0.0, 0.0],
          [0.0, 0.0, 0.0, 0.0, PI / 2, 0.0], [1.0, 2.0, PI / 2, PI / 4, PI / 6, -PI / 3],
          [-0.5, 0.3, 2.0, 0.7, PI / 4, PI / 2], [0.2, -1.0, -0.6, PI, 0.4, -2.5]]
@@ -43,7 +44,7 @@ def _fixed_cases():
     return [(q, GEOMETRY) for q in POSES]
 
 
-@check("ee_position: home, base turned, arm turned back, arm raised, the digest's test configuration "
+@check("ee_position: home, base turned, arm turned back, arm raised, the sources chapter's test configuration "
        "(thesis geometry)", points=2,
        hint="the arm's azimuth in the world is theta + q1; the arm base is arm_offset ahead of the axle midpoint "
             "along the heading, and z_e starts at platform_height + l1")

@@ -1,4 +1,4 @@
-"""Reference solution: the mobile manipulator's end effector and task Jacobian (thesis 4.6, digest 3.5)."""
+"""Reference solution: the mobile manipulator's end effector and task Jacobian (sources.html#task-jacobian)."""
 import math
 
 import numpy as np

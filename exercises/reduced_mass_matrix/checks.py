@@ -18,7 +18,8 @@ PI = math.pi
 STEP = 1e-6  # s, central differences along a motion
 Q_NAMES = ("x", "y", "theta", "q1", "q2", "q3")
 NU_NAMES = ("v", "omega", "dq1", "dq2", "dq3")
-# Named configurations: home, the digest's test configuration, arm raised over a turned base, arm folded back.
+# Named configurations: home, the sources chapter's test configuration (sources.html#robot-test-pose), arm
+# raised over a turned base, arm folded back.
 POSES = [[0.0] * 6, [1.0, 2.0, PI / 2, PI / 4, PI / 6, -PI / 3], [-0.5, 0.3, 2.0, 0.7, PI / 2, 0.0],
          [0.2, -1.0, -0.6, PI, 0.4, -2.5]]
 
@@ -67,7 +68,7 @@ def _kinetic_energy(q, nu, params):
 
     The points are the origins of the lab's frames (mmlab.model.kinematics.world_frames): the arm base (m_base),
     link 1 (m1, on the waist axis at height l1), link 2 (m2, the elbow), link 3 (m3, the end effector).  Their
-    velocities are central differences along the motion; the inertias follow eq. 5.43 (digest 7 #19).
+    velocities are central differences along the motion; the inertias follow eq. 5.43 (sources.html#kinetic-energy).
     """
     q = np.asarray(q, dtype=float)
     qdot = dynamics.nullspace(q) @ np.asarray(nu, dtype=float)

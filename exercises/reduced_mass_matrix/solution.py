@@ -1,4 +1,4 @@
-"""Reference solution: the reduced mass matrix of the mobile manipulator (thesis 5.4, digest section 8)."""
+"""Reference solution: the reduced mass matrix of the mobile manipulator (thesis 5.4; sources.html#mass-model)."""
 import math
 
 import numpy as np

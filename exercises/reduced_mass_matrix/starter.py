@@ -1,4 +1,4 @@
-"""Exercise: the reduced mass matrix Mbar = S^T M S of the mobile manipulator (thesis 5.4, digest section 8).
+"""Exercise: the reduced mass matrix Mbar = S^T M S of the mobile manipulator (thesis 5.4; sources.html#mass-model).
 
 Complete the three functions.  q = [x, y, theta, q1, q2, q3] (m, m, rad, rad, rad, rad);
 nu = [v, omega, dq1, dq2, dq3]; params is a dict of floats with keys such as "m_base", "m1", "m2", "m3",

@@ -20,7 +20,7 @@ FUNCTIONS = ("sliding_surface", "robust_term", "track_torques")
 
 UGV = preset("thesis-ugv")  # Table 8.1: 50 kg, r = 0.06 m, W = 0.3 m; yaw inertia assumed (mmlab.params)
 ROBOT = {"wheel_radius": UGV.wheel_radius, "track_width": UGV.track_width}
-# The controller of scenarios/base_smc_cmac_circle.yaml (every value "assumed" there, digest 5.4),
+# The controller of scenarios/base_smc_cmac_circle.yaml (every value "assumed" there, sources.html#controller-defaults),
 # and the offset start of base_smc_cmac_circle_offset.yaml, at rest.
 SLOPE = [5.0, 5.0]           # Lambda [1/s]
 FEEDBACK_GAIN = [250.0, 17.0]  # K_s: 5 1/s times the nominal mass [kg] and yaw inertia [kg m^2]

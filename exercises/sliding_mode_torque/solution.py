@@ -1,4 +1,4 @@
-"""Reference solution: the base's sliding-mode torque law (digest seed_thesis_control.md, section 3.2)."""
+"""Reference solution: the base's sliding-mode torque law (sources.html#torque-law)."""
 import math
 
 

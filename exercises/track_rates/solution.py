@@ -1,4 +1,4 @@
-"""Reference solution: track rates and the pose rate (thesis section 4.2, corrected as in the digest)."""
+"""Reference solution: track rates and the pose rate (thesis 4.2, sources.html#pose-rate)."""
 import math
 
 

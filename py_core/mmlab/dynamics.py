@@ -10,7 +10,7 @@ The functions live in :mod:`mmlab.model.dynamics` and :mod:`mmlab.model.actuatio
 """
 from .model.actuation import (  # noqa: F401
     actuator_friction, actuator_rates, actuator_torques, friction, generalized_force, input_matrix, reduced_friction,
-    reduced_input_matrix,
+    reduced_input_matrix, sinusoidal_torques,
 )
 from .model.dynamics import (  # noqa: F401
     bias, constrained_accelerations, constraint_matrix, constraint_matrix_rate, coriolis_matrix, forward, gravity,
@@ -21,5 +21,5 @@ __all__ = [
     "mass_matrix", "bias", "coriolis_matrix", "gravity", "nullspace", "nullspace_rate", "constraint_matrix",
     "constraint_matrix_rate", "input_matrix", "reduced_input_matrix", "reduced", "reduced_coriolis", "forward",
     "constrained_accelerations", "friction", "reduced_friction", "actuator_friction", "actuator_rates",
-    "generalized_force", "actuator_torques", "kinetic_energy", "potential_energy", "state_rate",
+    "generalized_force", "actuator_torques", "kinetic_energy", "potential_energy", "state_rate", "sinusoidal_torques",
 ]

@@ -4,12 +4,20 @@
 gives (inertias, platform height, gravity, friction), each tagged ``assumed``
 with its reason.  ``preset("thesis-ugv")`` is the same base with the arm's
 masses and inertias set to zero: the base-only model is this model with a
-massless arm, not a second code path (DESIGN.md).
+massless arm, not a second code path (sources.html#base-only-model).
 
 Units: m, kg, kg m^2, m/s^2; friction in N m s/rad (viscous) and N m (Coulomb)
 at the actuators (track sprockets and arm joints).
 
-Mass model (DESIGN.md, digest ``seed_thesis_model.md`` section 8): the base
+    >>> p = preset("thesis")
+    >>> p.wheel_radius, p.track_width, p.m_base
+    (0.06, 0.3, 50.0)
+    >>> p.provenance["wheel_radius"]["source"]
+    'thesis'
+    >>> preset("thesis-ugv").has_arm
+    False
+
+Mass model (sources.html#mass-model): the base
 mass ``m_base`` (yaw inertia ``I_base``) sits at the arm base, ``arm_offset``
 ahead of the axle midpoint; link 1's mass on the waist axis at height ``l1``;
 link 2's at the elbow; link 3's at the end effector; every link also has an
@@ -52,10 +60,10 @@ DESCRIPTIONS = {f[0]: f[4] for f in FIELDS}
 _T81 = "Table 8.1"
 _THESIS = OrderedDict([
     ("wheel_radius", (0.06, "thesis", _T81)),
-    ("track_width", (0.3, "thesis", _T81 + "; read as the full width (digest seed_thesis_model.md 7 #5)")),
+    ("track_width", (0.3, "thesis", _T81 + "; read as the full width (sources.html#track-width)")),
     ("arm_offset", (0.2, "thesis", _T81 + " (centre of the wheels to the manipulator base)")),
     ("platform_height", (0.6, "assumed", "not given; the Case I start at z = 1 m needs at least 0.54 m "
-                                         "(digest seed_thesis_control.md G15)")),
+                                         "(sources.html#platform-height)")),
     ("l1", (0.06, "thesis", _T81)),
     ("l2", (0.2, "thesis", _T81)),
     ("l3", (0.2, "thesis", _T81)),
@@ -64,10 +72,10 @@ _THESIS = OrderedDict([
     ("m2", (3.0, "thesis", _T81)),
     ("m3", (2.0, "thesis", _T81)),
     ("I_base", (50.0 * (0.5 ** 2 + 0.3 ** 2) / 12.0, "assumed",
-                "not given; a uniform 0.5 m x 0.3 m plate of 50 kg about its centre (digest 5.6)")),
+                "not given; a uniform 0.5 m x 0.3 m plate of 50 kg about its centre (sources.html#inertias)")),
     ("I1", (0.5 * 2.0 * 0.03 ** 2, "assumed", "not given; a 2 kg cylinder of radius 0.03 m about its axis")),
-    ("I2", (3.0 * 0.2 ** 2 / 12.0, "assumed", "not given; a slender 3 kg rod of 0.2 m about its centre (digest 5.6)")),
-    ("I3", (2.0 * 0.2 ** 2 / 12.0, "assumed", "not given; a slender 2 kg rod of 0.2 m about its centre (digest 5.6)")),
+    ("I2", (3.0 * 0.2 ** 2 / 12.0, "assumed", "not given; a slender 3 kg rod of 0.2 m about its centre (sources.html#inertias)")),
+    ("I3", (2.0 * 0.2 ** 2 / 12.0, "assumed", "not given; a slender 2 kg rod of 0.2 m about its centre (sources.html#inertias)")),
     ("g", (9.81, "assumed", "not stated in the thesis; standard gravity")),
     ("track_viscous", (0.0, "assumed", "the thesis gives no friction model or values")),
     ("track_coulomb", (0.0, "assumed", "the thesis gives no friction model or values")),
@@ -76,7 +84,7 @@ _THESIS = OrderedDict([
     ("coulomb_smoothing", (0.01, "assumed", "a lab choice: Coulomb friction reaches 76 % at 0.01 rad/s")),
 ])
 
-_UGV_ZERO = "the base-only preset: the arm is massless (DESIGN.md, conventions of the model)"
+_UGV_ZERO = "the base-only preset: the arm is massless (sources.html#base-only-model)"
 
 
 _ParamsTuple = namedtuple("_ParamsTuple", FIELD_NAMES + ("provenance", "name"))

@@ -1,4 +1,4 @@
-"""The arm's kinematics (thesis 4.4-4.5) against independent formulas, finite differences, and the digest."""
+"""The arm's kinematics (thesis 4.4-4.5) against independent formulas, finite differences, and hand values."""
 import math
 
 import numpy as np
@@ -64,7 +64,7 @@ def test_determinant_and_manipulability():
     jac = arm_jacobian(Q_ARM, P)
     np.testing.assert_allclose(arm_jacobian_determinant(Q_ARM, P), np.linalg.det(jac), atol=1e-15)
     np.testing.assert_allclose(manipulability(Q_ARM, P), manipulability(Q_ARM, P, "yoshikawa"), atol=1e-12)
-    # digest section 9: det J at (0, 0, pi/2) is -0.008 m^3, where the printed formula gives 0
+    # sources.html#arm-test-poses: det J at (0, 0, pi/2) is -0.008 m^3, where the printed formula gives 0
     assert arm_jacobian_determinant([0, 0, math.pi / 2], P) == pytest.approx(-0.008, abs=1e-15)
     assert manipulability([0, 0, math.pi / 2], P, "thesis_printed") == pytest.approx(0.0, abs=1e-15)
     # and the printed formula is not zero where the arm is stretched (q3 = 0), a true singularity

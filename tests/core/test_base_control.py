@@ -1,6 +1,6 @@
 """The base's torque-level controllers: the model they run on, their parts, and the thesis's claims C6-C10, C16.
 
-Claims are numbered as in digest seed_thesis_control.md section 6; the tolerances are the digest's
+Claims are numbered as in the sources chapter (sources.html#claims-as-tests); the tolerances are the lab's
 suggested checks (not thesis numbers: the thesis reports none).
 """
 import math
@@ -26,6 +26,24 @@ OFFSET = {"initial_offset.along": -0.2, "initial_offset.lateral": -0.2, "initial
 
 def circle_run(**overrides):
     return run(load_file(CIRCLE, overrides))
+
+
+def sprocket_disturbance(scenario, t):
+    """The scenario's disturbance at the sprockets over t: (..., 2) [N m] (tau_R, tau_L)."""
+    names = ("tau_R", "tau_L")
+    return dynamics.sinusoidal_torques(t, [scenario.get("disturbance.amplitude." + k) for k in names],
+                                       [scenario.get("disturbance.phase." + k) for k in names],
+                                       scenario.get("disturbance.angular_frequency"))
+
+
+def disturbs_push_and_turn(scenario):
+    """Whether the sprockets' disturbance both pushes the base and turns it (Ebar tau_d over a period)."""
+    params = preset(scenario.get("robot.preset"))
+    t = np.linspace(0.0, 2.0 * math.pi / scenario.get("disturbance.angular_frequency"), 200)
+    tau_d = sprocket_disturbance(scenario, t)
+    force = (tau_d[:, 0] + tau_d[:, 1]) / params.wheel_radius
+    moment = 0.5 * params.track_width * (tau_d[:, 0] - tau_d[:, 1]) / params.wheel_radius
+    return np.max(np.abs(force)) > 0.0 and np.max(np.abs(moment)) > 0.0
 
 
 # --- the plant -------------------------------------------------------------------------------
@@ -54,7 +72,7 @@ def test_locked_base_equals_the_full_model_with_the_arm_held(name, arm):
 
 
 def test_bare_base_matches_the_digest_closed_form():
-    # digest 1.1: Mbar = [[m, 0], [0, I + m d^2]], hbar = [-m d omega^2, m d v omega]
+    # the bare base (sources.html#base-dynamics): Mbar = [[m, 0], [0, I + m d^2]], hbar = [-m d omega^2, m d v omega]
     params = preset("thesis-ugv")
     model = locked_base(params)
     m, d = params.m_base, params.arm_offset
@@ -82,7 +100,7 @@ def test_spiral_reference_derivatives_and_end_point():
     # the heading is the direction of travel
     np.testing.assert_allclose(np.cos(theta[inner]) * ydot[inner] - np.sin(theta[inner]) * xdot[inner], 0.0,
                                atol=1e-6)
-    # digest 5.3: ends at the thesis's (-0.5, -2) m
+    # sources.html#spiral-reference: ends at the thesis's (-0.5, -2) m
     np.testing.assert_allclose(ref.pose[-1, :2], [-0.500, -2.002], atol=2e-3)
 
 
@@ -139,17 +157,19 @@ def test_c6_sliding_mode_with_the_cmac_settles_below_1cm_and_001rad_with_disturb
     # with the disturbances and the heavier real robot on; the lab's band: 1 cm, 0.01 rad after a 10 s transient
     overrides = dict(OFFSET, **{"reference.radius": radius})
     scenario = load_file(CIRCLE, overrides)
-    assert scenario.get("disturbance.amplitude") > 0.0 and scenario.get("plant.mass_scale") != 1.0
+    assert disturbs_push_and_turn(scenario) and scenario.get("plant.mass_scale") != 1.0
     assert scenario.get("controller.feedforward") == "cmac"
     trace = run(scenario)
     assert not trace.metrics["diverged"]
     rms, position_max, heading_max = after_transient(trace)
-    # measured after 10 s (R = 0.5, 1, 2 m): 9.32, 8.99, 8.91 mm and 4.70, 1.15, 0.75 mrad
+    # measured after 10 s (R = 0.5, 1, 2 m): 8.54, 8.17, 8.21 mm and 7.72, 3.10, 3.32 mrad (with the tracks'
+    # sines in phase, a push and no turn: 9.32, 8.99, 8.91 mm and 4.70, 1.15, 0.75 mrad; a quarter period
+    # apart, 12.4 mrad at R = 0.5 m, outside the band)
     assert position_max < 0.01 and heading_max < 0.01
-    # the band alone does not need the CMAC: sliding mode alone stays in it too (9.66, 9.36, 9.44 mm and
-    # 5.73, 1.40, 1.50 mrad). What the CMAC adds, at every radius: after the transient its position RMS is
-    # 0.943, 0.955, 0.942 of sliding mode alone's (seeds 2 and 3 of its hash: 0.86-0.96) and its largest
-    # heading error 0.82, 0.82, 0.50 (seeds 2, 3: 0.59-0.84); with the CMAC off both ratios are 1
+    # the band alone does not need the CMAC: sliding mode alone stays in it too (8.93, 8.64, 8.76 mm and
+    # 8.73, 6.54, 6.53 mrad). What the CMAC adds, at every radius: after the transient its position RMS is
+    # 0.937, 0.938, 0.938 of sliding mode alone's (seeds 2 and 3 of its hash: 0.84-0.93) and its largest
+    # heading error 0.885, 0.474, 0.509 (seeds 2, 3: 0.40-0.85); with the CMAC off both ratios are 1
     alone_rms, _, alone_heading_max = after_transient(run(load_file(CIRCLE, dict(overrides, **{
         "controller.feedforward": "none"}))))
     assert rms < 0.98 * alone_rms
@@ -172,14 +192,15 @@ def test_c8_spiral_errors_bounded_and_orientation_error_the_largest():
     m = trace.metrics
     assert not m["diverged"]
     ex, ey, etheta = m["world_error_max"]
-    assert max(ex, ey) < 0.03  # bounded: a few centimetres on a 2 m spiral (measured 10.1 and 10.3 mm)
+    assert max(ex, ey) < 0.03  # bounded: a few centimetres on a 2 m spiral (measured 9.15 and 9.45 mm)
     # like with like: each error as the length it weighs in Kanayama's V = (e_x^2 + e_y^2)/2 + (1 - cos e3)/K2
     # [m^2], the measure the backstepping design drives down; its heading term is l^2/2 with
     # l = 2 sin(|e3|/2)/sqrt(K2), 0.5 m per rad at K2 = 4 1/m^2 (the thesis's Fig. 8.7 plots rad against m)
     heading_length = 2.0 * math.sin(0.5 * etheta) / math.sqrt(scenario.get("controller.gains.K2"))
-    # measured: 11.30 mm (22.6 mrad, at the spiral's tight start) against 10.07 and 10.25 mm, x 1.10; with the
-    # along-track gain K1 halved to 1 the position errors dominate (11.28 against 12.05 mm), which rad against m
-    # (22.6 against 12.8) did not see
+    # measured: 12.37 mm (24.7 mrad, at the spiral's tight start) against 9.15 and 9.45 mm, x 1.31; with the
+    # along-track gain K1 halved to 1 the margin falls to x 1.09 (12.24 against 10.85 and 11.27 mm), which rad
+    # against m (24.5 against 11.3, x 2.2) hardly shows (with the tracks' disturbances in phase, a push and no
+    # turn, the position errors dominated there: 11.28 against 12.05 mm)
     assert heading_length > ex and heading_length > ey
     end = trace.series["pose"][-1, :2]
     assert np.hypot(end[0] + 0.5, end[1] + 2.0) < 0.02  # it arrives at the stated (-0.5, -2)
@@ -190,13 +211,14 @@ def test_c9_lap_error_falls_lap_by_lap_while_the_cmac_learns():
     trace = run(load_file(laps_file))
     laps = trace.metrics["lap_error_rms"]
     assert len(laps) == 3
-    # lap 0 holds the start transient (38.2 mm RMS against 6 mm after it), so it is not compared; the laps
+    # lap 0 holds the start transient (38.2 mm RMS against 5.5 mm after it), so it is not compared; the laps
     # after it repeat the same reference and disturbance, and differ by what the CMAC has learned.
-    # measured: 6.017 then 5.816 mm, x 0.967 (seeds 2-5 of the CMAC's hash: x 0.954-0.964; over six laps it
-    # keeps falling, x 0.97-0.98 a lap); with the CMAC off the two laps repeat to 3e-9 m (x 1.0000004)
+    # measured: 5.581 then 5.432 mm, x 0.973 (seeds 2-5 of the CMAC's hash: x 0.959-0.969; over six laps it
+    # keeps falling, x 0.97-0.98 a lap); with the CMAC off the two laps repeat to 3e-9 m (x 1.0000005). With the
+    # tracks' sines a quarter period apart (more turn) the ratio is 0.983, over the 0.98 below
     assert laps[2] < 0.98 * laps[1]
-    # and what it learned is an improvement: sliding mode alone repeats 6.637 mm a lap; the CMAC's second
-    # lap is 0.876 of it
+    # and what it learned is an improvement: sliding mode alone repeats 6.180 mm a lap; the CMAC's second
+    # lap is 0.879 of it
     alone = run(load_file(laps_file, {"controller.feedforward": "none"})).metrics["lap_error_rms"]
     assert laps[2] < 0.95 * alone[2]
     norm = trace.series["weight_norm"]
@@ -205,16 +227,18 @@ def test_c9_lap_error_falls_lap_by_lap_while_the_cmac_learns():
 
 def test_c10_the_cmac_pretrained_offline_beats_sliding_mode_alone_and_the_kinematic_baseline():
     # C10 as the lab shows it: for the CMAC pretrained on the nominal model before the run (S8-1's setting).
-    # measured RMS against sliding mode alone: 0.809 pretrained and learning online, 0.807 pretrained and
-    # frozen, 0.961 for a CMAC that starts from zero and learns only online (which the 5 % below fails)
+    # measured RMS against sliding mode alone: 0.773 pretrained and learning online, 0.769 pretrained and
+    # frozen, 0.954 for a CMAC that starts from zero and learns only online (which the 5 % below fails)
     scenario = load_file(CIRCLE)
-    assert scenario.get("plant.mass_scale") != 1.0 and scenario.get("disturbance.amplitude") > 0.0
+    assert scenario.get("plant.mass_scale") != 1.0 and disturbs_push_and_turn(scenario)
     with_cmac = run(scenario).metrics["tracking_error_rms"]
     alone = circle_run(**{"controller.feedforward": "none"}).metrics["tracking_error_rms"]
-    kinematic = run(load_file(SCENARIOS / "base_kinematic_pd_circle.yaml")).metrics["tracking_error_rms"]
+    baseline = load_file(SCENARIOS / "base_kinematic_pd_circle.yaml")
+    assert baseline.values["disturbance"] == scenario.values["disturbance"]  # like for like: the same disturbance
+    kinematic = run(baseline).metrics["tracking_error_rms"]
     exact = circle_run(**{"controller.feedforward": "exact_model"}).metrics["tracking_error_rms"]
-    assert with_cmac < 0.95 * alone  # at least 5 % better (measured 6.39 mm against 7.89 mm)
-    assert alone < 0.5 * kinematic  # measured 7.89 mm against 38.4 mm (x 0.21)
+    assert with_cmac < 0.95 * alone  # at least 5 % better (measured 5.73 mm against 7.41 mm)
+    assert alone < 0.5 * kinematic  # measured 7.41 mm against 38.4 mm (x 0.19)
     assert exact <= with_cmac  # the exact model is the best case
     assert scenario.get("controller.cmac.pretraining") == "nominal_model"  # the claim's CMAC
 
@@ -224,9 +248,10 @@ def test_c16_lyapunov_decreases_wherever_s_is_outside_its_ultimate_bound():
     trace = run(scenario)
     s = trace.series
     t = s["t"]
-    amplitude, frequency = scenario.get("disturbance.amplitude"), scenario.get("disturbance.angular_frequency")
-    r = preset(scenario.get("robot.preset")).wheel_radius
-    disturbance = np.stack((2.0 * amplitude * np.sin(frequency * t) / r, 0.0 * t), axis=-1)  # Ebar tau_d
+    tau_d = sprocket_disturbance(scenario, t)
+    params = preset(scenario.get("robot.preset"))
+    disturbance = dynamics.generalized_force(np.concatenate((tau_d, np.zeros((len(t), 3))), axis=-1),
+                                             params)[:, :2]  # Ebar tau_d: the push [N] and the yaw moment [N m]
     # V_s_dot = s^T (f - f_hat - Ebar tau_d) - s^T K_s s - d_max |s|^2/(|s| + delta): negative beyond the bound
     uncertainty = np.linalg.norm(s["f_true"] - s["feedforward"] - disturbance, axis=-1)
     k_min = min(scenario.get("controller.feedback_gain.v"), scenario.get("controller.feedback_gain.omega"))
@@ -297,9 +322,10 @@ def test_the_pretraining_cache_changes_nothing_but_the_time():
 
     pretraining.clear()
     circle_run()  # trains, and caches for the same designer's setup
-    cached = circle_run(**{"disturbance.amplitude": 1.0, "plant.mass_scale": 1.5}).metrics
+    changed = {"disturbance.amplitude.tau_L": 1.0, "disturbance.phase.tau_L": 3.0, "plant.mass_scale": 1.5}
+    cached = circle_run(**changed).metrics
     pretraining.clear()
-    fresh = circle_run(**{"disturbance.amplitude": 1.0, "plant.mass_scale": 1.5}).metrics
+    fresh = circle_run(**changed).metrics
     assert cached == fresh
     # a change the designer would see (the gains) trains again
     retrained = circle_run(**{"controller.gains.K1": 1.0}).metrics

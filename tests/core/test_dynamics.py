@@ -1,4 +1,4 @@
-"""Properties of the dynamics (thesis P1-P3, digest section 6) and the digest's reference values (section 9)."""
+"""Properties of the dynamics (thesis P1-P3) and reference values computed by hand for a simpler set of inertias."""
 import math
 
 import numpy as np
@@ -9,7 +9,7 @@ from mmlab.params import preset
 from mmlab.sim.integrate import rk4_step
 
 THESIS = preset("thesis")
-# the digest's section 9 values assume I_c = 1, I1 = I2 = I3 = 0.01 kg m^2, h = 0
+# these reference values assume I_c = 1, I1 = I2 = I3 = 0.01 kg m^2, h = 0
 DIGEST = THESIS.replace(I_base=1.0, I1=0.01, I2=0.01, I3=0.01, platform_height=0.0)
 RNG = np.random.default_rng(5)
 Q = RNG.uniform(-math.pi, math.pi, size=(200, 6))
@@ -37,7 +37,7 @@ def test_digest_reference_values():
 
 
 def test_digest_reduced_mass_matrix_in_wheel_rates():
-    # the digest writes Mbar(0) for nu = (rate_R, rate_L, dq1, dq2, dq3); the lab uses (v, omega, ...)
+    # the values were written for nu = (rate_R, rate_L, dq1, dq2, dq3); the lab uses (v, omega, ...)
     r, w = DIGEST.wheel_radius, DIGEST.track_width
     to_body = np.eye(5)
     to_body[:2, :2] = [[r / 2, r / 2], [r / w, -r / w]]
@@ -56,7 +56,7 @@ def test_mass_matrix_symmetric_positive_definite():
 
 
 def test_translation_and_heading_invariance():
-    # M, C and G do not depend on x or y; gravity has no x, y, theta or q1 entries (digest 6 #5)
+    # M, C and G do not depend on x or y; gravity has no x, y, theta or q1 entries (sources.html#gravity-vector)
     moved = Q + [3.0, -2.0, 0, 0, 0, 0]
     np.testing.assert_allclose(dynamics.mass_matrix(moved, THESIS), dynamics.mass_matrix(Q, THESIS), atol=1e-12)
     np.testing.assert_array_equal(dynamics.gravity(Q, THESIS)[:, :4], 0.0)
@@ -111,7 +111,7 @@ def test_constraint_nullspace_and_input_matrices():
 
 
 def test_base_only_preset_is_the_thesis_ugv_model():
-    # digest 4.2: Mbar = diag(m, I + m d^2), hbar = [-m d omega^2, m d v omega]
+    # sources.html#base-dynamics: Mbar = diag(m, I + m d^2), hbar = [-m d omega^2, m d v omega]
     ugv = preset("thesis-ugv")
     m, i, d = ugv.m_base, ugv.I_base, ugv.arm_offset
     q, nu = Q[0], np.array([0.4, 0.7, 0.0, 0.0, 0.0])
@@ -156,7 +156,7 @@ def total_energy(params, states):
 
 
 def test_energy_is_conserved_in_free_frictionless_motion():
-    # digest 6 #10: the constraint does no work, so T + P is constant; RK4 at 1 ms over 10 s
+    # the constraint does no work (sources.html#constrained-model), so T + P is constant; RK4 at 1 ms over 10 s
     states = simulate_reduced(THESIS, np.array([0.0, 0.0, 0.3, 0.2, 0.4, -0.6]),
                               np.array([0.3, 0.5, 0.8, -1.0, 1.5]), lambda t: np.zeros(5), 1e-3, 10.0)
     energy = total_energy(THESIS, states)

@@ -10,6 +10,7 @@ from mmlab.control.backstepping import (kanayama_command_rate_unchecked, kanayam
 from mmlab.params import PRESETS
 from mmlab.sim import _kernel
 from mmlab.sim.integrate import rk4_step
+from mmlab.sim.mm_tracking import ACTUATORS, _plant_rate
 
 TOLERANCE = dict(rtol=1e-12, atol=1e-12)
 SAMPLES = 40
@@ -23,6 +24,13 @@ def _states(seed, count=SAMPLES):
     nu = rng.uniform(-1.0, 1.0, (count, 5))
     tau = rng.uniform(-20.0, 20.0, (count, 5))
     return q, nu, tau
+
+
+def _disturbances(seed, count=SAMPLES):
+    """Random times, and per actuator amplitudes and phases, with one angular frequency per sample."""
+    rng = np.random.RandomState(100 + seed)
+    return (rng.uniform(0.0, 30.0, count), rng.uniform(0.0, 5.0, (count, 5)), rng.uniform(-np.pi, np.pi, (count, 5)),
+            rng.uniform(0.0, 10.0, count))
 
 
 def _with_friction(params):
@@ -61,6 +69,7 @@ def test_the_actuator_twins_are_the_input_matrix_and_friction(name):
 
 @pytest.mark.parametrize("name", PRESET_NAMES)
 def test_the_locked_base_is_the_reduced_model_with_the_arm_held(name):
+    times, disturbances, phases_all, frequencies = _disturbances(3)
     for params in _with_friction(PRESETS[name]):
         q, nu, tau = _states(3)
         ebar = dynamics.reduced_input_matrix(params)
@@ -83,11 +92,52 @@ def test_the_locked_base_is_the_reduced_model_with_the_arm_held(name):
             np.testing.assert_allclose(rate[3:], expected, **TOLERANCE)
             np.testing.assert_allclose(rate[:3], [nu[k, 0] * np.cos(q[k, 2]), nu[k, 0] * np.sin(q[k, 2]), nu[k, 1]],
                                        **TOLERANCE)
+            # with each sprocket's own sinusoid: the disturbance is added to the drive (eq. 5.53's tau + tau_d)
+            t, amplitudes, phases, frequency = times[k], disturbances[k, :2], phases_all[k, :2], frequencies[k]
+            tau_d = np.concatenate((dynamics.sinusoidal_torques(t, amplitudes, phases, frequency), [0.0, 0.0, 0.0]))
+            disturbed = np.linalg.solve(mbar[:2, :2], (ebar @ (drive + tau_d) - hbar - friction)[:2])
+            rate = _kernel.closed_form_rate(model, tuple(amplitudes), tuple(phases), frequency)(
+                t, [0.0, 0.0, q[k, 2], nu[k, 0], nu[k, 1]], tau[k, :2])
+            np.testing.assert_allclose(rate[3:], disturbed, **TOLERANCE)
             np.testing.assert_allclose(_kernel.sprocket_rates(model, nu[k, 0], nu[k, 1]),
                                        dynamics.actuator_rates(velocity, params)[:2], **TOLERANCE)
             force = _kernel.base_generalized_force(model, tau[k, 0], tau[k, 1])
             np.testing.assert_allclose(force, (ebar @ drive)[:2], **TOLERANCE)
             np.testing.assert_allclose(_kernel.sprocket_torques(model, force[0], force[1]), tau[k, :2], **TOLERANCE)
+
+
+def test_sinusoid_floats_are_the_sinusoidal_torques():
+    times, amplitudes, phases, frequencies = _disturbances(6)
+    for k in range(SAMPLES):
+        torques = _kernel.sinusoid_floats(amplitudes[k], phases[k], frequencies[k])
+        wanted = dynamics.sinusoidal_torques(times[k], amplitudes[k], phases[k], frequencies[k])
+        np.testing.assert_allclose(torques(times[k]), wanted, **TOLERANCE)
+    assert _kernel.sinusoid_floats((0.0, 0.0), (1.0, 2.0), 3.0) is None  # no amplitude: no disturbance to add
+    # one frequency for all: equal phases on the sprockets push the base, opposite phases only turn it
+    push = dynamics.generalized_force(dynamics.sinusoidal_torques(0.7, [0.5] * 5, [0.4] * 5, 2.0), PRESETS["thesis"])
+    turn = dynamics.generalized_force(dynamics.sinusoidal_torques(0.7, [0.5] * 5, [0.4, 0.4 + np.pi, 0.0, 0.0, 0.0],
+                                                                  2.0), PRESETS["thesis"])
+    assert push[1] == pytest.approx(0.0, abs=1e-12) and turn[0] == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", PRESET_NAMES)
+def test_the_mm_plant_rate_is_the_reduced_model_with_its_disturbance(name):
+    # the mm_tracking runs' plant: the kernel's forward_floats with each actuator's own sinusoid added
+    times, amplitudes, phases, frequencies = _disturbances(7)
+    for params in _with_friction(PRESETS[name]):
+        q, nu, tau = _states(7)
+        for k in range(SAMPLES):
+            section = {"angular_frequency": frequencies[k], "amplitude": dict(zip(ACTUATORS, amplitudes[k])),
+                       "phase": dict(zip(ACTUATORS, phases[k]))}
+            state = np.concatenate((q[k], nu[k]))
+            tau_d = dynamics.sinusoidal_torques(times[k], amplitudes[k], phases[k], frequencies[k])
+            rate = _plant_rate(params, section)(times[k], list(state) + [0.0], list(tau[k]))
+            np.testing.assert_allclose(rate[:11], dynamics.state_rate(state, tau[k], params, disturbance=tau_d),
+                                       **TOLERANCE)
+            assert rate[11] == nu[k, 0]  # the distance driven
+            quiet = _plant_rate(params, dict(section, amplitude=dict.fromkeys(ACTUATORS, 0.0)))
+            np.testing.assert_allclose(quiet(times[k], list(state) + [0.0], list(tau[k]))[:11],
+                                       dynamics.state_rate(state, tau[k], params), **TOLERANCE)
 
 
 @pytest.mark.parametrize("name", PRESET_NAMES)

@@ -1,6 +1,7 @@
 """The mobile manipulator's tracking controller: redundancy resolution, and the thesis's claims C3, C11-C14.
 
-Claims as in digest seed_thesis_control.md section 6; the bands are the lab's (the thesis reports no numbers).
+Claims as labelled in the sources chapter (sources.html#claims-as-tests); the bands are the lab's (the thesis reports
+no numbers).
 """
 import math
 
@@ -113,11 +114,13 @@ def test_c11_case_i_end_effector_tracks_the_smooth_curve():
 def test_c13_case_ii_z_error_stays_below_half_the_xy_error():
     m = run(load_file(CASE_II)).metrics
     assert not m["diverged"]
-    assert m["ee_error_xy_rms"] < 0.02  # the corners cost centimetres at most (measured 7.48 mm)
-    # the arm alone keeps the height. Measured: z 2.93 mm RMS against 7.48 mm in x-y, a ratio of 0.39 (0.32
-    # with the boundary layer at 1.0, where the elbow chatters in Case II, hence the earlier third; 0.332 at
-    # 1.1 with a roughness of 0.37, above a third from 1.15 up). The z error comes at the corners, where the
-    # height's rate flips too (0.25 away from them); with the shoulder's gain cut to 2 the ratio is 2.0
+    assert m["ee_error_xy_rms"] < 0.02  # the corners cost centimetres at most (measured 6.68 mm)
+    # the arm alone keeps the height. Measured: z 2.26 mm RMS against 6.68 mm in x-y, a ratio of 0.34 (0.26
+    # with the boundary layer at 1.0, where the elbow chatters in Case II; 0.27 at 1.15 with a roughness of
+    # 0.12; with the joints' disturbances in phase at half the frequency, before each actuator had its own
+    # phase: 0.39, and 0.32 at 1.0, hence the earlier third). The z error comes at the corners, where the
+    # height's rate flips too (0.27 with the 0.5 s around each corner left out); with the shoulder's gain cut
+    # to 2 the ratio is 2.0
     assert m["ee_error_z_rms"] < m["ee_error_xy_rms"] / 2.0
 
 
@@ -194,12 +197,12 @@ def test_c12_joint_motion_is_smooth_without_chattering(path):
     if path == CASE_I:  # the claim's case
         assert m["joint_rate_roughness"] < 0.05  # measured 0.0002; chattering is 2-4
     else:
-        # measured 0.089: the elbow's rate bends at each corner, where the reference's velocity turns at
-        # once (99.9 % of its squared second difference lies within 0.5 s of a corner); between them, 0.0033
-        # (with the boundary layer at 1.0, chattering: 3.52 in all, 3.43 between the corners)
+        # measured 0.100: the elbow's rate bends at each corner, where the reference's velocity turns at
+        # once (99.8 % of its squared second difference lies within 0.5 s of a corner); between them, 0.0042
+        # (with the boundary layer at 1.0, chattering: 3.54 in all, 3.37 between the corners)
         assert m["joint_rate_roughness"] < 0.2
         assert roughness_away_from_corners(trace, scenario.get("reference.leg_time")) < 0.05
-    # the digest's boundary layer (0.05) makes the elbow's sampled loop chatter, and the warning says so
+    # the base runs' boundary layer (0.05) makes the elbow's sampled loop chatter, and the warning says so
     thin = load_file(path, {"controller.boundary_layer": 0.05})
     assert any(w.path == "controller.feedback_gain.q3" and "d_max/delta = 40" in w.message for w in preflight(thin))
     chattering = run(thin).metrics

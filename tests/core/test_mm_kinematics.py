@@ -13,7 +13,7 @@ Q = RNG.uniform(-math.pi, math.pi, size=(300, 6)) * np.array([1, 1, 1, 1, 1, 1])
 
 
 def test_ee_position_is_the_composed_transform():
-    # eq. 4.26 equals the translation of W_T_B Trans(d, 0, h) 0T3 (digest 6 #11)
+    # eq. 4.26 equals the translation of W_T_B Trans(d, 0, h) 0T3 (sources.html#world-kinematics)
     frames = kinematics.world_frames(Q, P)
     assert frames.shape == (300, 5, 4, 4)
     np.testing.assert_allclose(kinematics.ee_position(Q, P), frames[:, 4, :3, 3], atol=1e-14)
@@ -34,7 +34,7 @@ def test_ee_jacobian_equals_finite_differences():
         step[j] = h
         fd = (kinematics.ee_position(Q + step, P) - kinematics.ee_position(Q - step, P)) / (2 * h)
         np.testing.assert_allclose(jac[..., j], fd, atol=1e-9)
-    # the base cannot move the end effector vertically (digest 6 #11)
+    # the base cannot move the end effector vertically (sources.html#world-kinematics)
     np.testing.assert_array_equal(jac[:, 2, :4], 0.0)
 
 

@@ -43,18 +43,18 @@ def _read(path):
 
 
 def _tree_digest(folder):
-    digest = hashlib.sha256()
+    hasher = hashlib.sha256()
     for root, dirs, files in sorted(os.walk(folder)):
         dirs.sort()
         for name in sorted(files):
             if name.endswith(".pyc"):
                 continue
             path = os.path.join(root, name)
-            digest.update(path.encode())
+            hasher.update(path.encode())
             if os.path.isfile(path):  # a FIFO a submission made would block a read: its name counts
                 with open(path, "rb") as handle:
-                    digest.update(handle.read())
-    return digest.hexdigest()
+                    hasher.update(handle.read())
+    return hasher.hexdigest()
 
 
 TAG = "mmlab-test-{}".format(os.getpid())  # MMLAB_GRADER_TAG: the children of these tests' graders carry it
@@ -375,15 +375,17 @@ def test_a_forged_64_mib_answer_costs_the_grader_neither_memory_nor_time(tmp_pat
         "def body_velocity(rate_right, rate_left, wheel_radius, track_width):\n    os.write",
         "def body_velocity(rate_right, rate_left, wheel_radius, track_width):\n    _big()\n    os.write"))
     out = tmp_path / "results.json"
-    script = ("import resource, sys\nfrom mmlab.cli import main\ncode = main(sys.argv[1:])\n"
-              "print('maxrss', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\nsys.exit(code)\n")
+    # VmHWM: this process's own peak (ru_maxrss would carry over the forking test process's size through exec)
+    script = ("import re, sys\nfrom mmlab.cli import main\ncode = main(sys.argv[1:])\n"
+              "peak = re.search(r'VmHWM:\\s+(\\d+)', open('/proc/self/status').read()).group(1)\n"
+              "print('maxrss', peak, file=sys.stderr)\nsys.exit(code)\n")
     started = time.monotonic()
     done = subprocess.run([sys.executable, "-c", script, "grade", "track_rates", str(path), "--json", str(out)],
                           capture_output=True, text=True, cwd=REPO, timeout=120)
     elapsed = time.monotonic() - started
     assert done.returncode == 0, done.stderr
     maxrss_mb = int(re.search(r"maxrss (\d+)", done.stderr).group(1)) / 1024.0
-    assert maxrss_mb < 300, maxrss_mb  # measured about 80 MiB; decoding 64 MiB of JSON took 3.3 GB
+    assert maxrss_mb < 300, maxrss_mb  # measured 37 MiB; decoding 64 MiB of JSON took 3.3 GB
     record, _ = _check_results_file(out, 5)
     assert "over 1024 KiB" in record["tests"][0]["output"]
     assert elapsed < 20, elapsed

@@ -1,6 +1,6 @@
 """Kinematic backstepping for the tracked base (Kanayama form).
 
-Thesis eqs. 7.6-7.7, restated in ``seed_thesis_control.md`` section 3.2.  The
+Thesis eqs. 7.6-7.7, as the lab reads them (sources.html#kanayama-law).  The
 reference robot moves as ``xdot_r = v_r cos(theta_r)``, ``ydot_r = v_r
 sin(theta_r)``, ``thetadot_r = omega_r`` (7.1-7.3).  The pose error is
 expressed in the robot frame (7.6) and the commanded body velocity (7.7) is
@@ -11,8 +11,11 @@ expressed in the robot frame (7.6) and the commanded body velocity (7.7) is
 with K1 > 0 [1/s], K2 > 0 [1/m^2], K3 > 0 [1/m] (the thesis gives no values).
 With perfect velocity tracking, Kanayama's function
 ``V = (e1^2 + e2^2)/2 + (1 - cos e3)/K2`` has
-``Vdot = -K1 e1^2 - (K3/K2) v_r sin(e3)^2 <= 0`` for v_r > 0 (digest 3.2,
+``Vdot = -K1 e1^2 - (K3/K2) v_r sin(e3)^2 <= 0`` for v_r > 0 (sources.html#kanayama-law,
 not in the thesis).
+
+    >>> kanayama_command([0.1, 0.0, 0.0], [0.5, 0.2], (2.0, 4.0, 4.0))   # 10 cm behind: speed up
+    array([0.7, 0.2])
 """
 from __future__ import annotations
 
@@ -86,7 +89,7 @@ def error_rate_unchecked(error, velocity, reference_velocity):
 def kanayama_command_rate_unchecked(error, velocity, reference_velocity, reference_acceleration, gains):
     """Time derivative of the command of eq. 7.7 along the motion: (..., 2) [m/s^2, rad/s^2].
 
-    The dynamic controllers need ``v_c_dot`` (digest 3.2: analytic, not filtered):
+    The dynamic controllers need ``v_c_dot`` (analytic, not filtered: sources.html#command-rate):
 
         vdot_c     = vdot_r cos e3 - v_r sin(e3) e3dot + K1 e1dot
         omegadot_c = omegadot_r + K2 (vdot_r e2 + v_r e2dot) + K3 (vdot_r sin e3 + v_r cos(e3) e3dot)

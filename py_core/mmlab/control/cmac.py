@@ -3,8 +3,8 @@
 The thesis (section 7.2, Tables 7.1-7.2) uses a CMAC to learn the "unknown
 dynamics" f and gives only its parameters: L = 150 layers, Q = 6 divisions,
 a hash size (5000 for the base, 50000 for the MM), learning rate 0.2, decay
-rate 0.001, 4 -> 2 and 10 -> 5 inputs -> outputs.  Its internals follow digest
-``seed_thesis_control.md`` section 4.2 (an inference, not thesis text):
+rate 0.001, 4 -> 2 and 10 -> 5 inputs -> outputs.  Its internals are the lab's
+inference, not thesis text (sources.html#cmac-structure):
 
 * each input is scaled to ``u_i = (x_i - low_i) / (high_i - low_i)`` and clipped
   to [0, 1] (a clipped sample is counted, never hidden: see ``clipped``);
@@ -12,23 +12,23 @@ rate 0.001, 4 -> 2 and 10 -> 5 inputs -> outputs.  Its internals follow digest
   cell ``c_ij = floor(p_ij)``, position in the cell ``h_ij = p_ij - c_ij``;
 * the active cell of layer j has the hashed address
   ``a_j = j R + (sum_i H[i, j, c_ij]) mod R`` with ``R = hash_size // L``: each layer hashes into
-  its own R rows of the memory (Albus's separate layer memories; the digest's 4.2 shares one
-  table, which puts the same load on each row on average but lets two active cells collide,
-  and then every update needs a scatter-add, slow in the page's NumPy);
+  its own R rows of the memory (Albus's separate layer memories; one table shared by all layers
+  puts the same load on each row on average but lets two active cells collide, and then every
+  update needs a scatter-add, slow in the page's NumPy);
 * its receptive field is ``g_j = prod_i 16 h_ij^2 (1 - h_ij)^2`` (spline, peak 1
   in the middle of the cell, continuous output) or ``g_j = 1`` (binary, Albus);
   the basis is ``phi_j = g_j / sum_k g_k`` when normalised, else ``g_j``;
 * the output is ``f_hat = sum_j phi_j W[a_j]`` (eq. 7.21, ``f_hat = phi^T w_hat``).
 
 Online adaptation (eq. 7.26/7.49 with the decay rate read as e-modification,
-digest decision G7), once per control step for the L active cells (distinct rows):
+sources.html#decay-rate), once per control step for the L active cells (distinct rows):
 
     W[a_j] += learning_rate * (phi_j s - decay ||s|| W[a_j])
 
-The learning rate is applied per control step (the digest's Macnab-style
+The learning rate is applied per control step (sources.html#learning-rate: Macnab-style
 "beta dt" reading of Table 7.1's 0.2): it is the discrete form of
 ``w_hat_dot = Gamma phi s`` with Gamma = learning_rate / dt.  Offline
-pre-training is normalised LMS on recorded pairs (the digest's "error training
+pre-training is normalised LMS on recorded pairs (sources.html#pretraining: "error training
 method", section 4.3): ``W[a_j] += rate phi_j (y - f_hat) / sum_k phi_k^2``.
 
 The offsets and hash table come from a seeded SplitMix64 generator written
@@ -61,7 +61,7 @@ inputs are scaled from; seed: integer for the offsets and the hash table.
 
 
 def thesis_config(n_inputs, n_outputs, hash_size, input_low, input_high, **changes):
-    """Table 7.1/7.2's parameters (L = 150, Q = 6, rate 0.2, decay 0.001) and the digest's defaults.
+    """Table 7.1/7.2's parameters (L = 150, Q = 6, rate 0.2, decay 0.001) and the lab's defaults (sources.html#cmac-structure).
 
     The field (spline), normalisation (no) and seed (1) are lab choices the thesis does not state.
     """

@@ -7,7 +7,7 @@ base has driven (``ds/dt = v``), its heading, and the joint angles, so that
     f = Kp (zeta_d - zeta) - Kd nu + Gbar(q)
 
 and turns them into actuator torques with ``tau = Ebar^-1 f`` (Ebar constant,
-DESIGN.md).  With exact gravity compensation the closed loop is
+sources.html#input-matrix).  With exact gravity compensation the closed loop is
 ``Mbar nu_dot + Cbar nu + Kd nu = Kp e``; V = nu^T Mbar nu / 2 + e^T Kp e / 2
 has ``Vdot = -nu^T Kd nu <= 0`` (Mbar_dot - 2 Cbar skew), so the robot settles
 at the setpoint (Takegaki-Arimoto; not in the thesis, which uses sliding mode).

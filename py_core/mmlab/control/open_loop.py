@@ -2,7 +2,7 @@
 
 Used to show the dynamics without feedback: free motion (zero torque), a torque
 pulse, a constant push, or a sinusoid (the thesis's disturbances are sinusoids,
-digest ``seed_thesis_control.md`` 5.1).
+sources.html#disturbances).
 """
 from __future__ import annotations
 

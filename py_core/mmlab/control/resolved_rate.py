@@ -1,13 +1,13 @@
 """Redundancy resolution for the mobile manipulator: from an end-effector velocity to the five rates nu.
 
 The thesis's section 7.3 never says how the 3-D end-effector reference becomes
-the 5-D joint reference (digest gap G13); chapters 3, 6 and 9 name the
+the 5-D joint reference (sources.html#redundancy-resolution); chapters 3, 6 and 9 name the
 pseudo-inverse Jacobian and manipulability.  Two ways, both closed on the
 end-effector position (the correction K_p (x_d - x_e) keeps x-y from drifting,
-digest 3.4):
+sources.html#redundancy-resolution):
 
 * ``pseudo_inverse``: ``nu_ref = J^+ xdot_c + (I - J^+ J) z`` with J = J_v S
-  the 3x5 task Jacobian (DESIGN.md), J^+ its damped least-squares inverse
+  the 3x5 task Jacobian (sources.html#task-jacobian), J^+ its damped least-squares inverse
   ``J^T (J J^T + mu_d^2 I)^-1`` (bounded near singularities), and z an optional
   null-space motion ``k_m grad w`` that raises the arm's manipulability w;
 * ``manipulability_split`` (thesis chapter 6): mu = w / w_max shares the planar

@@ -1,14 +1,13 @@
 """Sliding-mode torque laws with a learned feed-forward and a robust term (thesis section 7.2-7.3).
 
-Restated consistently in digest ``seed_thesis_control.md`` sections 3.2 and 3.4,
-with the decisions of its section 7:
+As the lab reads the thesis's section 7 (sources.html#surface-reading and the entries after it):
 
 * the surface (7.12/7.36) is ``s = Lambda e + e_dot``.  For the base's velocity
   loop the thesis's e is a velocity error, so ``e`` is read as the *integral*
-  of the velocity error (reading R1, decision G4): ``e_dot = v_c - v`` and
+  of the velocity error (sources.html#surface-reading): ``e_dot = v_c - v`` and
   ``s = Lambda int(v_c - v) dt + (v_c - v)``, a PI-type surface.  The plain
   Fierro-Lewis surface ``s = v_c - v`` is the option ``surface="plain"``.
-* the torque (7.29/7.30 intent, decision G3) is
+* the torque (7.29/7.30 intent, sources.html#torque-law) is
 
       tau = Ebar^-1 [ f_hat + K_s s + d_max s / (||s|| + delta) ]
 
@@ -16,14 +15,14 @@ with the decisions of its section 7:
   exact model for the computed-torque baseline), K_s s the sliding-mode
   feedback and the last term the robust one, its boundary layer delta >= 0
   against chattering (delta = 0 is the thesis's discontinuous s/||s||).
-* the function the feed-forward stands for (decisions G2, G5, G6) is
+* the function the feed-forward stands for (sources.html#unknown-dynamics) is
 
       f = Mbar (v_c_dot + Lambda e_dot) + Cbar nu + Fbar + Gbar + Mbar_dot s / 2
 
   so that along the closed loop ``d/dt (s^T Mbar s / 2) = s^T (f - f_hat + tau_d)
   - s^T K_s s - d_max ||s||^2 / (||s|| + delta)`` (tau_d the disturbance in
   the same coordinates): negative whenever ||s|| is large enough against
-  ||f - f_hat + tau_d|| (thesis 7.27-7.31; uniformly ultimately bounded, G12).
+  ||f - f_hat + tau_d|| (thesis 7.27-7.31; uniformly ultimately bounded, sources.html#stability-claim).
 """
 from __future__ import annotations
 

@@ -102,3 +102,16 @@ def friction(q, qdot, params):
     qdot = as_float_array(qdot, "qdot", (N_Q,))
     rates = (np.swapaxes(e, -1, -2) @ qdot[..., np.newaxis])[..., 0]
     return (e @ actuator_friction(rates, params)[..., np.newaxis])[..., 0]
+
+
+def sinusoidal_torques(t, amplitude, phase, angular_frequency):
+    """Sinusoidal torques at the actuators, ``tau_d,i(t) = a_i sin(w t + phi_i)`` [N m]: (..., n).
+
+    The form of the thesis's disturbances (sources.html#disturbances): t (...) [s]; amplitude a and
+    phase phi (n,) per actuator [N m, rad]; one angular frequency w [rad/s] for all of them, so the
+    phases say how the channels relate (on the tracks: equal phases push the base along its heading,
+    through ``Ebar``, opposite phases turn it).
+    """
+    t = np.asarray(t, dtype=float)
+    amplitude, phase = np.asarray(amplitude, dtype=float), np.asarray(phase, dtype=float)
+    return amplitude * np.sin(float(angular_frequency) * t[..., np.newaxis] + phase)

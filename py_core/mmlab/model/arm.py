@@ -1,7 +1,7 @@
 """Kinematics of the 3-DOF arm: Denavit-Hartenberg frames, position, Jacobian, manipulability.
 
-Thesis section 4.4-4.5, with the corrections of the digest
-``seed_thesis_model.md`` (section 7 #1-#3, #24).  Joint angles
+Thesis sections 4.4-4.5, with the lab's corrections (sources.html#dh-twist, #arm-position,
+#arm-jacobian, #manipulability).  Joint angles
 ``q_arm = [q1, q2, q3]`` (rad): q1 the waist (about the vertical axis), q2
 the shoulder and q3 the elbow pitch; q2 = q3 = 0 is the arm stretched
 forward, positive angles lift it.  Positions are in the arm-base frame {0}
@@ -33,7 +33,7 @@ ArmGeometry.__doc__ = """Trigonometry and lengths shared by the arm's kinematics
 
 rho2 = l2 c2 and zeta2 = l2 s2: horizontal reach and height of the elbow above the shoulder;
 rho3 = l2 c2 + l3 c23 and zeta3 = l2 s2 + l3 s23: the same for the end effector;
-sigma = l3 s23 and kappa = l3 c23: link 3's own height and reach (digest section 8)."""
+sigma = l3 s23 and kappa = l3 c23: link 3's own height and reach (sources.html#mass-model)."""
 
 
 def arm_geometry_unchecked(q_arm, l2, l3):
@@ -85,7 +85,7 @@ def arm_transforms(q_arm, params):
 
 
 def arm_position(q_arm, params):
-    """End-effector position in {0}, eq. 4.20 corrected (digest 7 #3): (..., 3) [m].
+    """End-effector position in {0}, eq. 4.20 corrected (sources.html#arm-position): (..., 3) [m].
 
     ``p = [c1 (l2 c2 + l3 c23), s1 (l2 c2 + l3 c23), l1 + l2 s2 + l3 s23]``; the thesis
     prints cos(q3) where cos(q2 + q3) is meant.
@@ -106,7 +106,7 @@ def arm_jacobian_unchecked(g):
 
 
 def arm_jacobian(q_arm, params):
-    """dp/dq_arm, eq. 4.22 corrected (digest 7 #2): (..., 3, 3) [m/rad].
+    """dp/dq_arm, eq. 4.22 corrected (sources.html#arm-jacobian): (..., 3, 3) [m/rad].
 
     ``[[-s1 rho3, -c1 zeta3, -c1 l3 s23], [c1 rho3, -s1 zeta3, -s1 l3 s23], [0, rho3, l3 c23]]``
     with rho3 = l2 c2 + l3 c23 and zeta3 = l2 s2 + l3 s23; the thesis prints
@@ -117,7 +117,7 @@ def arm_jacobian(q_arm, params):
 
 
 def arm_jacobian_determinant(q_arm, params):
-    """det J = -l2 l3 sin(q3) (l2 c2 + l3 c23) [m^3] (section 4.5 corrected, digest 7 #1). (...,)."""
+    """det J = -l2 l3 sin(q3) (l2 c2 + l3 c23) [m^3] (section 4.5 corrected, sources.html#manipulability). (...,)."""
     q_arm = as_float_array(q_arm, "q_arm", (3,))
     g = arm_geometry_unchecked(q_arm, params.l2, params.l3)
     return -params.l2 * params.l3 * np.sin(q_arm[..., 2]) * g.rho3
@@ -143,8 +143,8 @@ def manipulability(q_arm, params, method="determinant"):
 
         >>> from mmlab.params import preset
         >>> p = preset("thesis")                                  # l2 = l3 = 0.2 m
-        >>> round(float(manipulability([0.0, 0.0, 1.2310], p)), 6)  # near the best elbow angle
-        0.012114
+        >>> round(float(manipulability([0.0, -0.6155, 1.2310], p)), 6)  # near the best posture
+        0.012317
         >>> float(manipulability([0.0, 0.3, 0.0], p))               # stretched: singular
         0.0
     """

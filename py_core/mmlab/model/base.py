@@ -1,8 +1,7 @@
 """Kinematics of the tracked base, modelled as a differential drive.
 
 The tracks are treated as rigid wheels of radius ``wheel_radius`` whose
-contact lines are ``track_width`` apart (thesis section 4.2; the digest
-``seed_thesis_model.md`` section 3.2).  The pose is ``q = [x, y, theta]``:
+contact lines are ``track_width`` apart (thesis section 4.2; sources.html#track-width).  The pose is ``q = [x, y, theta]``:
 (x, y) the midpoint of the track axle in the world frame (m), theta the
 heading, counter-clockwise from the world x axis (rad).  The body velocity is
 ``nu = [v, omega]``: forward speed (m/s) and yaw rate (rad/s).  Track rates are
@@ -11,10 +10,15 @@ heading, counter-clockwise from the world x axis (rad).  The body velocity is
 Every function accepts leading batch dimensions: a pose of shape (..., 3)
 gives results of shape (..., ...).
 
-Corrections to the printed thesis (digest section 7): eq. 4.6 rotates
+Corrections to the printed thesis (sources.html#pose-rate, #track-width): eq. 4.6 rotates
 [v, omega] as if it were a planar velocity, and eqs. 4.7/4.13/4.15 use the
 symbol b both as the full and the half track width.  Here ``track_width`` is
 always the full distance between the track centre lines (0.3 m, Table 8.1).
+
+    >>> float(body_velocity_from_track_rates([3.0, 3.0], 0.06, 0.3)[0])   # both tracks at 3 rad/s: v = r u
+    0.18
+    >>> track_rates_from_body_velocity([0.0, 1.0], 0.06, 0.3)         # turning in place at 1 rad/s
+    array([ 2.5, -2.5])
 """
 from __future__ import annotations
 
@@ -26,7 +30,7 @@ from ._arrays import as_float_array, check_positive, stack_last
 
 
 def pose_rate(pose, body_velocity):
-    """Pose rate of the base, eq. 4.6 corrected (digest 3.2).
+    """Pose rate of the base, eq. 4.6 corrected (sources.html#pose-rate).
 
     ``xdot = v cos(theta)``, ``ydot = v sin(theta)``, ``thetadot = omega``,
     i.e. ``qdot = S(q) nu``.

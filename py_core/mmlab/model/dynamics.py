@@ -1,13 +1,13 @@
 """Lagrange dynamics of the mobile manipulator, with the nonholonomic constraint eliminated.
 
-Thesis chapter 5 (eqs. 5.1-5.17, 5.37-5.53) as corrected in the digest
-``seed_thesis_model.md`` sections 7 and 8.  Coordinates:
+Thesis chapter 5 (eqs. 5.1-5.17, 5.37-5.53) as the lab corrects it (sources.html#reduced-model-correction
+and the entries after it).  Coordinates:
 
 * ``q = [x, y, theta, q1, q2, q3]``, ``qdot`` its rate (6);
 * ``nu = [v, omega, dq1, dq2, dq3]`` the reduced velocities, ``qdot = S(q) nu`` (5);
 * ``tau = [tau_R, tau_L, tau1, tau2, tau3]``: right and left track sprocket torques and the joint torques (N m).
 
-The mass model (DESIGN.md) is four point masses, each with a 3x6 Jacobian
+The mass model (sources.html#mass-model) is four point masses, each with a 3x6 Jacobian
 ``J_i`` (``v_i = J_i qdot``): the base ``m_base`` and link 1 ``m1`` at the arm
 base (``arm_offset`` ahead of the axle), ``m2`` at the elbow, ``m3`` at the
 end effector; plus isotropic rotational inertias, which give a constant
@@ -57,7 +57,7 @@ def masses(params):
 
 
 def rotational_mass_matrix(params):
-    """M_rot, the constant 6x6 contribution of the isotropic link inertias (digest section 8).
+    """M_rot, the constant 6x6 contribution of the isotropic link inertias (sources.html#mass-model).
 
     Link 1 turns with theta + q1, link 2 also pitches with q2, link 3 with q2 + q3; the base yaws with theta.
     """
@@ -76,7 +76,7 @@ def point_mass_jacobians_unchecked(q, params, geometry=None):
     ``J_base = J_1 = [e_x, e_y, d n(theta), 0, 0, 0]``;
     ``J_2 = [e_x, e_y, d n(theta) + rho2 n(phi), rho2 n(phi), -zeta2 u(phi) + rho2 e_z, 0]``;
     ``J_3 = [..., rho3 ..., rho3 n(phi), -zeta3 u(phi) + rho3 e_z, -l3 s23 u(phi) + l3 c23 e_z]``
-    with u(a) = [cos a, sin a, 0], n(a) = [-sin a, cos a, 0] (digest section 8).
+    with u(a) = [cos a, sin a, 0], n(a) = [-sin a, cos a, 0] (sources.html#mass-model).
     """
     g = geometry or mobile_geometry_unchecked(q, params)
     a, d = g.arm, params.arm_offset
@@ -134,7 +134,7 @@ def velocity_product_accelerations_unchecked(q, qdot, params, geometry=None):
 
 
 def point_mass_jacobian_rates_unchecked(q, qdot, params, geometry=None):
-    """dJ_i/dt: (..., 4, 3, 6) (digest section 8, 'Jacobian time derivatives')."""
+    """dJ_i/dt: (..., 4, 3, 6) (sources.html#coriolis-matrix)."""
     g = geometry or mobile_geometry_unchecked(q, params)
     a, d = g.arm, params.arm_offset
     thetadot, phidot = qdot[..., 2], qdot[..., 2] + qdot[..., 3]
@@ -186,7 +186,7 @@ def coriolis_matrix(q, qdot, params):
     """C(q, qdot) = sum_i m_i J_i^T dJ_i/dt: (..., 6, 6).
 
     With this C, Mdot - 2 C = sum_i m_i (dJ_i^T J_i - J_i^T dJ_i) is skew (thesis P3).
-    The printed eq. 5.49 is not a valid C (digest 7 #12) and is not used.
+    The printed eq. 5.49 is not a valid C (sources.html#coriolis-matrix) and is not used.
     """
     q, params = check_q(q), _check_params(params)
     qdot = as_float_array(qdot, "qdot", (N_Q,))
@@ -226,7 +226,7 @@ def nullspace(q, params=None):
     """S(q), with ``qdot = S nu`` for nu = [v, omega, dq1, dq2, dq3] and ``A S = 0``: (..., 6, 5).
 
     ``S = [[c_t, 0, 0], [s_t, 0, 0], [0, 1, 0], [0, 0, I_3]]`` (track-centre reference point:
-    digest 7 #7 and section 8 with a = 0, in the (v, omega) velocities of Ch. 7).
+    sources.html#reduced-model-correction, in the (v, omega) velocities of Ch. 7).
     """
     return nullspace_unchecked(check_q(q))
 
@@ -364,7 +364,7 @@ def constrained_accelerations(q, qdot, tau, params, disturbance=None):
 
     ``M qddot + C qdot + F + G = E (tau + tau_d) + A^T lambda`` with ``A qddot + Adot qdot = 0``, so
     ``lambda = -(A M^-1 A^T)^-1 (A M^-1 f + Adot qdot)``, f = E (tau + tau_d) - C qdot - G - F
-    (digest 6 #9).  lambda is the sideways force the ground exerts on the axle [N].
+    (sources.html#constrained-model).  lambda is the sideways force the ground exerts on the axle [N].
     With a massless arm the arm joints are held still, as in :func:`forward`.
     """
     q, params = check_q(q), _check_params(params)

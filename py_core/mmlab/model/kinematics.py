@@ -1,6 +1,6 @@
 """Kinematics of the whole mobile manipulator: end effector in the world, its Jacobians, frames.
 
-Thesis section 4.6 (digest ``seed_thesis_model.md`` 3.5).  Generalized
+Thesis section 4.6 (sources.html#world-kinematics).  Generalized
 coordinates ``q = [x, y, theta, q1, q2, q3]`` (m, m, rad, rad, rad, rad):
 (x, y) the axle midpoint, theta the heading, then the arm joints.  Reduced
 velocities ``nu = [v, omega, dq1, dq2, dq3]`` with ``qdot = S(q) nu``.
@@ -13,6 +13,10 @@ geometry of :mod:`mmlab.model.arm`:
 
 d = ``arm_offset``, h = ``platform_height``.  Every function accepts leading
 batch dimensions.
+
+    >>> from mmlab.params import preset
+    >>> ee_position([0.0, 0.0, 0.0, 0.0, 0.0, 0.0], preset("thesis"))   # arm stretched forward
+    array([0.6 , 0.  , 0.66])
 """
 from __future__ import annotations
 
@@ -84,7 +88,7 @@ def task_jacobian_unchecked(q, params, geometry=None):
 def task_jacobian(q, params):
     """The end-effector Jacobian in reduced velocities, ``J_v S``: (..., 3, 5) [m per (m, rad)].
 
-    ``pdot_e = J_v S nu`` (not written in the thesis; digest 3.5).  Its v column
+    ``pdot_e = J_v S nu`` (not written in the thesis; sources.html#task-jacobian).  Its v column
     is [cos theta, sin theta, 0]; its omega column is J_v's theta column; the
     joint columns are J_v's.  Three rows, five columns: two redundant directions.
     """

@@ -1,9 +1,9 @@
 """The same robot as an MJCF model, for cross-checking the dynamics against MuJoCo.
 
 The lab's model is checked against an independent multibody engine, as the
-co-simulation paper (digest ``seed_papers.md`` part A) checks its analytic
+co-simulation paper (sources.html#independent-engine) checks its analytic
 Euler-Lagrange model against one.  The MJCF holds the same joints and the
-same mass model (DESIGN.md): slide x, slide y and a yaw hinge on the base
+same mass model (sources.html#mass-model): slide x, slide y and a yaw hinge on the base
 body (the axle midpoint), then the waist, shoulder and elbow hinges; point
 masses with isotropic inertias at the arm base, the waist top, the elbow and
 the end effector; a site ``ee`` at the end effector.  MuJoCo knows nothing of

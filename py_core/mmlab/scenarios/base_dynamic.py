@@ -5,7 +5,8 @@ Run by :mod:`mmlab.sim.base_dynamic`, shown by :mod:`mmlab.viz.base_dynamic`.
 from __future__ import annotations
 
 from .common import (INITIAL_OFFSET, KANAYAMA_GAINS, ROBOT_PRESET, arm_angles, cmac_fields, cmac_section,
-                     control_simulation, fields_match, header, pair, robot_has_arm, robot_problems, span, step_count)
+                     control_simulation, disturbance_section, fields_match, header, pair, robot_has_arm, robot_problems,
+                     span, step_count)
 from .fields import Choice, Problem, Quantity, Section
 
 BASE_CMAC_RANGE = Section({
@@ -13,7 +14,7 @@ BASE_CMAC_RANGE = Section({
     "yaw_rate": span("rad/s", "Inputs omega_c", 20.0, "CMAC range omega_c"),
     "acceleration": span("m/s^2", "Inputs vdot_c", 100.0, "CMAC range vdot_c"),
     "yaw_acceleration": span("rad/s^2", "Inputs omegadot_c", 100.0, "CMAC range omegadot_c"),
-}, "The CMAC's input ranges (option A of digest 4.2: the commanded velocities and their rates); samples "
+}, "The CMAC's input ranges (the commanded velocities and their rates: sources.html#cmac-inputs); samples "
    "outside are clipped and counted.")
 
 SCHEMA = Section(dict(header(
@@ -35,7 +36,7 @@ SCHEMA = Section(dict(header(
     }, "How the real robot differs from the nominal one the controller assumes (the robot section).",
         optional=("mass_scale", "inertia_scale", "track_viscous", "track_coulomb")),
     "reference": Section({
-        "type": Choice(["circle", "spiral"], "Shape of the reference path (digest 5.3)."),
+        "type": Choice(["circle", "spiral"], "Shape of the reference path (sources.html#circle-reference, #spiral-reference)."),
         "radius": Quantity("m", "Circle: its radius.", 0.2, 5.0, label="circle radius", step=0.05),
         "angular_rate": Quantity("rad/s", "Circle: angular rate around it (counter-clockwise).", 0.01, 2.0,
                                  label="reference angular rate", step=0.01),
@@ -50,8 +51,8 @@ SCHEMA = Section(dict(header(
                        "Backstepping into a sliding-mode torque loop (thesis 7.2), or the kinematic-only baseline: "
                        "backstepping with a PD velocity loop."),
         "gains": KANAYAMA_GAINS,
-        "surface": Choice(["integral", "plain"], "Sliding surface: s = Lambda int(v_c - v) + (v_c - v) (reading R1 "
-                                                 "of digest 3.2), or s = v_c - v."),
+        "surface": Choice(["integral", "plain"], "Sliding surface: s = Lambda int(v_c - v) + (v_c - v) "
+                                                 "(sources.html#surface-reading), or s = v_c - v."),
         "slope": pair("Surface slope Lambda", (("v", "1/s"), ("omega", "1/s")), 0.0, 100.0, "Lambda",
                        step=0.1),
         "feedback_gain": pair("Sliding gain K_s", (("v", "N s/m"), ("omega", "N m s/rad")), 0.0, 1.0e5, "K_s",
@@ -72,12 +73,10 @@ SCHEMA = Section(dict(header(
                                  0.0, 1.0e4, exclusive_minimum=True, label="torque limit", step=0.1),
     }, "The controller.", optional=("surface", "slope", "feedback_gain", "d_max", "boundary_layer", "feedforward",
                                     "cmac", "kp", "kd")),
-    "disturbance": Section({
-        "amplitude": Quantity("N m", "Sinusoidal torque on each sprocket: its amplitude.", 0.0, 1.0e3,
-                              label="disturbance amplitude", step=0.01),
-        "angular_frequency": Quantity("rad/s", "Its angular frequency (tau_d = a sin(w t), the same on both).",
-                                      0.0, 100.0, label="disturbance frequency", step=0.01),
-    }, "Disturbance torques at the sprockets (thesis 8.3: sinusoidal, values not given)."),
+    "disturbance": disturbance_section(
+        ("tau_R", "tau_L"), "Disturbance torques at the sprockets, tau_d,i = a_i sin(w t + phi_i) (thesis 8.3: "
+                            "sinusoidal, values not given): the same phase on both tracks pushes the base along its "
+                            "heading, opposite phases turn it."),
     "simulation": control_simulation("position error", 0.0001),
 }), "A tracked base with dynamics under a tracking controller.", optional=("description", "locked_arm", "plant"))
 

@@ -146,7 +146,7 @@ def cmac_section(what):
         "pretraining_epochs": Quantity("", "Passes of offline training over the recorded pairs.", 1, 50, integer=True,
                                        label="pretraining epochs"),
         "input_range": what,
-    }, "The CMAC feed-forward (thesis section 7.2, Tables 7.1-7.2; internals digest section 4.2).",
+    }, "The CMAC feed-forward (thesis section 7.2, Tables 7.1-7.2; internals sources.html#cmac-structure).",
         optional=("pretraining_epochs",))
 
 
@@ -158,6 +158,31 @@ def channels(doc, units, low, high, label, exclusive=False, step=None):
 def vector3(doc, label, low, high, step=0.01):
     return Section({axis: Quantity("m", "{}: {}.".format(doc, axis), low, high, label="{} {}".format(label, axis),
                                    step=step) for axis in ("x", "y", "z")}, doc + ".")
+
+
+ACTUATORS = {"tau_R": "the right sprocket", "tau_L": "the left sprocket", "tau1": "the waist joint (q1)",
+             "tau2": "the shoulder joint (q2)", "tau3": "the elbow joint (q3)"}
+
+
+def disturbance_section(names, doc):
+    """Sinusoidal disturbance torques ``tau_d,i(t) = a_i sin(w t + phi_i)`` on the actuators ``names``.
+
+    Each channel has its own amplitude a_i and phase phi_i; one angular frequency w is shared, so the
+    phases fix how the channels relate for the whole run (on the base: equal phases push it along its
+    heading, opposite phases turn it, anything between does both), which separate frequencies would not.
+    An amplitude reaches 100 N m, five times the runs' track torque limits: enough to show saturation.
+    """
+    return Section({
+        "angular_frequency": Quantity("rad/s", "Angular frequency w shared by every channel's sine "
+                                               "(tau_d,i = a_i sin(w t + phi_i)).", 0.0, 100.0,
+                                      label="disturbance frequency", step=0.01),
+        "amplitude": Section({name: Quantity("N m", "Amplitude a_i of the sinusoidal torque on {} ({}).".format(
+            ACTUATORS[name], name), 0.0, 100.0, label="disturbance amplitude {}".format(name), step=0.01)
+            for name in names}, "Each channel's amplitude a_i (0: no disturbance there)."),
+        "phase": Section({name: Quantity("rad", "Phase phi_i of the sinusoidal torque on {} ({}).".format(
+            ACTUATORS[name], name), label="disturbance phase {}".format(name), **ANGLE)
+            for name in names}, "Each channel's phase phi_i at t = 0."),
+    }, doc)
 
 
 def step_count(values, problems):

@@ -3,9 +3,9 @@
 A scenario file is a tree of sections.  Its leaves are
 
 * quantities: a number with a unit and an allowed range.  In a file every
-  quantity carries its provenance (DESIGN.md principle 5)::
+  quantity carries its provenance (sources.html#provenance)::
 
-      K1: {value: 2.0, source: assumed, why: "critically damped choice, digest 5.4"}
+      K1: {value: 2.0, source: assumed, why: "a critically damped choice"}
       wheel_radius: {value: 0.06, source: thesis, ref: "Table 8.1"}
 
   ``source`` is ``thesis`` or ``paper`` (then ``ref`` says where: table,

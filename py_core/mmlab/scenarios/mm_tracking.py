@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from .base_dynamic import SCHEMA as BASE_DYNAMIC
 from .common import (KANAYAMA_GAINS, ROBOT_PRESET, channels, cmac_fields, cmac_section, control_simulation,
-                     fields_match, header, joint_section, robot_has_arm, robot_problems, span, step_count, vector3)
+                     disturbance_section, fields_match, header, joint_section, robot_has_arm, robot_problems, span,
+                     step_count, vector3)
 from .fields import Choice, Problem, Quantity, Section
 
 PLANT_FIELDS = BASE_DYNAMIC.fields["plant"].fields  # the base's plant section, with the joints' friction added below
@@ -25,8 +26,8 @@ def mm_cmac_section():
     section = cmac_section(MM_CMAC_RANGE)
     fields = dict(section.fields, inputs=Choice(
         ["reference_rates", "reference_rates_and_arm_angles"],
-        "The 10 inputs: nu_ref and its rate (option A of digest 4.2), or with the two base accelerations "
-        "replaced by q2 and q3 so the CMAC can represent gravity (the digest's suggested variant)."))
+        "The 10 inputs: nu_ref and its rate (sources.html#cmac-inputs), or with the two base accelerations "
+        "replaced by q2 and q3 so the CMAC can represent gravity (the variant of sources.html#cmac-inputs)."))
     return Section(fields, section.doc, optional=section.optional)
 
 
@@ -44,7 +45,7 @@ SCHEMA = Section(dict(header(
                                             100.0, "initial")}, "The configuration at t = 0 (at rest)."),
     "reference": Section({
         "type": Choice(["smooth_curve", "cornered_path"], "Case I's smooth curve, or Case II's cornered path "
-                                                          "(thesis 8.5; formulas digest 5.3)."),
+                                                          "(thesis 8.5; sources.html#case-i-curve, #case-ii-reach)."),
         "start": vector3("Where the reference starts", "reference start", -100.0, 100.0),
         "forward_speed": Quantity("m/s", "Smooth curve: speed along x.", -1.4, 1.4, label="forward speed", step=0.01),
         "sway": Quantity("m", "Smooth curve: amplitude of the sideways sway.", 0.0, 2.0, label="sway", step=0.01),
@@ -62,7 +63,7 @@ SCHEMA = Section(dict(header(
                              "Damped pseudo-inverse of the task Jacobian, or the chapter-6 split by mu = w/w_max."),
         "base_channels": Choice(["integrated", "backstepping"],
                                 "The base channels' references: the integrated rates (section 7.3), or Variant B "
-                                "(digest 3.4): Kanayama's law tracking the base's share as a pose."),
+                                "(sources.html#variant-b): Kanayama's law tracking the base's share as a pose."),
         "ee_gain": Quantity("1/s", "K_p of the end-effector position correction.", 0.0, 100.0, label="K_p",
                             step=0.1),
         "damping": Quantity("m", "Damping mu_d of the least-squares inverse.", 0.0, 1.0, label="DLS damping",
@@ -92,16 +93,10 @@ SCHEMA = Section(dict(header(
                                exclusive_minimum=True, label="joint torque limit", step=0.1),
         }, "Actuator limits (saturation is reported)."),
     }, "The controller.", optional=("gains", "cmac")),
-    "disturbance": Section({
-        "track_amplitude": Quantity("N m", "Sinusoidal torque on each sprocket: amplitude.", 0.0, 1.0e3,
-                                    label="track disturbance", step=0.01),
-        "track_frequency": Quantity("rad/s", "Its angular frequency.", 0.0, 100.0, label="track disturbance "
-                                                                                      "frequency", step=0.01),
-        "joint_amplitude": Quantity("N m", "Sinusoidal torque on each arm joint: amplitude.", 0.0, 1.0e3,
-                                    label="joint disturbance", step=0.01),
-        "joint_frequency": Quantity("rad/s", "Its angular frequency.", 0.0, 100.0, label="joint disturbance "
-                                                                                      "frequency", step=0.01),
-    }, "Disturbance torques on the actuators (thesis Fig. 8.8: on the joint actuators; values not given)."),
+    "disturbance": disturbance_section(
+        ("tau_R", "tau_L", "tau1", "tau2", "tau3"), "Disturbance torques on the actuators, tau_d,i = a_i "
+        "sin(w t + phi_i) (the thesis: sinusoids on the wheel actuators, section 8.3, and disturbance blocks on the "
+        "joint actuators, Fig. 8.8; values not given)."),
     "simulation": control_simulation("end-effector error", 0.0005),
 }), "The mobile manipulator tracking an end-effector reference.", optional=("description", "plant"))
 

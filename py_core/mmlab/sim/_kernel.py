@@ -288,12 +288,34 @@ def sprocket_torques(model, force, moment):
     return 0.5 * r * (force + moment / half), 0.5 * r * (force - moment / half)
 
 
-def closed_form_rate(model, amplitude=0.0, frequency=0.0):
+def sinusoid_floats(amplitudes, phases, frequency):
+    """``tau_d(t) = [a_i sin(w t + phi_i)]`` [N m] as a fast function ``t -> tuple`` of floats, or None when every
+    amplitude is zero.  Twin of :func:`mmlab.model.actuation.sinusoidal_torques`.
+
+    With one angular frequency w for every channel, ``a_i sin(w t + phi_i) = (a_i cos phi_i) sin(w t) + (a_i sin
+    phi_i) cos(w t)``: two trigonometric calls per time, however many channels.
+    """
+    if not any(float(a) for a in amplitudes):
+        return None
+    sines = tuple(float(a) * math.cos(float(p)) for a, p in zip(amplitudes, phases))
+    cosines = tuple(float(a) * math.sin(float(p)) for a, p in zip(amplitudes, phases))
+    w = float(frequency)
+    sin, cos = math.sin, math.cos
+
+    def torques(t):
+        s, c = sin(w * t), cos(w * t)
+        return tuple(a * s + b * c for a, b in zip(sines, cosines))
+
+    return torques
+
+
+def closed_form_rate(model, amplitudes=(0.0, 0.0), phases=(0.0, 0.0), frequency=0.0):
     """The plant's state rate as a fast function ``rate(t, x, tau) -> xdot`` of floats.
 
     x = [x, y, theta, v, omega]; tau = (tau_R, tau_L) [N m] plus the disturbance
-    ``amplitude sin(frequency t)`` on each sprocket.  The same as :func:`base_acceleration`
-    (the tests hold them equal) with the model's numbers bound once.
+    ``a_i sin(w t + phi_i)`` on each sprocket (``amplitudes`` and ``phases`` for (tau_R, tau_L), w
+    ``frequency`` [rad/s]; :func:`sinusoid_floats`).  The same as :func:`base_acceleration` with the
+    disturbance added to tau (the tests hold them equal), with the model's numbers bound once.
     """
     (m00, m01), (m10, m11) = model.mass_matrix
     det = m00 * m11 - m01 * m10
@@ -302,11 +324,20 @@ def closed_form_rate(model, amplitude=0.0, frequency=0.0):
     r, half = model.wheel_radius, 0.5 * model.track_width
     viscous, coulomb, smoothing = model.track_viscous, model.track_coulomb, model.coulomb_smoothing
     sin, cos, tanh = math.sin, math.cos, math.tanh
+    # sinusoid_floats inlined (this is the base runs' innermost call): a_i sin(w t + phi_i) =
+    # (a_i cos phi_i) sin(w t) + (a_i sin phi_i) cos(w t)
+    (a_r, a_l), (p_r, p_l) = (float(a) for a in amplitudes), (float(p) for p in phases)
+    sine_r, cosine_r, sine_l, cosine_l = a_r * cos(p_r), a_r * sin(p_r), a_l * cos(p_l), a_l * sin(p_l)
+    disturbed = bool(a_r or a_l)
+    w = float(frequency)
 
     def rate(t, x, tau):
         theta, v, omega = x[2], x[3], x[4]
-        d = amplitude * sin(frequency * t) if amplitude else 0.0
-        right, left = tau[0] + d, tau[1] + d
+        right, left = tau[0], tau[1]
+        if disturbed:
+            s, c = sin(w * t), cos(w * t)
+            right += sine_r * s + cosine_r * c
+            left += sine_l * s + cosine_l * c
         if viscous or coulomb:
             u_r, u_l = (v + half * omega) / r, (v - half * omega) / r
             right -= viscous * u_r + coulomb * tanh(u_r / smoothing)
@@ -392,7 +423,7 @@ def backstepping_floats(pose, velocity, reference_pose, reference_velocity, refe
 # --- the actuators of the whole robot: twins of mmlab.model.dynamics' input matrix and friction
 
 def reduced_generalized_force(tau, params):
-    """Ebar tau for the MM: the sprockets' force and yaw moment, then the joint torques (DESIGN.md)."""
+    """Ebar tau for the MM: the sprockets' force and yaw moment, then the joint torques (sources.html#input-matrix)."""
     r, half = params.wheel_radius, 0.5 * params.track_width
     return [(tau[0] + tau[1]) / r, half * (tau[0] - tau[1]) / r, tau[2], tau[3], tau[4]]
 

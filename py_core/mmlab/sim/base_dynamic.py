@@ -2,14 +2,14 @@
 
 The plant is the locked-arm base (:func:`mmlab.sim._kernel.locked_base`), with the
 scenario's real parameters (``plant`` section), sprocket friction and the
-sinusoidal disturbance torques.  At every control step (period dt, torques
-held) the controller
+sinusoidal disturbance torques (each sprocket's own amplitude and phase, one
+frequency).  At every control step (period dt, torques held) the controller
 
 1. takes the pose error e (7.6) and the backstepping command v_c (7.7), and its
    analytic rate v_c_dot;
-2. forms the velocity error e_dot = v_c - nu and the surface s (7.12, reading R1);
+2. forms the velocity error e_dot = v_c - nu and the surface s (7.12, sources.html#surface-reading);
 3. asks the feed-forward for f_hat (the CMAC at x = [v_c, omega_c, vdot_c,
-   omegadot_c], option A of digest 4.2; none; or the real robot's f);
+   omegadot_c], sources.html#cmac-inputs; none; or the real robot's f);
 4. applies tau = Ebar^-1 (f_hat + K_s s + d_max s/(|s| + delta)), clipped to
    the torque limit, and adapts the CMAC with s (7.26, e-modification).
 
@@ -29,13 +29,14 @@ from ..model.base import compose_pose
 from ..scenarios.fields import Problem
 from .reference import base_reference, time_grid
 from .metrics import base_metrics
-from .plant import locked_base_model, robot_params
+from .plant import disturbance_channels, locked_base_model, robot_params, without_disturbance
 from .preflight import boundary_layer_warning, discrete_loop_warnings, robust_slope, speed_warning
 from ._kernel import backstepping_floats, base_bias, base_friction, closed_form_rate, rk4_step_floats, sprocket_torques
 from .pretraining import pretrained
 from .trace import Trace
 
 CMAC_INPUTS = ("v_c", "omega_c", "vdot_c", "omegadot_c")
+SPROCKETS = ("tau_R", "tau_L")  # the disturbance section's channels, in the order of tau
 NORM_PERIOD = 0.1  # s: how often the trace samples the CMAC's weight norm
 PRETRAINING_PAIRS = 1000  # recorded pairs used for offline training, at most
 
@@ -124,8 +125,7 @@ class _Controller(object):
 def _simulate(values, nominal, plant, cmac, steps, dt, ref, bound):
     """One closed-loop run; returns the recorded arrays and the stop reason (or None)."""
     controller = _Controller(values["controller"], nominal, plant, dt, cmac)
-    disturbance = values["disturbance"]
-    rate = closed_form_rate(plant, disturbance["amplitude"], disturbance["angular_frequency"])
+    rate = closed_form_rate(plant, *disturbance_channels(values["disturbance"], SPROCKETS))
     offset = values["initial_offset"]
     start = compose_pose(ref.pose[0], [offset["along"], offset["lateral"], offset["heading"]])
     state = [float(start[0]), float(start[1]), float(start[2]), 0.0, 0.0]
@@ -201,7 +201,7 @@ def _pretrained_cmac(values, nominal, steps, dt, ref, bound):
     spec = values["controller"]["cmac"]
     cmac = make_base_cmac(spec)
     training = dict(values, controller=dict(values["controller"], feedforward="none"),
-                    disturbance={"amplitude": 0.0, "angular_frequency": 0.0})
+                    disturbance=without_disturbance(values["disturbance"]))
     recorded, _ = _simulate(training, nominal, nominal, None, steps, dt, ref, bound)
     # neighbouring samples are nearly the same pair: keep at most PRETRAINING_PAIRS, evenly spaced
     keep = slice(None, None, max(1, int(math.ceil(len(recorded["command"]) / float(PRETRAINING_PAIRS)))))

@@ -1,7 +1,7 @@
 """End-effector reference trajectories for the mobile manipulator (thesis section 8.5, Cases I and II).
 
 The thesis gives no formulas, only the start points and the character of the
-paths; these follow digest ``seed_thesis_control.md`` section 5.3.  Each
+paths; these are the lab's readings (sources.html#case-i-curve, #case-ii-reach).  Each
 returns ``(position, velocity)``, arrays (..., 3) [m] and [m/s], from analytic
 derivatives.
 """
@@ -16,7 +16,7 @@ def smooth_curve(t, start, forward_speed, sway, dip, period):
     """Case I (S8-3): a smooth 3-D curve from ``start`` that stays in the workspace.
 
     ``x_d = x0 + forward_speed t``, ``y_d = y0 + sway sin(2 pi t / T)``,
-    ``z_d = z0 - dip (1 - cos(2 pi t / T))`` (digest 5.3: 0.04 m/s, 0.25 m, 0.05 m, T = 30 s).
+    ``z_d = z0 - dip (1 - cos(2 pi t / T))`` (Case I's values in its scenario file; sources.html#case-i-curve).
     """
     t = np.asarray(t, dtype=float)
     w = 2.0 * math.pi / period

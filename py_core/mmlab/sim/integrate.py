@@ -1,7 +1,7 @@
 """Fixed-step integrators.
 
 Fixed steps keep runs deterministic and identical in CPython and Pyodide
-(DESIGN.md principle 4); the step is a scenario parameter.
+(sources.html#solver-and-step); the step is a scenario parameter.
 """
 from __future__ import annotations
 

@@ -4,13 +4,13 @@ At every control step (period dt, torques held while RK4 integrates the plant):
 
 1. redundancy resolution turns the end-effector reference into the five rates
    nu_ref (:mod:`mmlab.control.resolved_rate`), closed on the end-effector
-   position; with ``base_channels: backstepping`` (Variant B of digest 3.4) the
+   position; with ``base_channels: backstepping`` (sources.html#variant-b) the
    base's share is integrated into a reference pose that Kanayama's law (7.7)
    tracks;
 2. the channel references are integrated, ``zeta_ref = int nu_ref dt`` with
    zeta = [distance driven, heading, q1, q2, q3], and nu_ref_dot is the backward
    difference of nu_ref through a first-order filter (time constant
-   ``rate_filter``; digest 3.2 allows a filtered numerical derivative), so a
+   ``rate_filter``; sources.html#command-rate), so a
    reference with corners does not give the feed-forward impulses;
 3. the five-channel surface ``s = Lambda (zeta_ref - zeta) + (nu_ref - nu)`` (7.36);
 4. ``tau = Ebar^-1 (f_hat + K_s s + d_max s/(|s| + delta))`` with f_hat the CMAC's
@@ -19,7 +19,8 @@ At every control step (period dt, torques held while RK4 integrates the plant):
    the CMAC adapts with s.
 
 The plant is the reduced model (eq. 5.53) of the real robot (``plant``
-section), with friction and sinusoidal disturbances on the actuators.
+section), with friction and sinusoidal disturbances on the actuators (each its own
+amplitude and phase, one frequency).
 """
 from __future__ import annotations
 
@@ -36,14 +37,15 @@ from ..scenarios.fields import Problem
 from .ee_reference import ee_reference
 from .reference import time_grid
 from ._kernel import (backstepping_floats, forward_floats, manipulability_and_gradient, reduced_actuator_torques,
-                      reduced_floats, reduced_friction, rk4_step_floats, task_kinematics_floats)
-from .plant import plant_params, robot_params
+                      reduced_floats, reduced_friction, rk4_step_floats, sinusoid_floats, task_kinematics_floats)
+from .plant import disturbance_channels, plant_params, robot_params, without_disturbance
 from .preflight import boundary_layer_warning, discrete_loop_warnings, robust_slope
 from .pretraining import pretrained
 from .trace import Trace
 
 CHANNELS = ("distance", "heading", "q1", "q2", "q3")
 Q_NAMES = ("x", "y", "theta", "q1", "q2", "q3")
+ACTUATORS = ("tau_R", "tau_L", "tau1", "tau2", "tau3")  # the disturbance section's channels, in the order of tau
 NORM_PERIOD = 0.25  # s: how often the trace samples the CMAC's weight norm (2 MB of weights)
 PRETRAINING_PAIRS = 1000
 
@@ -162,15 +164,18 @@ class _Controller(object):
 
 
 def _plant_rate(plant, disturbance):
-    track_a, track_w = disturbance["track_amplitude"], disturbance["track_frequency"]
-    joint_a, joint_w = disturbance["joint_amplitude"], disturbance["joint_frequency"]
+    """The real robot's state rate ``rate(t, x, tau)`` (x = [q (6), nu (5), distance driven]) with the scenario's
+    disturbance section's sinusoids added to the actuator torques (:func:`mmlab.sim._kernel.sinusoid_floats`)."""
+    torques = sinusoid_floats(*disturbance_channels(disturbance, ACTUATORS))
     sin, cos = math.sin, math.cos
 
     def rate(t, x, tau):
         q, nu = x[:6], x[6:11]
-        dt_track = track_a * sin(track_w * t) if track_a else 0.0
-        dt_joint = joint_a * sin(joint_w * t) if joint_a else 0.0
-        drive = (tau[0] + dt_track, tau[1] + dt_track, tau[2] + dt_joint, tau[3] + dt_joint, tau[4] + dt_joint)
+        if torques is None:
+            drive = tau
+        else:
+            d = torques(t)
+            drive = (tau[0] + d[0], tau[1] + d[1], tau[2] + d[2], tau[3] + d[3], tau[4] + d[4])
         nudot = forward_floats(q, nu, drive, plant)
         theta = q[2]
         return [nu[0] * cos(theta), nu[0] * sin(theta), nu[1], nu[2], nu[3], nu[4]] + list(nudot) + [nu[0]]
@@ -220,7 +225,7 @@ def _pretrained_cmac(values, nominal, steps, dt, ee_ref, ee_ref_velocity, bound)
     spec = values["controller"]["cmac"]
     cmac = make_mm_cmac(spec)
     training = dict(values, controller=dict(values["controller"], feedforward="exact_model"))
-    quiet = {"track_amplitude": 0.0, "track_frequency": 0.0, "joint_amplitude": 0.0, "joint_frequency": 0.0}
+    quiet = without_disturbance(values["disturbance"])
     recorded, _ = _simulate(training, nominal, nominal, None, steps, dt, ee_ref, ee_ref_velocity, bound, quiet)
     if recorded is None:
         return cmac, []

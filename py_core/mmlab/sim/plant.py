@@ -12,7 +12,8 @@ from __future__ import annotations
 from ..params import PRESETS
 from ._kernel import closed_form_rate, locked_base
 
-__all__ = ["robot_params", "plant_params", "locked_base", "locked_base_model", "locked_base_rate"]
+__all__ = ["robot_params", "plant_params", "locked_base", "locked_base_model", "locked_base_rate",
+           "disturbance_channels", "without_disturbance"]
 
 
 def robot_params(values, provenance=None):
@@ -53,8 +54,20 @@ def locked_base_model(values, nominal):
     return locked_base(params, (arm.get("q1", 0.0), arm.get("q2", 0.0), arm.get("q3", 0.0)))
 
 
-def locked_base_rate(model, amplitude=0.0, frequency=0.0):
+def locked_base_rate(model, amplitudes=(0.0, 0.0), phases=(0.0, 0.0), frequency=0.0):
     """The locked base's state rate ``rate(t, x, tau) -> xdot`` (x = [x, y, theta, v, omega], tau = (tau_R, tau_L)
-    [N m]) with the sinusoidal disturbance ``amplitude sin(frequency t)`` on each sprocket: the plant of the
-    base_dynamic runs (and of the exercise checks that close a loop on it), in floats."""
-    return closed_form_rate(model, amplitude, frequency)
+    [N m]) with the sinusoidal disturbance ``a_i sin(w t + phi_i)`` on each sprocket (amplitudes and phases for
+    (tau_R, tau_L), w = frequency): the plant of the base_dynamic runs (and of the exercise checks that close a loop
+    on it), in floats."""
+    return closed_form_rate(model, amplitudes, phases, frequency)
+
+
+def disturbance_channels(section, names):
+    """(amplitudes, phases, angular frequency) of a scenario's disturbance section, for the actuators ``names``."""
+    return (tuple(section["amplitude"][name] for name in names), tuple(section["phase"][name] for name in names),
+            section["angular_frequency"])
+
+
+def without_disturbance(section):
+    """The disturbance section with every amplitude zero: what the designer's pretraining runs see."""
+    return dict(section, amplitude={name: 0.0 for name in section["amplitude"]})

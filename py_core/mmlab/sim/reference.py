@@ -4,6 +4,10 @@ A reference gives, at each time t, the pose ``[x_r, y_r, theta_r]``, the
 body velocity ``[v_r, omega_r]`` that a unicycle needs to follow it
 (thesis eqs. 7.1-7.5), and its rate ``[vdot_r, omegadot_r]`` (for the
 dynamic controllers' feed-forward).
+
+    >>> ref = circle([0.0, 2.0], 1.0, 0.25)     # R = 1 m at 0.25 rad/s: v_r = 0.25 m/s
+    >>> ref.velocity[0], round(float(ref.pose[1, 2]), 3)
+    (array([0.25, 0.25]), 0.5)
 """
 from __future__ import annotations
 
@@ -19,7 +23,7 @@ acceleration (..., 2) [m/s^2, rad/s^2]."""
 def circle(t, radius, angular_rate):
     """A circle started at the origin heading +x, counter-clockwise for angular_rate > 0.
 
-    Digest ``seed_thesis_control.md`` section 5.3 (S8-1; the thesis gives no
+    The lab's reading of S8-1 (sources.html#circle-reference; the thesis gives no
     formula): centre (0, radius),
     ``x_r = R sin(w t)``, ``y_r = R (1 - cos(w t))``, ``theta_r = w t``.
     The derivatives give ``xdot_r = R w cos(w t)``, ``ydot_r = R w sin(w t)``,
@@ -48,7 +52,7 @@ def circle(t, radius, angular_rate):
 def spiral(t, pitch, angle_rate):
     """An Archimedean spiral from the origin, heading +x at the start, turning counter-clockwise.
 
-    Digest ``seed_thesis_control.md`` section 5.3 (S8-2; the thesis gives no
+    The lab's reading of S8-2 (sources.html#spiral-reference; the thesis gives no
     formula): ``x_r = c phi cos(phi)``, ``y_r = c phi sin(phi)`` with the spiral
     angle ``phi = a t`` growing at the constant rate a (so the speed grows with
     the radius).  With ``P = 1 + phi^2``, the analytic derivatives give
@@ -58,7 +62,7 @@ def spiral(t, pitch, angle_rate):
         omega_r = a (1 + 1/P)                  omegadot_r = -2 a^2 phi / P^2
 
     c = 0.462 m/rad and a phi_end = 4.467 rad (pi + atan 4) end at (-0.500, -2.002),
-    the thesis's stated final point (digest 5.3).
+    the thesis's stated final point (sources.html#spiral-reference).
     t: (...,) [s]; pitch c > 0 [m/rad]; angle_rate a > 0 [rad/s].
     """
     t = np.asarray(t, dtype=float)
