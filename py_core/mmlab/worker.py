@@ -20,7 +20,7 @@ import numpy as np
 from .scenarios.fields import Choice, Flag, Quantity
 from .scenarios.load import ScenarioError, from_dict
 from .sim import run
-from .viz.registry import PAYLOADS
+from .viz.registry import payload_builder
 
 
 def control_specs(scenario, paths):
@@ -58,7 +58,7 @@ def widget_payload(scenario, controls=(), views=None):
     """
     started = time.perf_counter()
     trace = run(scenario)
-    payload = PAYLOADS[scenario.kind](scenario, trace)
+    payload = payload_builder(scenario.kind)(scenario, trace)
     computed = time.perf_counter()
     chosen = list(views) if views else payload["default_views"]
     unknown = [name for name in chosen if name not in payload["views"]]

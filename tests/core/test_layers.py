@@ -26,3 +26,18 @@ def test_no_module_of_mmlab_imports_itself_through_others():
             if back:
                 cycles.append(" -> ".join((module,) + tuple(back)))
     assert not cycles, "\n".join(cycles)
+
+
+def test_every_kind_has_a_module_named_after_it_in_each_layer():
+    """scenarios/K.py (SCHEMA, cross_checks), sim/K.py (run, preflight), viz/K.py (payload), for every kind."""
+    from mmlab.scenarios import registry as formats
+    from mmlab.sim import registry as runs
+    from mmlab.viz import registry as views
+
+    assert sorted(formats.KINDS) == sorted(runs.KINDS) == sorted(views.KINDS)
+    for kind in formats.KINDS:
+        assert formats.KINDS[kind].__name__ == "mmlab.scenarios." + kind
+        assert callable(formats.KINDS[kind].cross_checks) and formats.KINDS[kind].SCHEMA
+        assert runs.kind_module(kind).__name__ == "mmlab.sim." + kind
+        assert callable(runs.kind_module(kind).run) and callable(runs.kind_module(kind).preflight)
+        assert views.kind_module(kind).__name__ == "mmlab.viz." + kind and callable(views.payload_builder(kind))

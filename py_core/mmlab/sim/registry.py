@@ -4,21 +4,30 @@ A kind ``K`` has its format in ``mmlab.scenarios.K``, its run in ``mmlab.sim.K``
 ``preflight``) and its page payload in ``mmlab.viz.K``; this module only lists them.  Every run uses
 fixed steps and returns a :class:`~mmlab.sim.trace.Trace`, built whole; a run that diverges
 (non-finite state, or an error beyond the scenario's bound) stops there and says when and why.
+
+A kind's module is imported when a scenario of that kind first runs: a page that shows one kind
+does not load the others (in the bundled Pyodide each module costs a few milliseconds).
 """
 from __future__ import annotations
 
-from . import arm_configuration, base_dynamic, base_kinematic, mm_configuration, mm_dynamic, mm_tracking
+import importlib
 
-KINDS = {"base_kinematic": base_kinematic, "base_dynamic": base_dynamic, "mm_dynamic": mm_dynamic,
-         "mm_tracking": mm_tracking, "arm_configuration": arm_configuration, "mm_configuration": mm_configuration}
+KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration")
 SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking")  # the others evaluate one configuration
+
+
+def kind_module(kind):
+    """The module ``mmlab.sim.<kind>``; ValueError for a kind the lab does not have."""
+    if kind not in KINDS:
+        raise ValueError("no scenario kind {!r}; known: {}".format(kind, ", ".join(KINDS)))
+    return importlib.import_module("." + kind, __package__)
 
 
 def run(scenario):
     """Run (or evaluate) a validated scenario; a Trace with its warnings."""
-    return KINDS[scenario.kind].run(scenario)
+    return kind_module(scenario.kind).run(scenario)
 
 
 def preflight(scenario):
     """The modelling assumptions a validated scenario breaks: a list of Problems (warnings, not refusals)."""
-    return KINDS[scenario.kind].preflight(scenario)
+    return kind_module(scenario.kind).preflight(scenario)

@@ -1,16 +1,32 @@
-"""Every scenario kind's page payload, by name: ``PAYLOADS[kind](scenario, trace)``.
+"""Every scenario kind's page payload, by name: ``payload_builder(kind)(scenario, trace)``.
 
 A builder returns ``{"series", "units", "meshcat", "metrics", "status", "views", "default_views"}``
 (and ``notes`` for the controller kinds); ``views`` maps a name (what a page's widget block lists)
-to a view spec (:mod:`mmlab.viz.views`).  A kind ``K`` has its builder in ``mmlab.viz.K``.
+to a view spec (:mod:`mmlab.viz.views`).  A kind ``K`` has its builder in ``mmlab.viz.K``, imported
+when it is first needed (as :mod:`mmlab.sim.registry` does).
 """
 from __future__ import annotations
 
-from . import arm_configuration, base_dynamic, base_kinematic, mm_configuration, mm_dynamic, mm_tracking
+import importlib
 
-KINDS = {"base_kinematic": base_kinematic, "base_dynamic": base_dynamic, "mm_dynamic": mm_dynamic,
-         "mm_tracking": mm_tracking, "arm_configuration": arm_configuration, "mm_configuration": mm_configuration}
-PAYLOADS = {kind: module.payload for kind, module in KINDS.items()}
-METRIC_LABELS = {}
-for _module in KINDS.values():
-    METRIC_LABELS.update(getattr(_module, "METRIC_LABELS", {}))
+KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration")
+
+
+def kind_module(kind):
+    """The module ``mmlab.viz.<kind>``; ValueError for a kind the lab does not have."""
+    if kind not in KINDS:
+        raise ValueError("no scenario kind {!r}; known: {}".format(kind, ", ".join(KINDS)))
+    return importlib.import_module("." + kind, __package__)
+
+
+def payload_builder(kind):
+    """The function ``payload(scenario, trace)`` of the kind's module."""
+    return kind_module(kind).payload
+
+
+def metric_labels():
+    """Every kind's metric labels: key -> (label, unit), for the results chapter's tables."""
+    labels = {}
+    for kind in KINDS:
+        labels.update(getattr(kind_module(kind), "METRIC_LABELS", {}))
+    return labels

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import math
 
-from .registry import METRIC_LABELS
+from .registry import metric_labels
 
-METRICS = METRIC_LABELS  # key -> (label, unit), from each kind's mmlab.viz module
 
 
 def _cell(value):
@@ -27,9 +26,10 @@ def _cell(value):
 
 def check_spec(spec):
     """ValueError naming the metrics a table spec asks for that no kind measures."""
-    unknown = [key for key in spec["metrics"] if key not in METRICS]
+    known = metric_labels()
+    unknown = [key for key in spec["metrics"] if key not in known]
     if unknown:
-        raise ValueError("metrics: unknown {}; known: {}".format(", ".join(unknown), ", ".join(METRICS)))
+        raise ValueError("metrics: unknown {}; known: {}".format(", ".join(unknown), ", ".join(known)))
 
 
 def results_table(spec, traces):
@@ -45,4 +45,5 @@ def results_table(spec, traces):
         rows.append({"label": entry["label"], "scenario": entry["scenario"], "set": entry.get("set") or {},
                      "cells": [_cell(m.get(key)) if key in m else "n/a" for key in metrics],
                      "diverged": bool(m.get("diverged"))})
-    return {"columns": [[key, METRICS[key][0], METRICS[key][1]] for key in metrics], "rows": rows}
+    labels = metric_labels()
+    return {"columns": [[key, labels[key][0], labels[key][1]] for key in metrics], "rows": rows}
