@@ -30,7 +30,7 @@ from ..scenarios.fields import Problem
 from .reference import base_reference, time_grid
 from .metrics import base_metrics
 from .plant import disturbance_channels, locked_base_model, robot_params, without_disturbance
-from .preflight import boundary_layer_warning, discrete_loop_warnings, robust_slope, speed_warning
+from .assumptions import boundary_layer_warning, discrete_loop_warnings, robust_slope, speed_warning
 from ._kernel import backstepping_floats, base_bias, base_friction, closed_form_rate, rk4_step_floats, sprocket_torques
 from .pretraining import pretrained
 from .trace import Trace

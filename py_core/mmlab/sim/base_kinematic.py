@@ -12,7 +12,7 @@ from ..control.backstepping import kanayama_command_unchecked, tracking_error_un
 from ..model.base import compose_pose, pose_rate_unchecked, track_rates_from_body_velocity
 from .integrate import rk4_step
 from .metrics import base_metrics
-from .preflight import speed_warning
+from .assumptions import speed_warning
 from .reference import base_reference, time_grid
 from .trace import Trace
 

@@ -39,7 +39,7 @@ from .reference import time_grid
 from ._kernel import (backstepping_floats, forward_floats, manipulability_and_gradient, reduced_actuator_torques,
                       reduced_floats, reduced_friction, rk4_step_floats, sinusoid_floats, task_kinematics_floats)
 from .plant import disturbance_channels, plant_params, robot_params, without_disturbance
-from .preflight import boundary_layer_warning, discrete_loop_warnings, robust_slope
+from .assumptions import boundary_layer_warning, discrete_loop_warnings, robust_slope
 from .pretraining import pretrained
 from .trace import Trace
 
