@@ -116,6 +116,20 @@ function bakeAll(options, requests) {
   }
 }
 
+/** A figure widget's HTML: the SVG the core draws (figures/NAME.svg), numbered, with its caption and alt text. */
+function figureHtml(md, chapter, widget, number) {
+  return `<figure class="figure" id="figure-${widget.id}"><img src="figures/${widget.figure}.svg" alt="${escapeHtml(widget.alt)}" ` +
+    `loading="lazy"><figcaption><span class="figure-number">Figure ${number}.</span> ` +
+    `${renderInline(md, widget.caption, chapter.file, widget.line)}</figcaption></figure>`;
+}
+
+/** Draw every figure the pages show, in one Python process (`mmlab figures NAME ... --out build/figures`). */
+function drawFigures(options, figures) {
+  const names = [...new Set(figures.map((f) => f.figure))].sort();
+  if (!names.length) return;
+  python(options, ["figures", ...names, "--out", path.join(options.out, "figures")], "figures");
+}
+
 /** Measure a results widget's table under CPython (mmlab results) and render it as static HTML. */
 function resultsTable(options, out, page, widget) {
   const where = `${page.file}:${widget.line}: widget "${widget.id}"`;
@@ -218,7 +232,9 @@ export function build(argv = []) {
     pyodide: { bundled: PYODIDE_BUNDLED, cdn: PYODIDE_CDN },
   };
   const exercises = readExercises(options, options.out);
-  const md = createRenderer({ exercises });
+  const figureNames = python(options, ["figures", "--list"], "figures").split("\n").filter(Boolean);
+  const md = createRenderer({ exercises, figures: figureNames });
+  const figures = []; // every figure widget, drawn at once after the pages (mmlab figures)
   const chapters = readChapters(md);
   const writtenExercises = new Map();
   const bakes = []; // every scenario widget's bake request, run at once after the pages (bakeAll)
@@ -246,6 +262,13 @@ export function build(argv = []) {
         log(`exercise ${chapter.file} "${widget.id}" from exercises/${widget.exercise} (${exercise.checks.length} checks)`);
         continue;
       }
+      if (widget.type === "figure") {
+        const number = `${chapter.front.order}.${figures.filter((f) => f.chapterFile === chapter.file).length + 1}`;
+        widget.chapterFile = chapter.file;
+        figures.push(widget);
+        widget.html = figureHtml(md, chapter, widget, number);
+        continue;
+      }
       if (widget.type === "results") {
         widget.html = resultsTable(options, options.out, chapter, widget);
         log(`measured ${chapter.file} results "${widget.id}" over ${widget.runs.length} runs (${Date.now() - t0} ms)`);
@@ -256,6 +279,7 @@ export function build(argv = []) {
     for (const step of chapter.htmlSteps) {
       step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
         const w = widgets[Number(k)];
+        if (w.type === "figure") return w.html;
         if (w.type === "results" || w.type === "exercise") return w.html + (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
         return `<div class="widget" data-widget="${w.type}" data-payload="${w.payload}" id="widget-${w.id}">` +
           `<p class="widget-loading">Loading the baked run of <code>scenarios/${w.scenario}</code>…</p></div>` +
@@ -267,6 +291,8 @@ export function build(argv = []) {
     const html = chapterPage({ chapter, index, chapters, config, importMap });
     fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), html);
   });
+  drawFigures(options, figures);
+  log(`drew ${new Set(figures.map((f) => f.figure)).size} figure(s) in one Python process`);
   const bakeStarted = Date.now();
   bakeAll(options, bakes);
   log(`baked ${bakes.length} widgets in one Python process (${Date.now() - bakeStarted} ms)`);

@@ -29,6 +29,17 @@
 //   id: track-rates
 //   exercise: track_rates
 //   ```
+//
+// A figure widget names one of the figures the lab's Python draws at build time (`mmlab figures`);
+// the build numbers it (Figure chapter.k) and shows the caption and the alt text:
+//
+//   ```widget
+//   type: figure
+//   id: base-frames
+//   figure: base-from-above
+//   caption: The base seen from above ...
+//   alt: The base at heading theta, its body frame at the axle midpoint ...
+//   ```
 
 import katex from "katex";
 import * as yaml from "js-yaml";
@@ -41,13 +52,15 @@ export class PageError extends Error {
 }
 
 const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", views: "array", controls: "array", caption: "string",
-  runs: "array", metrics: "array", exercise: "string" };
+  runs: "array", metrics: "array", exercise: "string", figure: "string", alt: "string" };
 // scenario: one live simulation; results: a table measured by the build over several runs (static);
 // exercise: a statement, an editor and the exercise's public checks run in the page
-export const WIDGET_TYPES = ["scenario", "results", "exercise"];
+// figure: a drawing made by the lab's Python at build time (mmlab figures), numbered, with a caption and alt text
+export const WIDGET_TYPES = ["scenario", "results", "exercise", "figure"];
 const WIDGET_NEEDS = { scenario: ["type", "id", "scenario"], results: ["type", "id", "runs", "metrics"],
-  exercise: ["type", "id", "exercise"] };
-const WIDGET_ONLY = { exercise: ["type", "id", "exercise", "caption"] }; // the fields a type takes, where it takes fewer
+  exercise: ["type", "id", "exercise"], figure: ["type", "id", "figure", "caption", "alt"] };
+// the fields a type takes, where it takes fewer than all
+const WIDGET_ONLY = { exercise: ["type", "id", "exercise", "caption"], figure: ["type", "id", "figure", "caption", "alt"] };
 const FRONT_KEYS = { title: "string", order: "number", summary: "string", slug: "string" };
 // an explicit anchor at the end of a heading, `### Title {#id}`, and the form an id must have
 const EXPLICIT_ID = /\s*\{#([^{}\s]*)\}\s*$/;
@@ -217,9 +230,10 @@ function explicitIds(state) {
 
 /**
  * The Markdown renderer of the chapters.  exercises: {name: ...} of the exercise folders
- * (`mmlab exercises --json`), against which exercise widgets are checked.
+ * (`mmlab exercises --json`), against which exercise widgets are checked; figures: the names of the
+ * figures the core can draw (`mmlab figures --list`), against which figure widgets are checked.
  */
-export function createRenderer({ exercises = null } = {}) {
+export function createRenderer({ exercises = null, figures = null } = {}) {
   const md = new MarkdownIt({ html: true, linkify: false, typographer: true });
   md.core.ruler.push("explicit_ids", explicitIds);
   const defaultFence = md.renderer.rules.fence;
@@ -240,13 +254,23 @@ export function createRenderer({ exercises = null } = {}) {
     for (const key of WIDGET_NEEDS[spec.type]) if (!spec[key]) throw new PageError(env.file, line, `${/^[aeiou]/.test(spec.type) ? "an" : "a"} ${spec.type} widget needs "${key}"`);
     const only = WIDGET_ONLY[spec.type];
     for (const key of Object.keys(spec)) {
-      if (only && !only.includes(key)) throw new PageError(env.file, line, `an ${spec.type} widget takes no "${key}"; its fields: ${only.join(", ")}`);
+      if (only && !only.includes(key)) {
+        throw new PageError(env.file, line, `${/^[aeiou]/.test(spec.type) ? "an" : "a"} ${spec.type} widget takes no "${key}"; its fields: ${only.join(", ")}`);
+      }
     }
     if (spec.type === "exercise") {
       if (!exercises) throw new PageError(env.file, line, "exercise widgets are not allowed here");
       if (!Object.prototype.hasOwnProperty.call(exercises, spec.exercise)) {
         const known = Object.keys(exercises).sort();
         throw new PageError(env.file, line, `no exercise "${spec.exercise}" in exercises/; known: ${known.join(", ") || "none"}`);
+      }
+    }
+    if (spec.type === "figure") {
+      if (figures && !figures.includes(spec.figure)) {
+        throw new PageError(env.file, line, `no figure "${spec.figure}" (mmlab figures --list); known: ${figures.join(", ") || "none"}`);
+      }
+      if (spec.alt.trim().length < 20) {
+        throw new PageError(env.file, line, "a figure's alt text says what the figure shows, for a reader who cannot see it (20 characters at least)");
       }
     }
     if (spec.type === "results") {

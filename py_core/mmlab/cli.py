@@ -16,6 +16,8 @@
       grade SUBMISSIONS_DIR/STUDENT/EXERCISE.py for every student and exercise.
   exercises [--json FILE]
       list the exercises (or write what the pages need of them).
+  figures [NAME ...] --out DIR | --list
+      draw the chapters' figures as SVG files (the site build does).
 
 Exit codes: 0 success (for grade and grade-all: grading completed, whatever the scores),
 2 a scenario, an exercise (or the command line) is invalid,
@@ -66,6 +68,11 @@ def _parser():
     bake_batch = commands.add_parser("bake-batch", help="precompute many widgets' data in one process")
     bake_batch.add_argument("requests", help='a JSON file (or - for standard input): a list of {"scenario", "out", '
                                              '"controls", "views", "label"}, each as bake takes it')
+
+    figures = commands.add_parser("figures", help="draw the chapters' figures as SVG files")
+    figures.add_argument("names", nargs="*", metavar="NAME", help="figures to draw (default: all; --list names them)")
+    figures.add_argument("--out", metavar="DIR", help="write NAME.svg for each into this folder")
+    figures.add_argument("--list", action="store_true", help="print the figures' names and stop")
 
     results = commands.add_parser("results", help="measure a table of runs (the results chapter)")
     results.add_argument("spec", help='a JSON file: {"runs": [{"label", "scenario", "set"}], "metrics": [...]}')
@@ -259,6 +266,30 @@ def cmd_bake_batch(args):
     return 0
 
 
+def cmd_figures(args):
+    from . import figures
+
+    if args.list:
+        for name in figures.names():
+            print(name)
+        return 0
+    if not args.out:
+        raise ValueError("--out DIR: where to write the figures (or --list to name them)")
+    names = args.names or figures.names()
+    unknown = [name for name in names if name not in figures.names()]
+    if unknown:
+        print("mmlab figures: no figure {}; known: {}".format(", ".join(unknown), ", ".join(figures.names())),
+              file=sys.stderr)
+        return EXIT_INVALID
+    os.makedirs(args.out, exist_ok=True)
+    for name in names:
+        path = os.path.join(args.out, name + ".svg")
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(figures.render(name))
+        print("mmlab figures: {} -> {}".format(name, path), file=sys.stderr)
+    return 0
+
+
 def measure_results(spec, scenarios_dir):
     """A results chapter's table: every run of ``spec`` (label, scenario file, overrides) run, then formatted."""
     from .sim import run
@@ -448,7 +479,8 @@ def cmd_exercises(args):
 
 
 COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
-            "bake-batch": cmd_bake_batch, "results": cmd_results, "grade": cmd_grade, "grade-all": cmd_grade_all, "exercises": cmd_exercises}
+            "bake-batch": cmd_bake_batch, "results": cmd_results, "figures": cmd_figures, "grade": cmd_grade,
+            "grade-all": cmd_grade_all, "exercises": cmd_exercises}
 
 
 def main(argv=None):

@@ -37,3 +37,19 @@ test("a statement's anchored headings keep their ids when they move under the ch
   const html = renderStatement(createRenderer(), "# Exercise\n\n## Part {#part-one}\n\nText.\n", "exercises/x/statement.md");
   assert.match(html, /<h4 id="part-one">Part<\/h4>/);
 });
+
+test("a figure widget needs a known figure, a caption and an alt text that says what it shows", () => {
+  const md = createRenderer({ figures: ["base-from-above"] });
+  const step = (body) => renderStep(md, { markdown: body, bodyLine: 10 }, "pages/99-test.md", []);
+  const block = (lines) => "```widget\n" + lines.join("\n") + "\n```\n";
+  const good = ["type: figure", "id: f", "figure: base-from-above", "caption: The base.",
+    "alt: The base seen from above, with its frames."];
+  const widgets = [];
+  renderStep(md, { markdown: block(good), bodyLine: 10 }, "pages/99-test.md", widgets);
+  assert.equal(widgets[0].figure, "base-from-above");
+  assert.throws(() => step(block(good.filter((l) => !l.startsWith("alt")))), /a figure widget needs "alt"/);
+  assert.throws(() => step(block(good.map((l) => (l.startsWith("figure") ? "figure: nope" : l)))),
+    /no figure "nope".*known: base-from-above/);
+  assert.throws(() => step(block(good.map((l) => (l.startsWith("alt") ? "alt: A base." : l)))), /alt text says what/);
+  assert.throws(() => step(block([...good, "scenario: x.yaml"])), /a figure widget takes no "scenario"/);
+});
