@@ -41,8 +41,13 @@ def test_an_unknown_figure_is_refused_with_the_known_names():
         figures.render("nope")
 
 
-def test_every_module_of_figures_is_loaded():
-    import pkgutil
+def test_every_module_of_figures_defines_a_figure():
 
-    modules = {m.name for m in pkgutil.iter_modules(figures.__path__)} - {"registry"}
-    assert modules == set(figures.CHAPTERS)
+
+    before = set(figures.names())
+    for module in figures.chapter_modules():
+        defined = [name for name, function in figures.registry.FIGURES.items()
+                   if function.__module__ == "mmlab.figures." + module]
+        assert defined, "mmlab.figures.{} defines no figure".format(module)
+    assert before == set(figures.registry.FIGURES)
+

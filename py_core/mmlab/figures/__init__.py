@@ -10,13 +10,17 @@ from __future__ import annotations
 
 from .registry import FIGURES
 
-CHAPTERS = ("base_kinematics",)  # the modules that define figures, one per chapter
+def chapter_modules():
+    """The modules of this package that define figures (all but the registry), sorted."""
+    import pkgutil
+
+    return sorted(m.name for m in pkgutil.iter_modules(__path__) if m.name != "registry")
 
 
 def _load_all():
     import importlib
 
-    for module in CHAPTERS:
+    for module in chapter_modules():
         importlib.import_module("." + module, __package__)
 
 
