@@ -42,8 +42,6 @@ def test_an_unknown_figure_is_refused_with_the_known_names():
 
 
 def test_every_module_of_figures_defines_a_figure():
-
-
     before = set(figures.names())
     for module in figures.chapter_modules():
         defined = [name for name, function in figures.registry.FIGURES.items()
