@@ -68,7 +68,7 @@ SCHEMA = Section(dict(header(
                             step=0.1),
         "damping": Quantity("m", "Damping mu_d of the least-squares inverse.", 0.0, 1.0, label="DLS damping",
                             step=0.001),
-        "max_ee_speed": Quantity("m/s", "The position correction K_p (x_d - x_e) is held to +-this on each axis.",
+        "max_ee_speed": Quantity("m/s", "The position correction K_p (p_d - p_e) is held to +-this on each axis.",
                                  0.0, 10.0, exclusive_minimum=True, label="correction speed limit", step=0.01),
         "rate_filter": Quantity("s", "Time constant of the filter on the numerical derivative of nu_ref.", 0.0,
                                 10.0, label="rate filter", step=0.001),

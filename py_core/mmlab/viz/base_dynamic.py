@@ -68,8 +68,8 @@ def payload(scenario, trace):
                                                                               active.basis],
                        "address": [int(a) for a in active.addresses]})
         units.update({"layer": "", "phi": "", "address": ""})
-        views["cmac_cells"] = line_view("The active cells at the end of the run: basis phi_j and hashed address "
-                                        "a_j of each layer's one cell", [curve("phi", "phi_j", ""),
+        views["cmac_cells"] = line_view("The active cells at the end of the run: basis xi_j and hashed address "
+                                        "a_j of each layer's one cell", [curve("phi", "xi_j", ""),
                                                                           curve("address", "a_j", "", "right")],
                                         x="layer", x_label="layer j", x_unit="", marker=None)
         items += [value_item("cmac_error_rms", "RMS of f - f_hat (what the CMAC misses)", m["cmac_error_rms"], "N, N m"),

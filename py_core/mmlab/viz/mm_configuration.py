@@ -36,7 +36,7 @@ def payload(scenario, trace):
         "motion": line_view("Along the null motion: the configuration", [
             curve("theta", "theta", "rad"), curve("q1", "q1", "rad"), curve("q2", "q2", "rad"),
             curve("q3", "q3", "rad")], x="s", x_label="s", x_unit=unit),
-        "drift": line_view("End-effector drift (integration error only)", [curve("ee_drift", "|p_e(s) - p_e(0)|", "m")],
+        "drift": line_view("End-effector drift (integration error only)", [curve("ee_drift", "|p_e after the motion - p_e at its start|", "m")],
                            x="s", x_label="s", x_unit=unit, log=True),
         "values": {"type": "values", "title": "Redundancy", "items": [
             value_item("rank", "rank of J_v S", m["rank"]),

@@ -51,9 +51,9 @@ def payload(scenario, trace):
         "ee": line_view("End effector against the reference (thesis Figs. 8.10, 8.17)", [
             curve("x_e", "x", "m"), curve("x_d", "x_d", "m"), curve("y_e", "y", "m"), curve("y_d", "y_d", "m"),
             curve("z_e", "z", "m"), curve("z_d", "z_d", "m")]),
-        "ee_error": line_view("End-effector error x_d - x_e", [
+        "ee_error": line_view("End-effector error p_d - p_e", [
             curve("ex", "e_x", "m"), curve("ey", "e_y", "m"), curve("ez", "e_z", "m")]),
-        "ee_error_log": line_view("End-effector error |x_d - x_e| (log scale)", [
+        "ee_error_log": line_view("End-effector error |p_d - p_e| (log scale)", [
             curve("ee_error_norm", "|e|", "m")], log=True),
         "top": plane("Top view, x-y (thesis Fig. 8.13)", "x", "y"),
         "side": plane("Side view, x-z (thesis Fig. 8.14)", "x", "z"),
