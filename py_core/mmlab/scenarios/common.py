@@ -134,7 +134,8 @@ def cmac_section(what):
         "hash_size": Quantity("", "Rows of the hashed weight memory.", 1, 10000000, integer=True, label="hash size"),
         "learning_rate": Quantity("", "Online rate beta per control step (W[a_j] += beta (xi_j s - sigma_e |s| W[a_j])) and the "
                                       "offline NLMS step.", 0.0, 100.0, label="learning rate", step=0.01),
-        "decay": Quantity("1/(unit of s)", "sigma_e, the e-modification: the weights leak at sigma_e |s| (Table 7.1's decay rate).",
+        "decay": Quantity("1/(unit of s)", "sigma_e, the e-modification: the weights leak at sigma_e |s| "
+                                           "(Table 7.1's decay rate).",
                           0.0, 10.0, label="decay rate", step=0.0001),
         "field": Choice(["spline", "binary"], "Receptive field: a smooth spline bump per cell, or Albus's binary one."),
         "normalised": Flag("Divide the basis by its sum (a partition of unity)."),
