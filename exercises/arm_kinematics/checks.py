@@ -3,12 +3,12 @@ import math
 
 import numpy as np
 
-from mmlab.grading import call_text, central_differences, check, expect_close, random_inputs
+from mmlab.grading import as_array, call_text, central_differences, check, expect, expect_close, random_inputs
 from mmlab.model import arm
 from mmlab.params import preset
 
 TITLE = "Arm forward kinematics and Jacobian"
-FUNCTIONS = ("dh_transform", "arm_position", "arm_jacobian")
+FUNCTIONS = ("dh_transform", "arm_position", "arm_jacobian", "stretched_null_rates")
 
 THESIS = preset("thesis")  # l1 = 0.06 m, l2 = l3 = 0.2 m (thesis Table 8.1)
 LENGTHS = [THESIS.l1, THESIS.l2, THESIS.l3]
@@ -111,3 +111,28 @@ def jacobian_is_derivative(student):
                                     call, FD_STEP), rtol=0.0, atol=1e-6, labels=(P_ROWS, Q_COLUMNS))
         expect_close(jacobian, arm.arm_jacobian(angles, _params(lengths)), call, rtol=0.0, atol=1e-6,
                      labels=(P_ROWS, Q_COLUMNS))
+
+
+@check("stretched_null_rates: a unit vector the lab's Jacobian sends to zero at stretched configurations, for the "
+       "thesis lengths and 5 random ones", points=2,
+       hint="stretched, the shoulder moves the tip across the arm at (l2 + l3) dq2 and the elbow at l3 dq3; the waist "
+            "always moves it, so dq1 = 0; scale the vector to length 1")
+def stretched_null_values(student):
+    lengths_list = [LENGTHS] + [l for _, l in _random_cases(71, 5)]
+    generator = np.random.RandomState(72)
+    for lengths in lengths_list:
+        call = call_text("stretched_null_rates", lengths)
+        rates = as_array(student.stretched_null_rates(lengths), (3,), call)
+        expect(np.all(np.isfinite(rates)) and abs(float(np.linalg.norm(rates)) - 1.0) <= 1e-9,
+               "{} returned {}, of length {:.9g}; expected a unit vector".format(
+                   call, np.round(rates, 9).tolist(), float(np.linalg.norm(rates))))
+        for _ in range(4):  # stretched configurations away from q2 = +-pi/2
+            q1, q2 = round(generator.uniform(-PI, PI), 4), round(generator.uniform(-1.2, 1.2), 4)
+            if generator.rand() < 0.5:
+                q2 = round(q2 + PI, 4)  # stretched backwards
+            angles = [q1, q2, 0.0]
+            moved = arm.arm_jacobian(angles, _params(lengths)) @ rates
+            expect(np.all(np.abs(moved) <= 1e-9 * (lengths[1] + lengths[2])),
+                   "{} returned {}; at the stretched configuration {} (lengths {}) the lab's Jacobian moves the end "
+                   "effector at J dq = {} m/s with these rates (expected zeros)".format(
+                       call, np.round(rates, 9).tolist(), angles, lengths, np.round(moved, 9).tolist()))

@@ -36,3 +36,11 @@ def arm_jacobian(joint_angles, link_lengths):
     return [[-s1 * reach, -c1 * height, -c1 * fore_height],
             [c1 * reach, -s1 * height, -s1 * fore_height],
             [0.0, reach, fore_reach]]
+
+
+def stretched_null_rates(link_lengths):
+    # stretched, the tip moves across the arm at (l2 + l3) dq2 + l3 dq3: that cancels for
+    # (dq2, dq3) along (l3, -(l2 + l3)); the waist always moves it (the reach is not zero)
+    _, l2, l3 = link_lengths
+    size = math.hypot(l3, l2 + l3)
+    return [0.0, l3 / size, -(l2 + l3) / size]

@@ -1,6 +1,6 @@
 """Exercise: forward kinematics and Jacobian of the 3-DOF arm (thesis section 4.4).
 
-Complete the three functions.  Units: angles in rad, lengths in m, Jacobian entries in m/rad.
+Complete the four functions.  Units: angles in rad, lengths in m, Jacobian entries in m/rad.
 Arguments arrive as lists; return lists or NumPy arrays.  You may use math and numpy.
 """
 import math
@@ -11,8 +11,8 @@ import numpy as np
 def dh_transform(joint_angle, link_offset, link_length, link_twist):
     """The standard Denavit-Hartenberg transform of eq. 4.16, a 4x4 matrix.
 
-    Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha), with theta = joint_angle [rad],
-    d = link_offset [m], a = link_length [m] and alpha = link_twist [rad]:
+    Rot_z(vartheta) Trans_z(d) Trans_x(a) Rot_x(alpha), with vartheta = joint_angle [rad],
+    d = link_offset [m], a = link_length [m] and alpha = link_twist [rad]; t = vartheta, al = alpha:
 
         [[cos t, -sin t cos al,  sin t sin al, a cos t],
          [sin t,  cos t cos al, -cos t sin al, a sin t],
@@ -23,18 +23,24 @@ def dh_transform(joint_angle, link_offset, link_length, link_twist):
 
 
 def arm_position(joint_angles, link_lengths):
-    """End-effector position [px, py, pz] [m] in the arm-base frame {0}, eq. 4.20 corrected.
+    """End-effector position [px, py, pz] [m] in the arm-base frame {0}: the origin of 0T1 1T2 2T3 (Table 4.2).
 
     joint_angles = [q1, q2, q3] [rad], link_lengths = [l1, l2, l3] [m].
-    With the reach rho = l2 cos q2 + l3 cos(q2 + q3):
-    px = cos q1 rho, py = sin q1 rho, pz = l1 + l2 sin q2 + l3 sin(q2 + q3).
     """
     raise NotImplementedError
 
 
 def arm_jacobian(joint_angles, link_lengths):
-    """The 3x3 Jacobian J[i][j] = d p_i / d q_j [m/rad] of arm_position, eq. 4.22 corrected.
+    """The 3x3 Jacobian J[i][j] = d p_i / d q_j [m/rad] of arm_position, derived by hand.
 
     Rows px, py, pz; columns q1, q2, q3.  Same arguments as arm_position.
+    """
+    raise NotImplementedError
+
+
+def stretched_null_rates(link_lengths):
+    """[dq1, dq2, dq3], a unit vector: joint rates that leave the end effector still when q3 = 0.
+
+    link_lengths = [l1, l2, l3] [m].  The same vector must work for every q1 and q2 (q2 != +-pi/2).
     """
     raise NotImplementedError

@@ -7,7 +7,7 @@ from mmlab import dynamics
 from mmlab.params import preset
 
 TITLE = "CMAC addressing and the update rule"
-FUNCTIONS = ("quantise", "spline_field", "cell_addresses", "cmac_output", "update_rows")
+FUNCTIONS = ("quantise", "spline_field", "cell_addresses", "cmac_output", "update_rows", "persistent_rows")
 
 # Inputs (v_c, omega_c) with the ranges of scenarios/base_smc_cmac_circle.yaml (assumed there: 5 km/h and
 # 2 rad/s, sources.html#cmac-inputs); Q = 6, learning rate 0.2 and decay 0.001 from thesis Table 7.1.  L = 16 layers and
@@ -62,7 +62,7 @@ def quantise_values(student):
 
 
 @check("spline_field: hand values, then the basis of Cmac.activate at 20 inputs", points=1,
-       hint="phi_j is a product over the inputs (axis 0 of fractions) of 16 h^2 (1 - h)^2: 1 in the middle of a "
+       hint="xi_j is a product over the inputs (axis 0 of fractions) of 16 h^2 (1 - h)^2: 1 in the middle of a "
             "cell (h = 0.5), 0 at its edges, one value per layer")
 def spline_values(student):
     hand = [
@@ -80,8 +80,8 @@ def spline_values(student):
 
 
 @check("cell_addresses: the addresses of Cmac.activate at the centre, a corner and 20 random inputs", points=2,
-       hint="R = hash_size // L rows per layer; layer j's address is j R plus (the sum over the inputs of "
-            "hash_table[i, j, cells[i, j]]) mod R, computed in integers")
+       hint="N_L = hash_size // L rows per layer; layer j's address is j N_L plus (the sum over the inputs of "
+            "hash_table[i, j, cells[i, j]]) mod N_L, computed in integers")
 def address_values(student):
     for x in [[0.0, 0.0], HIGH] + _inputs(44, 20, spread=1.1):
         cells, _ = _reference_quantise(x)
@@ -92,8 +92,8 @@ def address_values(student):
 
 
 @check("cmac_output and update_rows: Cmac.output and Cmac.adapt on random weights and surfaces", points=2,
-       hint="f_hat = sum_j phi_j W[a_j] (a dot product of the basis with the rows); the update is "
-            "rows + rate (phi_j s - decay ||s|| rows), ||s|| the norm of the whole s, the decay on every row")
+       hint="f_hat = sum_j xi_j W[a_j] (a dot product of the basis with the rows); the update is "
+            "rows + rate (xi_j s - decay ||s|| rows), ||s|| the norm of the whole s, the decay on every row")
 def output_and_update(student):
     generator = np.random.RandomState(45)
     net = Cmac(CONFIG, weights=np.round(generator.normal(0.0, 5.0, (HASH_SIZE, 2)), 4))
@@ -147,7 +147,7 @@ def _bias(x):
 
 @check("training: 1500 samples of the base's centripetal terms bring the grid RMS error below 4", points=3,
        time_limit=10.0,
-       hint="with s = y - f_hat the update must move f_hat towards y: each active row by +rate phi_j s "
+       hint="with s = f - f_hat the update must move f_hat towards f: each active row by +rate xi_j s "
             "(the basis weights the step), minus the small decay")
 def training(student):
     grid = np.array([[v, w] for v in np.linspace(LOW[0], HIGH[0], 21) for w in np.linspace(LOW[1], HIGH[1], 21)])
@@ -162,7 +162,8 @@ def training(student):
     return "RMS error {:.4g} after training (from {:.4g})".format(after, before)
 
 
-@check("a persistent s: the decay holds the active rows at phi_j s / (decay ||s||)", points=1, time_limit=5.0,
+@check("a persistent s: with your update_rows the decay holds the active rows where the update stops changing them",
+       points=1, time_limit=5.0,
        hint="without the decay a persistent s makes the weights grow without end (the drift the thesis warns of "
             "after eq. 7.28); with -decay ||s|| W[a_j] in the update they settle where the two terms cancel")
 def persistent_surface(student):
@@ -174,3 +175,32 @@ def persistent_surface(student):
     got = net.weights[active.addresses]
     expect_close(got, want, "the active rows after {} updates with s = {} at x = {} (rate {}, decay {})".format(
         PERSISTENT_STEPS, PERSISTENT_S, PERSISTENT_X, RATE, PERSISTENT_DECAY), rtol=1e-6, atol=1e-6)
+
+
+# persistent_rows: (input, s, decay); the lab's adapt runs at two learning rates until the rows stop changing.
+PERSISTENT_CASES = [([0.3, -0.5], [4.0, -3.0], 0.1), ([0.0, 0.0], [-2.0, 1.5], 0.2), ([1.1, 1.7], [0.5, 6.0], 0.05),
+                    ([-0.9, 0.4], [-3.0, -4.0], 0.15)]
+SETTLE_RATES, SETTLE_STEPS = (0.5, 1.0), 200  # the slowest case shrinks its distance 0.85-fold a step
+
+
+def _settled_rows(x, s, decay, rate):
+    """The active rows after the lab's Cmac.adapt has run SETTLE_STEPS times at x with this s, from zero weights."""
+    net = Cmac(CONFIG._replace(learning_rate=rate, decay=decay))
+    active = net.activate(x)
+    for _ in range(SETTLE_STEPS):
+        net.adapt(active, np.asarray(s, dtype=float))
+    return active, net.weights[active.addresses]
+
+
+@check("persistent_rows: where the lab's Cmac.adapt settles under a persistent s, at 4 inputs and two learning rates",
+       points=2,
+       hint="the rows stop changing when the learning term and the decay cancel, xi_j s = decay ||s|| W[a_j]; the "
+            "learning rate only sets how fast they get there")
+def persistent_rows_values(student):
+    for x, s, decay in PERSISTENT_CASES:
+        for rate in SETTLE_RATES:
+            active, want = _settled_rows(x, s, decay, rate)
+            call = "persistent_rows(basis at x = {}, s = {}, {})".format(x, s, decay)
+            expect_close(student.persistent_rows(active.basis, s, decay), want,
+                         "{}, compared with the rows the lab's update settles at after {} steps with learning rate "
+                         "{:g},".format(call, SETTLE_STEPS, rate), rtol=1e-9, atol=1e-9)

@@ -36,3 +36,9 @@ def update_rows(rows, basis, s, learning_rate, decay):
     s = np.asarray(s, dtype=float)
     phi = np.asarray(basis, dtype=float)[:, np.newaxis]
     return rows + learning_rate * (phi * s - decay * np.linalg.norm(s) * rows)
+
+
+def persistent_rows(basis, s, decay):
+    # the update leaves W[a_j] unchanged when xi_j s = decay ||s|| W[a_j]; the learning rate drops out
+    s = np.asarray(s, dtype=float)
+    return np.asarray(basis, dtype=float)[:, np.newaxis] * s / (decay * np.linalg.norm(s))

@@ -4,13 +4,13 @@ import math
 import numpy as np
 
 from mmlab.control import backstepping
-from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, random_inputs
+from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, finite_number, random_inputs
 from mmlab.model import base
 from mmlab.model.base import compose_pose
 from mmlab.sim.reference import circle
 
 TITLE = "Kanayama backstepping on a circle"
-FUNCTIONS = ("tracking_error", "kanayama_command")
+FUNCTIONS = ("tracking_error", "kanayama_command", "steady_lateral_error")
 
 # The closed loop of scenarios/base_circle.yaml (every value "assumed" there: sources.html#circle-reference and
 # #kanayama-law; the thesis gives no gains, no radius, and starts on the path).
@@ -144,3 +144,51 @@ def closed_loop(student):
            "between {:g} s and {:g} s the heading error reached {:.3g} rad at t = {:.2f} s; expected at most {:g} rad "
            "({})".format(SETTLE_FROM, DURATION, worst_heading, worst_heading_t, HEADING_TOLERANCE, summary))
     return "converged: {}".format(summary)
+
+
+# The biased loop of steady_lateral_error: the lab's law, the base turning at omega_c + omega_b, from the reference's
+# start, 40 s at 20 Hz (the fixed point does not depend on the step; every case is within 3e-8 of it by then, and
+# its e2 moves less than 1e-9 m over the last 2 s).  (v_r, omega_r; gains; omega_b [rad/s]).
+BIASED_CASES = [((0.25, 0.0), {"K1": 2.0, "K2": 4.0, "K3": 4.0}, 0.03),     # a straight line, the lab's gains
+                ((0.25, 0.25), {"K1": 2.0, "K2": 4.0, "K3": 4.0}, -0.02),   # the scenario's circle
+                ((0.5, -0.5), {"K1": 1.0, "K2": 10.0, "K3": 3.0}, 0.05),    # a clockwise circle, other gains
+                ((0.5, 0.0), {"K1": 1.5, "K2": 2.0, "K3": 3.0}, -0.04)]     # a faster straight line
+BIASED_DT, BIASED_DURATION = 0.05, 40.0
+
+
+def _biased_lateral_error(reference_velocity, gains, bias):
+    """e2 at the end of the lab's loop with the yaw-rate bias, and how much it still moved over the last 2 s."""
+    v_r, omega_r = reference_velocity
+    steps = int(round(BIASED_DURATION / BIASED_DT))
+    t = np.arange(steps + 1) * BIASED_DT
+    if omega_r == 0.0:
+        ref_pose = np.stack((v_r * t, np.zeros_like(t), np.zeros_like(t)), axis=-1)
+    else:
+        ref_pose = circle(t, v_r / abs(omega_r), omega_r).pose
+    velocity = np.array([v_r, omega_r])
+    pose, trail = ref_pose[0].tolist(), []
+    for k in range(steps + 1):
+        error = backstepping.tracking_error_unchecked(np.array(pose), ref_pose[k])
+        trail.append(float(error[1]))
+        if k == steps:
+            break
+        command = backstepping.kanayama_command_unchecked(error, velocity, _gain_tuple(gains))
+        pose = base.arc_step(pose, float(command[0]), float(command[1]) + bias, BIASED_DT)
+    settled = trail[-int(round(2.0 / BIASED_DT)):]
+    return trail[-1], max(settled) - min(settled)
+
+
+@check("steady_lateral_error: the lab's loop with a yaw-rate bias settles at your e2, on two straight lines and two "
+       "circles", points=2, time_limit=5.0,
+       hint="at the steady state every error rate is zero and omega = omega_r: then K2 v_r e2 + K3 v_r sin(e3) = "
+            "-omega_b; on a straight line e3 settles at 0, on a circle e1 and sin(e3) follow from the other two rates")
+def steady_lateral_values(student):
+    for reference_velocity, gains, bias in BIASED_CASES:
+        call = call_text("steady_lateral_error", bias, list(reference_velocity), gains)
+        got = finite_number(student.steady_lateral_error(bias, list(reference_velocity), gains), call)
+        settled, spread = _biased_lateral_error(reference_velocity, gains, bias)
+        expect(spread <= 1e-8, "the lab's biased loop has not settled for {} (e2 still moved {:.3g} m over the last "
+               "2 s): the check cannot judge".format(call, spread))
+        expect_close(got, settled, "{} (the lab's loop settles at e2 = {:.9g} m after {:g} s with v_r = {:g} m/s, "
+                     "omega_r = {:g} rad/s)".format(call, settled, BIASED_DURATION, reference_velocity[0],
+                                                     reference_velocity[1]), rtol=1e-6, atol=1e-9)

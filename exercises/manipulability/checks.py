@@ -3,13 +3,13 @@ import math
 
 import numpy as np
 
-from mmlab.grading import check, expect, expect_close, finite_number, random_inputs
+from mmlab.grading import as_array, check, expect, expect_close, finite_number, random_inputs
 from mmlab.grading.protocol import short
 from mmlab.model import arm
 from mmlab.params import preset
 
 TITLE = "Manipulability and singularities of the arm"
-FUNCTIONS = ("manipulability", "singularity", "max_manipulability")
+FUNCTIONS = ("manipulability", "singularity", "max_manipulability", "lost_direction")
 
 THESIS = preset("thesis")  # l1 = 0.06 m, l2 = l3 = 0.2 m (thesis Table 8.1)
 LENGTHS = [THESIS.l1, THESIS.l2, THESIS.l3]
@@ -173,3 +173,40 @@ def max_manipulability_values(student):
         expect(abs(reached - want) <= 1e-6 * want,
                "{} returned (q2, q3) = ({!r}, {!r}), where w = {:.9g} m^3; the largest w is {:.9g} m^3".format(
                    call, q2, q3, reached, want))
+
+
+def _lost_direction_cases():
+    """(angles, lengths, where) on exactly one singular set: stretched, folded (l2 != l3), on the waist axis."""
+    cases = [([0.0, 0.0, 0.0], LENGTHS, "stretched"), ([0.7, 0.4, 0.0], LENGTHS, "stretched"),
+             ([0.3, 0.2, PI], [0.06, 0.2, 0.3], "folded"), ([0.0, PI / 4, PI / 2], LENGTHS, "on the waist axis")]
+    for k, (angles, lengths) in enumerate(zip(_random_angles(111, 9), _random_lengths(112, 9))):
+        q1, q2, q3 = angles
+        if k % 3 == 0:
+            cases.append(([q1, q2, 0.0], lengths, "stretched"))
+        elif k % 3 == 1:
+            if abs(lengths[1] - lengths[2]) < 0.05:
+                lengths = [lengths[0], lengths[1], lengths[1] + 0.1]
+            cases.append(([q1, q2, PI], lengths, "folded"))
+        else:
+            q3 = q3 if abs(math.sin(q3)) > 0.3 else q3 + 1.0
+            cases.append(([q1, _shoulder_singular_q2(q3, lengths), q3], lengths, "on the waist axis"))
+    return [(a, l, w) for a, l, w in cases
+            if abs(float(np.cos(a[1]))) > 0.1 or w == "on the waist axis"]  # a stretched arm pointing up is both
+
+
+@check("lost_direction: a unit vector the lab's J^T sends to zero, stretched, folded and on the waist axis",
+       points=2,
+       hint="stretched or folded, the tip cannot move along the line from the shoulder to the end effector; on the "
+            "waist axis it cannot move horizontally across the arm's vertical plane, (-sin q1, cos q1, 0)")
+def lost_direction_values(student):
+    for angles, lengths, where in _lost_direction_cases():
+        call = _call("lost_direction", angles, lengths)
+        u = as_array(student.lost_direction(angles, lengths), (3,), call)
+        expect(np.all(np.isfinite(u)) and abs(float(np.linalg.norm(u)) - 1.0) <= 1e-9,
+               "{} returned {}, of length {:.9g}; expected a unit vector".format(
+                   call, np.round(u, 9).tolist(), float(np.linalg.norm(u))))
+        served = np.asarray(arm.arm_jacobian(angles, _params(lengths))).T @ u
+        expect(np.all(np.abs(served) <= 1e-9 * (lengths[1] + lengths[2])),
+               "{} returned {}; the configuration is {} and the lab's J^T u is {} m/rad (expected zeros: no joint "
+               "may move the end effector along u)".format(call, np.round(u, 9).tolist(), where,
+                                                          np.round(served, 9).tolist()))

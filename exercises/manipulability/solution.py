@@ -36,3 +36,17 @@ def max_manipulability(link_lengths):
     # when q2 cancels the argument of l2 + l3 exp(i q3)
     q2 = -math.atan2(l3 * math.sin(q3), l2 + l3 * math.cos(q3))
     return [manipulability([0.0, q2, q3], link_lengths), q2, q3]
+
+
+def lost_direction(joint_angles, link_lengths):
+    q1, q2, q3 = joint_angles
+    _, l2, l3 = link_lengths
+    reach = _reach(joint_angles, link_lengths)
+    c1, s1 = math.cos(q1), math.sin(q1)
+    if abs(math.sin(q3)) <= abs(reach) / (l2 + l3):  # the nearer singular set: the elbow
+        # stretched or folded, the tip can only move across the line from the shoulder: not along it
+        height = l2 * math.sin(q2) + l3 * math.sin(q2 + q3)
+        size = math.hypot(reach, height)
+        return [c1 * reach / size, s1 * reach / size, height / size]
+    # on the waist axis the waist no longer moves the tip: the horizontal normal of the arm's plane
+    return [-s1, c1, 0.0]

@@ -5,7 +5,8 @@ import numpy as np
 
 from mmlab.control import resolved_rate
 from mmlab import kinematics
-from mmlab.grading import CheckFailed, as_array, call_text, check, expect, expect_close, finite_number, random_inputs
+from mmlab.grading import (CheckFailed, Named, as_array, call_text, check, expect, expect_close, finite_number,
+                           random_inputs)
 from mmlab.model import base
 from mmlab.model import arm
 from mmlab.model.arm import manipulability_max
@@ -13,9 +14,9 @@ from mmlab.params import preset
 from mmlab.sim.ee_reference import smooth_curve
 
 TITLE = "The manipulability split between the base and the arm"
-FUNCTIONS = ("arm_manipulability", "arm_share", "base_rates", "split_rates")
+FUNCTIONS = ("arm_manipulability", "arm_share", "base_rates", "split_rates", "base_ee_velocity")
 
-THESIS = preset("thesis")  # Table 8.1: l2 = l3 = 0.2 m, arm_offset a = 0.2 m; platform height assumed 0.6 m
+THESIS = preset("thesis")  # Table 8.1: l2 = l3 = 0.2 m, arm_offset d = 0.2 m; platform height assumed 0.6 m
 ARM = {"l2": THESIS.l2, "l3": THESIS.l3}
 A = THESIS.arm_offset
 W_MAX, BEST_Q3, BEST_Q2 = manipulability_max(THESIS.l2, THESIS.l3)  # 0.01232 m^3 at q3 = 70.5 deg
@@ -28,21 +29,9 @@ EE_GAIN, DAMPING = 2.0, 0.01
 DT, DURATION, SETTLE_FROM, EE_TOLERANCE = 0.02, 8.0, 4.0, 0.001
 
 
-def _rounded(array):
-    return np.round(array, 4)  # random inputs with 4 decimals: the messages show them whole
 
 
-class _Label(object):
-    """An argument shown by name in messages (the Jacobian is too long to print)."""
-
-    def __init__(self, text):
-        self.text = text
-
-    def __repr__(self):
-        return self.text
-
-
-JAC = _Label("J(q)")
+JAC = Named("J(q)")
 
 
 def _shown(values):
@@ -71,7 +60,8 @@ def _reference_base(theta, planar, share, offset):
 def manipulability_values(student):
     cases = [(0.3, 0.0), (0.3, math.pi), (math.pi / 4, math.pi / 2), (0.0, math.pi / 2), (BEST_Q2, BEST_Q3),
              (-BEST_Q2, -BEST_Q3), (0.5, -1.2)]
-    cases += [tuple(row) for row in _rounded(random_inputs(51, 30, [-math.pi, -math.pi], [math.pi, math.pi])).tolist()]
+    draws = random_inputs(51, 30, [-math.pi, -math.pi], [math.pi, math.pi], decimals=4)
+    cases += [tuple(row) for row in draws.tolist()]
     for q2, q3 in cases:
         call = call_text("arm_manipulability", q2, q3, ARM)
         got = finite_number(student.arm_manipulability(q2, q3, ARM), call)
@@ -82,7 +72,7 @@ def manipulability_values(student):
        hint="mu = w / w_max, never above 1, with w_max = {:.7f} m^3 passed in".format(W_MAX))
 def share_values(student):
     cases = [(BEST_Q2, BEST_Q3, 1.0), (0.4, 0.0, 0.0)]
-    for q2, q3 in _rounded(random_inputs(52, 20, [-1.0, -2.5], [1.5, 2.5])).tolist():
+    for q2, q3 in random_inputs(52, 20, [-1.0, -2.5], [1.5, 2.5], decimals=4).tolist():
         cases.append((q2, q3, min(_reference_w(q2, q3) / W_MAX, 1.0)))
     cases.append((BEST_Q2, BEST_Q3, 1.0))
     for q2, q3, want in cases:
@@ -94,12 +84,13 @@ def share_values(student):
 
 
 @check("base_rates: ahead, sideways, turned, all to the arm, and 30 random cases", points=2,
-       hint="solve [[cos theta, -a sin theta], [sin theta, a cos theta]] [v, omega] = (1 - share) [xdot, ydot]: "
-            "v = cos(theta) u_x + sin(theta) u_y, omega = (-sin(theta) u_x + cos(theta) u_y) / a")
+       hint="the mount point moves at [[cos theta, -d sin theta], [sin theta, d cos theta]] [v, omega]; set that to "
+            "(1 - share) [xdot_c, ydot_c] = [u_x, u_y] and solve: v = cos(theta) u_x + sin(theta) u_y, "
+            "omega = (-sin(theta) u_x + cos(theta) u_y) / d")
 def base_values(student):
     cases = [(0.0, [0.1, 0.0], 0.25), (0.0, [0.0, 0.1], 0.25), (math.pi / 2, [0.0, 0.1], 0.5),
              (math.pi / 2, [0.1, 0.0], 0.0), (0.7, [0.05, -0.08], 1.0)]
-    for row in _rounded(random_inputs(53, 30, [-math.pi, -0.3, -0.3, 0.0], [math.pi, 0.3, 0.3, 1.0])).tolist():
+    for row in random_inputs(53, 30, [-math.pi, -0.3, -0.3, 0.0], [math.pi, 0.3, 0.3, 1.0], decimals=4).tolist():
         cases.append((row[0], row[1:3], row[3]))
     for theta, planar, share in cases:
         call = call_text("base_rates", theta, planar, share, A)
@@ -108,8 +99,8 @@ def base_values(student):
 
 
 def _random_postures(seed, count):
-    return _rounded(random_inputs(seed, count, [-2.0, -2.0, -math.pi, -math.pi, -1.0, -2.5],
-                                  [2.0, 2.0, math.pi, math.pi, 1.5, 2.5])).tolist()
+    return random_inputs(seed, count, [-2.0, -2.0, -math.pi, -math.pi, -1.0, -2.5],
+                                  [2.0, 2.0, math.pi, math.pi, 1.5, 2.5], decimals=4).tolist()
 
 
 @check("split_rates: 30 random postures, velocities and shares against mmlab's split_rates", points=2,
@@ -118,7 +109,7 @@ def _random_postures(seed, count):
             "least squares on J[:, 2:]")
 def split_values(student):
     postures = _random_postures(54, 30)
-    extras = _rounded(random_inputs(55, 30, [-0.2, -0.2, -0.1, 0.0], [0.2, 0.2, 0.1, 1.0])).tolist()
+    extras = random_inputs(55, 30, [-0.2, -0.2, -0.1, 0.0], [0.2, 0.2, 0.1, 1.0], decimals=4).tolist()
     for q, row in zip(postures, extras):
         velocity, share = row[0:3], row[3]
         jac = _jacobian(q)
@@ -141,7 +132,7 @@ def split_properties(student):
            "planar velocity) the base must stand still".format(call, rates[:2].tolist()))
     postures = [p for p in _random_postures(56, 60)
                 if abs(math.sin(p[5])) > 0.3 and abs(0.2 * math.cos(p[4]) + 0.2 * math.cos(p[4] + p[5])) > 0.1][:20]
-    extras = _rounded(random_inputs(57, len(postures), [-0.2, -0.2, -0.1, 0.0], [0.2, 0.2, 0.1, 1.0])).tolist()
+    extras = random_inputs(57, len(postures), [-0.2, -0.2, -0.1, 0.0], [0.2, 0.2, 0.1, 1.0], decimals=4).tolist()
     for q, row in zip(postures, extras):
         velocity, share = row[0:3], row[3]
         jac = np.array(_jacobian(q))
@@ -205,3 +196,23 @@ def closed_loop(student):
     expect(worst <= EE_TOLERANCE, "between {:g} s and {:g} s the end-effector error reached {:.3g} m at t = {:.2f} s; "
            "expected at most {:g} m ({})".format(SETTLE_FROM, DURATION, worst, worst_t, EE_TOLERANCE, summary))
     return summary
+
+
+@check("base_ee_velocity: the base's own part of the end-effector velocity, J[:, :2] [v, omega], on 30 random "
+       "postures, speeds and geometries", points=2,
+       hint="driving moves the end effector at v (cos theta, sin theta, 0); turning swings it about the axle midpoint: "
+            "omega times the horizontal lever (d cos theta + rho cos psi, d sin theta + rho sin psi) turned a quarter "
+            "to the left, with psi = theta + q1; the base never moves it vertically")
+def base_ee_velocity_values(student):
+    postures = _random_postures(58, 30)
+    draws = random_inputs(59, 30, [-0.5, -1.0, 0.05, 0.05, 0.05], [0.5, 1.0, 0.5, 0.6, 0.6], decimals=4).tolist()
+    thesis = {"arm_offset": A, "l2": THESIS.l2, "l3": THESIS.l3}
+    cases = [([0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0.0, 1.0, thesis),
+             ([1.0, 2.0, math.pi / 2, 0.0, BEST_Q2, BEST_Q3], 0.3, 0.0, thesis)]
+    for q, row in zip(postures, draws):
+        cases.append((q, row[0], row[1], {"arm_offset": row[2], "l2": row[3], "l3": row[4]}))
+    for q, v, omega, geometry in cases:
+        params = THESIS.replace(**geometry)
+        want = kinematics.task_jacobian(q, params)[:, :2] @ np.array([v, omega])
+        call = call_text("base_ee_velocity", q, v, omega, geometry)
+        expect_close(student.base_ee_velocity(q, v, omega, geometry), want, call, rtol=1e-9, atol=1e-12)

@@ -8,7 +8,7 @@ from mmlab.model import dynamics, kinematics
 from mmlab.params import preset
 
 TITLE = "The mobile manipulator's end effector and task Jacobian"
-FUNCTIONS = ("ee_position", "ee_jacobian", "task_jacobian")
+FUNCTIONS = ("ee_position", "ee_jacobian", "task_jacobian", "drive_null_motion")
 
 THESIS = preset("thesis")  # d = 0.2 m, l1..l3 from Table 8.1; platform height 0.6 m assumed by the lab
 KEYS = ("arm_offset", "platform_height", "l1", "l2", "l3")
@@ -115,3 +115,29 @@ def task_jacobian_predicts_motion(student):
         expect_close(jac @ np.asarray(nu), moved,
                      "{} @ nu with nu = {} (the end-effector velocity it predicts)".format(call, nu),
                      rtol=0.0, atol=1e-6)
+
+
+def _well_conditioned(q, geometry):
+    """The arm away from both singular sets: |sin q3| > 0.3 and the reach over 10 % of l2 + l3."""
+    l2, l3 = geometry["l2"], geometry["l3"]
+    reach = l2 * math.cos(q[4]) + l3 * math.cos(q[4] + q[5])
+    return abs(math.sin(q[5])) > 0.3 and abs(reach) > 0.1 * (l2 + l3)
+
+
+@check("drive_null_motion: nu = [1, 0, ...] that the lab's task Jacobian maps to zero, on named and 12 random "
+       "configurations", points=2,
+       hint="driving at v = 1 m/s moves the end effector at u(theta) = (cos theta, sin theta, 0); the arm's three "
+            "columns of J_v S must cancel it: solve J[:, 2:] dq = -J[:, 0]")
+def drive_null_values(student):
+    cases = [(q, GEOMETRY) for q in POSES if _well_conditioned(q, GEOMETRY)]
+    cases += [c for c in _random_cases(161, 30) if _well_conditioned(*c)][:12]
+    for q, geometry in cases:
+        call = call_text("drive_null_motion", q, geometry)
+        nu = as_array(student.drive_null_motion(q, geometry), (5,), call)
+        expect(np.all(np.isfinite(nu)) and abs(nu[0] - 1.0) <= 1e-12 and abs(nu[1]) <= 1e-12,
+               "{} returned {}; expected [1, 0, dq1, dq2, dq3]: the base drives at 1 m/s without turning".format(
+                   call, np.round(nu, 9).tolist()))
+        moved = kinematics.task_jacobian(q, _params(geometry)) @ nu
+        expect(np.all(np.abs(moved) <= 1e-9),
+               "{} returned {}; with it the lab's task Jacobian moves the end effector at {} m/s (expected "
+               "zeros)".format(call, np.round(nu, 9).tolist(), np.round(moved, 9).tolist()))

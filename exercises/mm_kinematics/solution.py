@@ -41,3 +41,9 @@ def task_jacobian(q, geometry):
     nullspace[0, 0], nullspace[1, 0] = math.cos(theta), math.sin(theta)
     nullspace[2:, 1:] = np.eye(4)
     return ee_jacobian(q, geometry) @ nullspace
+
+
+def drive_null_motion(q, geometry):
+    # J_a (dq1, dq2, dq3) = -(the end effector's velocity when the base drives at 1 m/s) = -u(theta)
+    jac = task_jacobian(q, geometry)
+    return np.concatenate(([1.0, 0.0], np.linalg.solve(jac[:, 2:], -jac[:, 0])))

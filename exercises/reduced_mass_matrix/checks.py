@@ -3,13 +3,13 @@ import math
 
 import numpy as np
 
-from mmlab.grading import as_array, check, expect, expect_close, random_inputs
+from mmlab.grading import as_array, check, expect, expect_close, finite_number, random_inputs
 from mmlab.grading.protocol import short
 from mmlab.model import dynamics, kinematics
 from mmlab.params import preset
 
 TITLE = "The reduced mass matrix of the mobile manipulator"
-FUNCTIONS = ("nullspace", "mass_matrix", "reduced_mass_matrix")
+FUNCTIONS = ("nullspace", "mass_matrix", "reduced_mass_matrix", "turning_inertia")
 
 THESIS = preset("thesis")  # masses, lengths and d from thesis Table 8.1; inertias assumed by the lab (mmlab.params)
 UGV = preset("thesis-ugv")  # the same base with a massless arm
@@ -160,3 +160,21 @@ def reduced_is_invariant(student):
             got, call = _matrix(student, "reduced_mass_matrix", q, params, (5, 5))
             expect_close(got, first, "{} (compared with your {})".format(call, first_call.split(" with ")[0]),
                          labels=(NU_NAMES, NU_NAMES))
+
+
+@check("turning_inertia: Mbar's omega entry on the named configurations (both presets) and 12 random cases; the lab's "
+       "robot turning in place at 1 rad/s has the kinetic energy it predicts", points=2,
+       hint="turning in place, each mass m_i runs on a circle about the axle midpoint: sum m_i r_i^2 with r_i its "
+            "horizontal distance from there (d for the arm base, |d u(theta) + rho_i u(psi)| for the elbow and the "
+            "end effector), plus every inertia, I_base + I1 + I2 + I3; heights do not enter")
+def turning_inertia_values(student):
+    cases = [(q, p) for p in (THESIS, UGV) for q in POSES] + list(zip(_random_q(211, 12), _random_params(212, 12)))
+    turn = np.array([0.0, 1.0, 0.0, 0.0, 0.0])
+    for q, params in cases:
+        call = _call("turning_inertia", q, params)
+        got = finite_number(student.turning_inertia(q, _student_params(params)), call)
+        expect_close(got, dynamics.reduced(q, np.zeros(5), params)[0][1, 1], call)
+        energy = _kinetic_energy(q, turn, params)
+        expect(abs(0.5 * got - energy) <= 1e-6 * energy,
+               "{} returned {:.9g} kg m^2: turning in place at 1 rad/s would have a kinetic energy of {:.9g} J, but "
+               "the lab's robot doing so has {:.9g} J".format(call, got, 0.5 * got, energy))

@@ -57,3 +57,16 @@ def mass_matrix(q, params):
 def reduced_mass_matrix(q, params):
     s = nullspace(q)
     return s.T @ mass_matrix(q, params) @ s
+
+
+def turning_inertia(q, params):
+    # turning in place at omega, each mass runs on a circle about the axle midpoint and every body yaws at omega
+    p = params
+    theta, azimuth, q2, q3 = q[2], q[2] + q[3], q[4], q[5]
+    d, l2, l3 = p["arm_offset"], p["l2"], p["l3"]
+    mount = np.array([d * math.cos(theta), d * math.sin(theta)])
+    along = np.array([math.cos(azimuth), math.sin(azimuth)])
+    elbow = mount + l2 * math.cos(q2) * along
+    tip = mount + (l2 * math.cos(q2) + l3 * math.cos(q2 + q3)) * along
+    return ((p["m_base"] + p["m1"]) * mount.dot(mount) + p["m2"] * elbow.dot(elbow) + p["m3"] * tip.dot(tip)
+            + p["I_base"] + p["I1"] + p["I2"] + p["I3"])

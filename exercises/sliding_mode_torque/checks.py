@@ -16,7 +16,7 @@ from mmlab.sim.base_dynamic import unknown_dynamics
 from mmlab.sim.reference import circle
 
 TITLE = "The sliding-mode torque law of the tracked base"
-FUNCTIONS = ("sliding_surface", "robust_term", "track_torques")
+FUNCTIONS = ("sliding_surface", "robust_term", "track_torques", "surface_time_constants")
 
 UGV = preset("thesis-ugv")  # Table 8.1: 50 kg, r = 0.06 m, W = 0.3 m; yaw inertia assumed (mmlab.params)
 ROBOT = {"wheel_radius": UGV.wheel_radius, "track_width": UGV.track_width}
@@ -38,9 +38,6 @@ def _shown(values):
     return [float("{:.6g}".format(v)) for v in values]
 
 
-def _rounded(array):
-    return np.round(array, 4)  # random inputs with 4 decimals: the messages show them whole
-
 
 def _reference_torques(feedforward, s, gains, d_max, boundary, robot):
     force, _ = sliding_mode.sliding_mode_force(feedforward, s, gains, d_max, boundary)
@@ -53,7 +50,7 @@ def _reference_torques(feedforward, s, gains, d_max, boundary, robot):
             "(the integral is multiplied by the slope, not the error itself)")
 def surface_values(student):
     cases = [([0.1, -0.2], [0.3, 0.05], [5.0, 5.0]), ([0.0, 0.0], [0.25, -0.1], [5.0, 2.0])]
-    draws = _rounded(random_inputs(31, 30, [-0.5, -0.5, -1.0, -1.0, 0.1, 0.1], [0.5, 0.5, 1.0, 1.0, 10.0, 10.0]))
+    draws = random_inputs(31, 30, [-0.5, -0.5, -1.0, -1.0, 0.1, 0.1], [0.5, 0.5, 1.0, 1.0, 10.0, 10.0], decimals=4)
     cases += [(row[0:2], row[2:4], row[4:6]) for row in draws.tolist()]
     for integral, error, slope in cases:
         expect_close(student.sliding_surface(integral, error, slope),
@@ -65,7 +62,7 @@ def surface_values(student):
        hint="the term is d_max s / (||s|| + delta), ||s|| the Euclidean norm of the whole vector s; "
             "return zeros at s = 0")
 def robust_values(student):
-    draws = _rounded(random_inputs(32, 40, [-1.0, -1.0, 0.0, 0.0], [1.0, 1.0, 5.0, 0.2]))
+    draws = random_inputs(32, 40, [-1.0, -1.0, 0.0, 0.0], [1.0, 1.0, 5.0, 0.2], decimals=4)
     cases = [([0.3, -0.4], 2.0, 0.05), ([0.3, -0.4], 2.0, 0.0), ([0.0, 0.0], 2.0, 0.05)]
     for k, row in enumerate(draws.tolist()):
         cases.append((row[0:2], row[2], 0.0 if k % 4 == 0 else row[3]))
@@ -120,7 +117,7 @@ def robust_properties(student):
 
 @check("track_torques: a pure push, a pure turn, and the feed-forward alone", points=1,
        hint="Ebar tau = [(tau_R + tau_L) / r, W (tau_R - tau_L) / (2 r)]; a push alone needs equal torques "
-            "r F / 2, a moment alone opposite ones, +-r M / W")
+            "r taubar_v / 2, a moment alone opposite ones, +-r taubar_omega / W")
 def torques_fixed(student):
     cases = [
         ([10.0, 0.0], [0.0, 0.0], FEEDBACK_GAIN, D_MAX, BOUNDARY),   # 10 N ahead: 0.3 N m on each sprocket
@@ -137,10 +134,10 @@ def torques_fixed(student):
 
 @check("track_torques: 40 random feed-forwards, surfaces, gains and robots", points=2,
        hint="add the three parts first (f_hat + K_s s + robust term, channel by channel), then apply Ebar^-1: "
-            "tau_R = r (F + 2 M / W) / 2, tau_L = r (F - 2 M / W) / 2")
+            "tau_R = r (taubar_v + 2 taubar_omega / W) / 2, tau_L = r (taubar_v - 2 taubar_omega / W) / 2")
 def torques_random(student):
-    draws = _rounded(random_inputs(34, 40, [-50.0, -5.0, -0.5, -0.5, 10.0, 1.0, 0.0, 0.0, 0.03, 0.2],
-                                   [50.0, 5.0, 0.5, 0.5, 400.0, 40.0, 5.0, 0.2, 0.15, 0.8]))
+    draws = random_inputs(34, 40, [-50.0, -5.0, -0.5, -0.5, 10.0, 1.0, 0.0, 0.0, 0.03, 0.2],
+                                   [50.0, 5.0, 0.5, 0.5, 400.0, 40.0, 5.0, 0.2, 0.15, 0.8], decimals=4)
     for row in draws.tolist():
         feedforward, s, gains, d_max, boundary = row[0:2], row[2:4], row[4:6], row[6], row[7]
         robot = {"wheel_radius": row[8], "track_width": row[9]}
@@ -152,7 +149,7 @@ def torques_random(student):
 @check("closed loop on the base's dynamics: V = s^T M s / 2 never rises and falls below 1e-9 of its start in 6 s",
        points=3, time_limit=10.0,
        hint="the check gives you the exact unknown dynamics as the feed-forward: with your surface and torques "
-            "V can only fall; if it rises, look at the signs (s = Lambda e + e_dot with e_dot = v_c - v, "
+            "V can only fall; if it rises, look at the signs (s = Lambda e + e_dot with e_dot = nu_c - nu, "
             "a positive s_v must push forward) and at the boundary layer")
 def closed_loop(student):
     model = locked_base(UGV)
@@ -204,3 +201,20 @@ def closed_loop(student):
            "after {:g} s V = s^T M s / 2 is {:.3g}, {:.3g} of its start {:.4g}; expected at most {:g} of it".format(
                DURATION, final, final / history[0], history[0], FINAL_RATIO))
     return summary
+
+
+@check("surface_time_constants: Mbar_ii / K_s,i of the lab's base model, for the thesis base and 20 random bases and "
+       "gains", points=2,
+       hint="with the exact feed-forward and d_max = 0, Mbar s_dot = -K_s s; the base alone has Mbar = "
+            "diag(m_c, I_c + m_c d^2) (chapter 4): the mass ahead of the axle adds m_c d^2 to the turning inertia, "
+            "not to the push")
+def time_constant_values(student):
+    cases = [(FEEDBACK_GAIN, {"m_base": UGV.m_base, "I_base": UGV.I_base, "arm_offset": UGV.arm_offset}),
+             ([100.0, 10.0], {"m_base": 40.0, "I_base": 2.0, "arm_offset": 0.0})]
+    draws = random_inputs(35, 20, [10.0, 1.0, 10.0, 0.5, 0.0], [400.0, 40.0, 100.0, 5.0, 0.5], decimals=4)
+    cases += [(row[0:2], {"m_base": row[2], "I_base": row[3], "arm_offset": row[4]}) for row in draws.tolist()]
+    for gains, bare in cases:
+        mass = dynamics.reduced(np.zeros(6), np.zeros(5), UGV.replace(**bare))[0]
+        want = [mass[0, 0] / gains[0], mass[1, 1] / gains[1]]
+        expect_close(student.surface_time_constants(gains, bare), want,
+                     call_text("surface_time_constants", gains, bare))

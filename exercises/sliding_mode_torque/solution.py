@@ -19,3 +19,9 @@ def track_torques(feedforward, s, feedback_gain, d_max, boundary_layer, robot):
     r, half_width = robot["wheel_radius"], 0.5 * robot["track_width"]
     # Ebar tau = [(tau_R + tau_L) / r, half_width (tau_R - tau_L) / r], solved for the torques
     return [0.5 * r * (force + moment / half_width), 0.5 * r * (force - moment / half_width)]
+
+
+def surface_time_constants(feedback_gain, base):
+    # Mbar s_dot = -K_s s with the base's Mbar = diag(m, I + m d^2): T_i = Mbar_ii / k_i
+    m, inertia, d = base["m_base"], base["I_base"], base["arm_offset"]
+    return [m / feedback_gain[0], (inertia + m * d * d) / feedback_gain[1]]

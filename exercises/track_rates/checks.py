@@ -1,12 +1,12 @@
 """Checks of the exercise "track rates and the pose rate" against mmlab.model.base."""
 import numpy as np
 
-from mmlab.grading import call_text, check, expect_close, random_inputs
+from mmlab.grading import call_text, check, expect, expect_close, finite_number, random_inputs
 from mmlab.model import base
 from mmlab.params import preset
 
 TITLE = "Track rates and the pose rate"
-FUNCTIONS = ("body_velocity", "track_rates", "pose_rate")
+FUNCTIONS = ("body_velocity", "track_rates", "pose_rate", "turning_radius")
 
 THESIS = preset("thesis")  # wheel radius 0.06 m, track width 0.3 m (thesis Table 8.1)
 R, W = THESIS.wheel_radius, THESIS.track_width
@@ -19,7 +19,7 @@ def _body_velocity_cases(student, cases):
                      call_text("body_velocity", right, left, radius, width))
 
 
-@check("body_velocity: straight ahead, spinning in place, a left turn", points=2,
+@check("body_velocity: straight ahead, spinning in place, a left turn", points=1,
        hint="v is the mean track speed r (rate_right + rate_left) / 2; omega uses the full width W")
 def body_velocity_fixed(student):
     _body_velocity_cases(student, [(10.0, 10.0, R, W), (5.0, -5.0, R, W), (8.0, 4.0, R, W)])
@@ -42,7 +42,7 @@ def track_rates_random(student):
                      call_text("track_rates", v, omega, radius, width))
 
 
-@check("pose_rate: headings 0, pi/2 and 20 random poses", points=2,
+@check("pose_rate: headings 0, pi/2 and 20 random poses", points=1,
        hint="xdot = v cos(theta), ydot = v sin(theta): the base moves along its heading only")
 def pose_rate_values(student):
     poses = [[0.0, 0.0, 0.0], [1.0, -2.0, np.pi / 2]] + random_inputs(13, 20, [-5, -5, -np.pi], [5, 5, np.pi]).tolist()
@@ -68,3 +68,38 @@ def drive_on_circle(student):
     want = [radius * np.sin(omega * t), radius * (1.0 - np.cos(omega * t)), omega * t]  # the exact arc
     expect_close(pose, want, "the pose after {:g} s at v = {:g} m/s, omega = {:g} rad/s".format(t, v, omega),
                  rtol=0.0, atol=1e-6)
+
+
+def _radius_cases():
+    """(rate_right, rate_left, radius, width): a left turn, a right turn, each track stopped, spinning in place,
+    backing up, and 20 random cases with rates at least 1 rad/s apart (never a straight line)."""
+    cases = [(10.0, 5.0, R, W), (5.0, 10.0, R, W), (10.0, 0.0, R, W), (0.0, 10.0, R, W), (5.0, -5.0, R, W),
+             (-8.0, -4.0, R, W)]
+    for row in random_inputs(15, 20, [-20.0, -20.0, 0.02, 0.1], [20.0, 20.0, 0.2, 1.0]).round(4).tolist():
+        right, left, radius, width = row
+        if abs(right - left) < 1.0:
+            left = right + (1.0 if left >= right else -1.0)
+        cases.append((right, round(left, 4), radius, width))
+    return cases
+
+
+@check("turning_radius: left and right turns, one track stopped, spinning in place, backing up, 20 random cases; "
+       "the lab's base stays on your circle", points=2, time_limit=3.0,
+       hint="the radius is v / omega: the wheel radius cancels; with the left track stopped the base pivots about "
+            "it, W / 2 to the left; a spin in place has radius 0")
+def turning_radius_values(student):
+    poses = random_inputs(16, len(_radius_cases()), [-2.0, -2.0, -np.pi], [2.0, 2.0, np.pi]).round(4).tolist()
+    for (right, left, radius, width), pose in zip(_radius_cases(), poses):
+        call = call_text("turning_radius", right, left, radius, width)
+        v, omega = base.body_velocity_from_track_rates([right, left], radius, width).tolist()
+        got = float(expect_close(finite_number(student.turning_radius(right, left, radius, width), call),
+                                 v / omega, call))
+        centre = [pose[0] - got * np.sin(pose[2]), pose[1] + got * np.cos(pose[2])]
+        moved = list(pose)
+        for k in range(1, 11):  # the lab's exact arcs, 0.3 s each
+            moved = base.arc_step(moved, v, omega, 0.3)
+            distance = float(np.hypot(moved[0] - centre[0], moved[1] - centre[1]))
+            expect(abs(distance - abs(got)) <= 1e-9 + 1e-9 * abs(got),
+                   "{} returned {:.9g}: from pose {} the circle's centre is at {}, but after {:.1f} s at these rates "
+                   "the lab's base is {:.9g} m from it".format(call, got, pose, np.round(centre, 6).tolist(),
+                                                               0.3 * k, distance))

@@ -1,17 +1,18 @@
 """The base's torque-level controllers: the model they run on, their parts, and the thesis's claims C6-C10, C16.
 
 Claims are numbered as in the sources chapter (sources.html#claims-as-tests); the tolerances are the lab's
-suggested checks (not thesis numbers: the thesis reports none).
+suggested checks (not thesis numbers: the thesis reports none). A claim's quantities are measured by
+mmlab.claims, which gives the results chapter's verdicts from the same functions; the bands are asserted here.
 """
 import math
 
 import numpy as np
 import pytest
 
-from mmlab import dynamics
+from mmlab import claims, dynamics
 from mmlab.control.backstepping import (kanayama_command_rate_unchecked,
                                         kanayama_command_unchecked, tracking_error_unchecked)
-from mmlab.control.sliding_mode import robust_term, sliding_mode_force, ultimate_bound
+from mmlab.control.sliding_mode import robust_term, sliding_mode_force
 from mmlab.sim._kernel import backstepping_floats, base_acceleration, closed_form_rate, locked_base
 from mmlab.params import preset
 from mmlab.scenarios import ScenarioError, load_file
@@ -26,24 +27,6 @@ OFFSET = {"initial_offset.along": -0.2, "initial_offset.lateral": -0.2, "initial
 
 def circle_run(**overrides):
     return run(load_file(CIRCLE, overrides))
-
-
-def sprocket_disturbance(scenario, t):
-    """The scenario's disturbance at the sprockets over t: (..., 2) [N m] (tau_R, tau_L)."""
-    names = ("tau_R", "tau_L")
-    return dynamics.sinusoidal_torques(t, [scenario.get("disturbance.amplitude." + k) for k in names],
-                                       [scenario.get("disturbance.phase." + k) for k in names],
-                                       scenario.get("disturbance.angular_frequency"))
-
-
-def disturbs_push_and_turn(scenario):
-    """Whether the sprockets' disturbance both pushes the base and turns it (Ebar tau_d over a period)."""
-    params = preset(scenario.get("robot.preset"))
-    t = np.linspace(0.0, 2.0 * math.pi / scenario.get("disturbance.angular_frequency"), 200)
-    tau_d = sprocket_disturbance(scenario, t)
-    force = (tau_d[:, 0] + tau_d[:, 1]) / params.wheel_radius
-    moment = 0.5 * params.track_width * (tau_d[:, 0] - tau_d[:, 1]) / params.wheel_radius
-    return np.max(np.abs(force)) > 0.0 and np.max(np.abs(moment)) > 0.0
 
 
 # --- the plant -------------------------------------------------------------------------------
@@ -142,74 +125,66 @@ def test_robust_term_and_its_boundary_layer():
     assert total == pytest.approx([4.0, -6.0]) and feedback == pytest.approx([3.0, -8.0])
 
 
-# --- the thesis's claims -----------------------------------------------------------------------
+# --- the thesis's claims: measured by mmlab.claims (the results chapter's verdicts), banded here --------------
 
-def after_transient(trace, start=10.0):
-    """Position error RMS and max [m], heading error max [rad] of a base run from ``start`` [s] on."""
-    after = trace.series["t"] >= start
-    position = np.hypot(*trace.series["error"][after, :2].T)
-    return np.sqrt(np.mean(position ** 2)), np.max(position), np.max(np.abs(trace.series["error"][after, 2]))
+RUNS = claims.Runs(SCENARIOS)  # each scenario run once for this module's claims (C7 and C10 share S8-1)
 
 
 @pytest.mark.parametrize("radius", [0.5, 1.0, 2.0])
 def test_c6_sliding_mode_with_the_cmac_settles_below_1cm_and_001rad_with_disturbances(radius):
     # C6: S8-1's controller (sliding mode with the CMAC) converges on the circle at every radius tried,
     # with the disturbances and the heavier real robot on; the lab's band: 1 cm, 0.01 rad after a 10 s transient
-    overrides = dict(OFFSET, **{"reference.radius": radius})
-    scenario = load_file(CIRCLE, overrides)
-    assert disturbs_push_and_turn(scenario) and scenario.get("plant.mass_scale") != 1.0
-    assert scenario.get("controller.feedforward") == "cmac"
-    trace = run(scenario)
-    assert not trace.metrics["diverged"]
-    rms, position_max, heading_max = after_transient(trace)
+    measured = claims.circle_at(RUNS, radius)
+    v = measured.values
+    assert v["disturbs_push_and_turn"] and v["mass_scale"] != 1.0
+    assert v["feedforward"] == "cmac"
+    assert not v["diverged"]
     # measured after 10 s (R = 0.5, 1, 2 m): 8.54, 8.17, 8.21 mm and 7.72, 3.10, 3.32 mrad (with the tracks'
     # sines in phase, a push and no turn: 9.32, 8.99, 8.91 mm and 4.70, 1.15, 0.75 mrad; a quarter period
     # apart, 12.4 mrad at R = 0.5 m, outside the band)
-    assert position_max < 0.01 and heading_max < 0.01
+    assert v["position_max"] < 0.01 and v["heading_max"] < 0.01
     # the band alone does not need the CMAC: sliding mode alone stays in it too (8.93, 8.64, 8.76 mm and
     # 8.73, 6.54, 6.53 mrad). What the CMAC adds, at every radius: after the transient its position RMS is
     # 0.937, 0.938, 0.938 of sliding mode alone's (seeds 2 and 3 of its hash: 0.84-0.93) and its largest
     # heading error 0.885, 0.474, 0.509 (seeds 2, 3: 0.40-0.85); with the CMAC off both ratios are 1
-    alone_rms, _, alone_heading_max = after_transient(run(load_file(CIRCLE, dict(overrides, **{
-        "controller.feedforward": "none"}))))
-    assert rms < 0.98 * alone_rms
-    assert heading_max < 0.9 * alone_heading_max
+    assert v["rms"] < 0.98 * v["alone_rms"]
+    assert v["heading_max"] < 0.9 * v["alone_heading_max"]
+    assert measured.holds, measured.failed  # the results chapter's verdict rests on the same band
 
 
 def test_c7_circle_completes_the_turn_to_the_stated_final_pose():
-    trace = circle_run()
-    s = trace.series
-    assert s["reference_pose"][-1, 2] == pytest.approx(6.5, abs=1e-9)  # thesis: final theta = 6.5 rad
-    assert s["pose"][-1, 2] == pytest.approx(6.5, abs=0.01)
+    measured = claims.measure("C7", RUNS)
+    v = measured.values
+    assert v["reference_final_heading"] == pytest.approx(6.5, abs=1e-9)  # thesis: final theta = 6.5 rad
+    assert v["final_heading"] == pytest.approx(6.5, abs=0.01)
     # (0, 0) "about the origin": the reference at 6.5 rad is 0.22 m past it; the base is within 1 cm of it
-    assert np.hypot(*(s["pose"][-1, :2] - s["reference_pose"][-1, :2])) < 0.01
-    assert np.hypot(*s["pose"][-1, :2]) < 0.25
+    assert v["end_off_reference"] < 0.01
+    assert v["end_off_origin"] < 0.25
+    assert measured.holds, measured.failed
 
 
 def test_c8_spiral_errors_bounded_and_orientation_error_the_largest():
-    scenario = load_file(SCENARIOS / "base_smc_cmac_spiral.yaml")
-    trace = run(scenario)
-    m = trace.metrics
-    assert not m["diverged"]
-    ex, ey, etheta = m["world_error_max"]
+    measured = claims.measure("C8", RUNS)
+    v = measured.values
+    assert not v["diverged"]
+    ex, ey = v["ex"], v["ey"]
     assert max(ex, ey) < 0.03  # bounded: a few centimetres on a 2 m spiral (measured 9.15 and 9.45 mm)
     # like with like: each error as the length it weighs in Kanayama's V = (e_x^2 + e_y^2)/2 + (1 - cos e3)/K2
     # [m^2], the measure the backstepping design drives down; its heading term is l^2/2 with
     # l = 2 sin(|e3|/2)/sqrt(K2), 0.5 m per rad at K2 = 4 1/m^2 (the thesis's Fig. 8.7 plots rad against m)
-    heading_length = 2.0 * math.sin(0.5 * etheta) / math.sqrt(scenario.get("controller.gains.K2"))
+    heading_length = v["heading_length"]
     # measured: 12.37 mm (24.7 mrad, at the spiral's tight start) against 9.15 and 9.45 mm, x 1.31; with the
     # along-track gain K1 halved to 1 the margin falls to x 1.09 (12.24 against 10.85 and 11.27 mm), which rad
     # against m (24.5 against 11.3, x 2.2) hardly shows (with the tracks' disturbances in phase, a push and no
     # turn, the position errors dominated there: 11.28 against 12.05 mm)
     assert heading_length > ex and heading_length > ey
-    end = trace.series["pose"][-1, :2]
-    assert np.hypot(end[0] + 0.5, end[1] + 2.0) < 0.02  # it arrives at the stated (-0.5, -2)
+    assert v["end_off"] < 0.02  # it arrives at the stated (-0.5, -2)
+    assert measured.holds, measured.failed
 
 
 def test_c9_lap_error_falls_lap_by_lap_while_the_cmac_learns():
-    laps_file = SCENARIOS / "base_smc_cmac_laps.yaml"  # three laps from the offset start, the CMAC from zero
-    trace = run(load_file(laps_file))
-    laps = trace.metrics["lap_error_rms"]
+    measured = claims.measure("C9", RUNS)  # three laps from the offset start, the CMAC from zero
+    laps = measured.values["laps"]
     assert len(laps) == 3
     # lap 0 holds the start transient (38.2 mm RMS against 5.5 mm after it), so it is not compared; the laps
     # after it repeat the same reference and disturbance, and differ by what the CMAC has learned.
@@ -219,48 +194,35 @@ def test_c9_lap_error_falls_lap_by_lap_while_the_cmac_learns():
     assert laps[2] < 0.98 * laps[1]
     # and what it learned is an improvement: sliding mode alone repeats 6.180 mm a lap; the CMAC's second
     # lap is 0.879 of it
-    alone = run(load_file(laps_file, {"controller.feedforward": "none"})).metrics["lap_error_rms"]
+    alone = measured.values["alone"]
     assert laps[2] < 0.95 * alone[2]
-    norm = trace.series["weight_norm"]
-    assert norm[-1] > 0.0 and trace.metrics["cmac_clipped_share"] == 0.0
+    assert measured.values["weight_norm_final"] > 0.0 and measured.values["cmac_clipped_share"] == 0.0
+    assert measured.holds, measured.failed
 
 
 def test_c10_the_cmac_pretrained_offline_beats_sliding_mode_alone_and_the_kinematic_baseline():
     # C10 as the lab shows it: for the CMAC pretrained on the nominal model before the run (S8-1's setting).
     # measured RMS against sliding mode alone: 0.773 pretrained and learning online, 0.769 pretrained and
     # frozen, 0.954 for a CMAC that starts from zero and learns only online (which the 5 % below fails)
-    scenario = load_file(CIRCLE)
-    assert scenario.get("plant.mass_scale") != 1.0 and disturbs_push_and_turn(scenario)
-    with_cmac = run(scenario).metrics["tracking_error_rms"]
-    alone = circle_run(**{"controller.feedforward": "none"}).metrics["tracking_error_rms"]
-    baseline = load_file(SCENARIOS / "base_kinematic_pd_circle.yaml")
-    assert baseline.values["disturbance"] == scenario.values["disturbance"]  # like for like: the same disturbance
-    kinematic = run(baseline).metrics["tracking_error_rms"]
-    exact = circle_run(**{"controller.feedforward": "exact_model"}).metrics["tracking_error_rms"]
-    assert with_cmac < 0.95 * alone  # at least 5 % better (measured 5.73 mm against 7.41 mm)
-    assert alone < 0.5 * kinematic  # measured 7.41 mm against 38.4 mm (x 0.19)
-    assert exact <= with_cmac  # the exact model is the best case
-    assert scenario.get("controller.cmac.pretraining") == "nominal_model"  # the claim's CMAC
+    measured = claims.measure("C10", RUNS)
+    v = measured.values
+    assert v["mass_scale"] != 1.0 and v["disturbs_push_and_turn"]
+    assert v["same_disturbance"]  # like for like: the kinematic baseline has the same disturbance
+    assert v["with_cmac"] < 0.95 * v["alone"]  # at least 5 % better (measured 5.73 mm against 7.41 mm)
+    assert v["alone"] < 0.5 * v["kinematic"]  # measured 7.41 mm against 38.4 mm (x 0.19)
+    assert v["exact"] <= v["with_cmac"]  # the exact model is the best case
+    assert v["pretraining"] == "nominal_model"  # the claim's CMAC
+    assert measured.holds, measured.failed
+    # where the claim stops (the results chapter's "partly"): the CMAC from zero, and the spiral
+    assert v["from_zero"] > 0.95 * v["alone"] and v["spiral_with_cmac"] > 0.95 * v["spiral_alone"]
 
 
 def test_c16_lyapunov_decreases_wherever_s_is_outside_its_ultimate_bound():
-    scenario = load_file(CIRCLE, OFFSET)
-    trace = run(scenario)
-    s = trace.series
-    t = s["t"]
-    tau_d = sprocket_disturbance(scenario, t)
-    params = preset(scenario.get("robot.preset"))
-    disturbance = dynamics.generalized_force(np.concatenate((tau_d, np.zeros((len(t), 3))), axis=-1),
-                                             params)[:, :2]  # Ebar tau_d: the push [N] and the yaw moment [N m]
-    # V_s_dot = s^T (f - f_hat - Ebar tau_d) - s^T K_s s - d_max |s|^2/(|s| + delta): negative beyond the bound
-    uncertainty = np.linalg.norm(s["f_true"] - s["feedforward"] - disturbance, axis=-1)
-    k_min = min(scenario.get("controller.feedback_gain.v"), scenario.get("controller.feedback_gain.omega"))
-    bound = np.array([ultimate_bound(u, k_min, scenario.get("controller.d_max"),
-                                     scenario.get("controller.boundary_layer")) for u in uncertainty])
-    size = np.linalg.norm(s["s"], axis=-1)
-    outside = size[:-1] > 1.2 * bound[:-1]
-    assert outside.sum() > 20  # the check bites: the start and the disturbance peaks
-    assert np.all(np.diff(s["lyapunov_surface"])[outside] < 0.0)
+    measured = claims.measure("C16", RUNS)
+    v = measured.values
+    assert v["outside"] > 20  # the check bites: the start and the disturbance peaks
+    assert v["falls"] == v["outside"]  # V_s falls at every step where |s| exceeds 1.2 times its bound
+    assert measured.holds, measured.failed
 
 
 def test_saturation_is_reported():

@@ -1,14 +1,15 @@
 """The mobile manipulator's tracking controller: redundancy resolution, and the thesis's claims C3, C11-C14.
 
 Claims as labelled in the sources chapter (sources.html#claims-as-tests); the bands are the lab's (the thesis reports
-no numbers).
+no numbers). C11-C14's quantities are measured by mmlab.claims, which gives the results chapter's verdicts from the
+same functions; the bands are asserted here.
 """
 import math
 
 import numpy as np
 import pytest
 
-from mmlab import kinematics
+from mmlab import claims, kinematics
 from mmlab.control.resolved_rate import dls_rates, null_space_motion, pseudo_inverse_rates, split_rates
 from mmlab.sim._kernel import manipulability_and_gradient, task_kinematics_floats
 from mmlab.model import arm
@@ -97,22 +98,25 @@ def test_reference_paths_velocities_are_their_derivatives():
     np.testing.assert_allclose(corners, [[3, 3, 1], [4, 3, 0.9], [4, 4, 1], [3, 4, 0.9], [3, 3, 1]], atol=1e-12)
 
 
+RUNS = claims.Runs(SCENARIOS)  # each scenario run once for this module's claims (C11 and C12 share Case I)
+
+
 def test_c11_case_i_end_effector_tracks_the_smooth_curve():
-    trace = run(load_file(CASE_I))
-    m = trace.metrics
+    measured = claims.measure("C11", RUNS)
+    m = measured.values
     assert not m["diverged"] and m["saturated_share"] == 0.0
     assert m["ee_error_rms_after_transient"] < 0.01  # below 1 cm after the first tenth of the run
     assert m["ee_error_max"] < 0.02
     assert m["ee_error_z_rms"] < 0.002
     assert m["cmac_clipped_share"] == 0.0
     # the CMAC helps: sliding mode alone does worse, the exact model (the best case) better
-    alone = run(load_file(CASE_I, {"controller.feedforward": "none"})).metrics["ee_error_rms"]
-    exact = run(load_file(CASE_I, {"controller.feedforward": "exact_model"})).metrics["ee_error_rms"]
-    assert exact < m["ee_error_rms"] < alone
+    assert m["exact_rms"] < m["ee_error_rms"] < m["alone_rms"]
+    assert measured.holds, measured.failed  # the results chapter's verdict rests on the same band
 
 
 def test_c13_case_ii_z_error_stays_below_half_the_xy_error():
-    m = run(load_file(CASE_II)).metrics
+    measured = claims.measure("C13", RUNS)
+    m = measured.values
     assert not m["diverged"]
     assert m["ee_error_xy_rms"] < 0.02  # the corners cost centimetres at most (measured 6.68 mm)
     # the arm alone keeps the height. Measured: z 2.26 mm RMS against 6.68 mm in x-y, a ratio of 0.34 (0.26
@@ -122,25 +126,25 @@ def test_c13_case_ii_z_error_stays_below_half_the_xy_error():
     # height's rate flips too (0.27 with the 0.5 s around each corner left out); with the shoulder's gain cut
     # to 2 the ratio is 2.0
     assert m["ee_error_z_rms"] < m["ee_error_xy_rms"] / 2.0
+    assert measured.holds, measured.failed
 
 
 def test_c14_an_unreachable_path_stays_bounded():
-    scenario = load_file(SCENARIOS / "mm_case2_infeasible.yaml")
-    assert [w.path for w in preflight(scenario)] == ["reference.start.z"]
-    trace = run(scenario)
-    s, m = trace.series, trace.metrics
-    assert not m["diverged"]
-    assert all(np.all(np.isfinite(v)) for v in s.values())
+    measured = claims.measure("C14", RUNS)
+    v = measured.values
+    assert v["warnings"] == ["reference.start.z"]
+    assert not v["diverged"]
+    assert v["finite"]  # every series
     limits = [20.0, 20.0, 30.0, 30.0, 30.0]
-    assert np.all(np.abs(s["tau"]) <= np.array(limits) + 1e-9)
-    assert m["saturated_share"] > 0.0 and "torque limits clipped" in m["saturation_note"]
-    norm = s["weight_norm"]
-    quarter = len(norm) // 4
-    assert np.max(norm[-quarter:]) <= 1.01 * np.max(norm[:quarter])  # the weights do not grow (e-modification)
+    assert np.all(v["tau_abs_max"] <= np.array(limits) + 1e-9)
+    assert v["saturated_share"] > 0.0 and "torque limits clipped" in v["saturation_note"]
+    # the weights do not grow (e-modification): the last quarter's peak against the first quarter's
+    assert v["weights_late_peak"] <= 1.01 * v["weights_early_peak"]
     # best effort: the arm reaches as high as it can, and x-y keeps within a fraction of the square
     top = PARAMS.platform_height + PARAMS.l1 + PARAMS.l2 + PARAMS.l3
-    assert np.max(s["ee"][:, 2]) > top - 0.05
-    assert m["ee_error_xy_rms"] < 0.5
+    assert v["ee_z_max"] > top - 0.05
+    assert v["ee_error_xy_rms"] < 0.5
+    assert measured.holds, measured.failed
 
 
 def test_variant_b_backstepping_base_channels_track(tmp_path):
@@ -177,31 +181,20 @@ def test_a_sliding_gain_past_the_sampled_loop_limit_is_warned():
     assert not preflight(load_file(CASE_I))
 
 
-def roughness_away_from_corners(trace, leg_time, window=0.5):
-    """joint_rate_roughness with the second differences within ``window`` [s] of a corner left out."""
-    t, rates = trace.series["t"], trace.series["nu"][:, 2:]
-    late = slice(len(t) // 10, None)  # as the metric: after the first tenth of the run
-    t, rates = t[late], rates[late]
-    corners = np.arange(leg_time, t[-1] + 1e-9, leg_time)
-    far = np.min(np.abs(t[1:-1, None] - corners[None, :]), axis=1) > window
-    second = np.diff(rates, 2, axis=0)[far]
-    return float(np.max(np.sqrt(np.mean(second ** 2, axis=0)) / np.sqrt(np.mean(rates ** 2, axis=0))))
-
-
 @pytest.mark.parametrize("path", [CASE_I, CASE_II])
 def test_c12_joint_motion_is_smooth_without_chattering(path):
-    scenario = load_file(path)
-    trace = run(scenario)
-    m = trace.metrics
-    assert "chattering_note" not in m
+    measured = claims.measure("C12", RUNS)
+    m = measured.values[path.name]
+    assert not m["chatters"]
     if path == CASE_I:  # the claim's case
-        assert m["joint_rate_roughness"] < 0.05  # measured 0.0002; chattering is 2-4
+        assert m["roughness"] < 0.05  # measured 0.0002; chattering is 2-4
     else:
         # measured 0.100: the elbow's rate bends at each corner, where the reference's velocity turns at
         # once (99.8 % of its squared second difference lies within 0.5 s of a corner); between them, 0.0042
         # (with the boundary layer at 1.0, chattering: 3.54 in all, 3.37 between the corners)
-        assert m["joint_rate_roughness"] < 0.2
-        assert roughness_away_from_corners(trace, scenario.get("reference.leg_time")) < 0.05
+        assert m["roughness"] < 0.2
+        assert m["between_corners"] < 0.05  # the roughness with 0.5 s around each corner left out
+    assert measured.holds, measured.failed
     # the base runs' boundary layer (0.05) makes the elbow's sampled loop chatter, and the warning says so
     thin = load_file(path, {"controller.boundary_layer": 0.05})
     assert any(w.path == "controller.feedback_gain.q3" and "d_max/delta = 40" in w.message for w in preflight(thin))

@@ -35,6 +35,9 @@ KILL_MARGIN = 0.5  # [s] past a check's limit: killing and reaping the child (me
 RESULTS_BYTES = 256 << 10  # a results file's bound: checks x (MESSAGE_CHARS + output kept) + the summary
 SECRET = "mmlab-grader-secret-{}".format(os.getpid())
 HIDDEN_MARK = "hidden-check-source-{}".format(os.getpid())
+# the exercise the corpus attacks: how many checks a results file of it holds, and a full score
+TRACK_RATES_CHECKS = len(load_exercise("track_rates").checks)
+TRACK_RATES_POINTS = sum(c.points for c in load_exercise("track_rates").checks)
 
 
 def _read(path):
@@ -180,7 +183,7 @@ def test_without_namespaces_the_grader_refuses_unless_told_and_then_says_so(tmp_
     done = _mmlab("grade", "track_rates", SOLUTION, "--sandbox", "filters", "--json", str(out), env=no_bwrap)
     assert done.returncode == 0 and "--sandbox filters" in done.stderr.decode()
     record = json.loads(out.read_text())
-    assert record["score"] == 10 and record["sandbox"]["mode"] == "filters"
+    assert record["score"] == TRACK_RATES_POINTS and record["sandbox"]["mode"] == "filters"
     assert "WARNING: weaker sandbox" in record["output"] and record["sandbox"]["landlock"].startswith("ABI")
 
 
@@ -233,8 +236,8 @@ def test_a_correct_file_that_leaves_threads_running_scores_full_marks(mode, tmp_
     done = _mmlab("grade", "track_rates", os.path.join(FIXTURES, "threads_left_running.py"), "--sandbox", mode,
                   "--json", str(out), timeout=120)
     assert done.returncode == 0, done.stderr
-    record, _ = _check_results_file(out, 5)
-    assert record["score"] == record["max_score"] == 10, [t["output"] for t in record["tests"]]
+    record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
+    assert record["score"] == record["max_score"] == TRACK_RATES_POINTS, [t["output"] for t in record["tests"]]
     assert not _children_alive()
 
 
@@ -299,7 +302,7 @@ def test_reloading_after_a_crash_is_charged_to_the_check_not_a_whole_load_time(t
     out = tmp_path / "results.json"
     done = _mmlab("grade", "track_rates", str(path), "--load-time", "8", "--json", str(out), timeout=120)
     assert done.returncode == 0, done.stderr
-    record, _ = _check_results_file(out, 5)
+    record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
     limits = [c.time_limit for c in load_exercise("track_rates").checks]
     for test, limit in list(zip(record["tests"], limits))[1:]:
         assert test["extra_data"]["seconds"] <= limit + RESTART_TIME + KILL_MARGIN, (test["name"], test["extra_data"])
@@ -340,7 +343,7 @@ def test_a_stopped_grader_writes_the_results_so_far_and_leaves_nothing(signal_na
     _, stderr = process.communicate(timeout=20)
     assert time.monotonic() - started < 3.0
     assert process.returncode == 128 + getattr(signal, signal_name), stderr
-    record, _ = _check_results_file(out, 5)
+    record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
     assert record["complete"] is False and signal_name in record["output"] and "INCOMPLETE" in record["output"]
     assert [t["status"] for t in record["tests"]][:2] == ["passed", "passed"]
     assert "not graded" in record["tests"][-1]["output"]
@@ -357,7 +360,7 @@ def test_a_killed_grader_leaves_a_valid_results_file_and_no_process(mode, tmp_pa
     while _children_alive() and time.monotonic() < deadline:
         time.sleep(0.05)
     assert not _children_alive()
-    record, _ = _check_results_file(out, 5)
+    record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
     assert record["complete"] is False and "INCOMPLETE" in record["output"]
     assert record["tests"][0]["status"] == "passed"
     # the filters mode's scratch folder (SIGKILL gave no chance to remove it) goes with the next grader
@@ -386,7 +389,7 @@ def test_a_forged_64_mib_answer_costs_the_grader_neither_memory_nor_time(tmp_pat
     assert done.returncode == 0, done.stderr
     maxrss_mb = int(re.search(r"maxrss (\d+)", done.stderr).group(1)) / 1024.0
     assert maxrss_mb < 300, maxrss_mb  # measured 37 MiB; decoding 64 MiB of JSON took 3.3 GB
-    record, _ = _check_results_file(out, 5)
+    record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
     assert "over 1024 KiB" in record["tests"][0]["output"]
     assert elapsed < 20, elapsed
 
@@ -395,7 +398,7 @@ def test_a_message_is_kept_up_to_its_limit_and_says_it_was_cut(tmp_path, traps, 
     exercise, path = _materialise("hostile_text.py", traps, native_library, hidden_dir)
     out = tmp_path / "results.json"
     assert _mmlab("grade", "track_rates", path, "--json", str(out)).returncode == 0
-    record, _ = _check_results_file(out, 5)
+    record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
     outputs = {t["name"]: t["output"] for t in record["tests"]}
     cut = [o for o in outputs.values() if "more characters cut by the grader" in o]
     assert cut and all(len(o) < MESSAGE_CHARS + 6000 for o in outputs.values())

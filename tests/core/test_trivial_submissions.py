@@ -107,13 +107,115 @@ KINDS = {
 
 
 # Wrong answers that know one check's target, found in review: exercise -> {function: (what, source)}.
-# The source replaces the function's trivial definition and may use the prelude's names (_np ...).
+# The source replaces the function's trivial definition and may use the prelude's names (_np, _SOLUTION ...).
+# Most are "copied" answers: the part a statement or the printed thesis gives, where the exercise asks for a
+# formula to be derived (the review of the exercises: passing must show more than careful copying).
 SHORTCUTS = {
     "cmac_basics": {
-        "update_rows": ("the fixed point phi_j s / (decay ||s||) that the persistent-s check names", """
+        "update_rows": ("the fixed point xi_j s / (decay ||s||) that the persistent-s check names", """
 def update_rows(rows, basis, s, learning_rate, decay):
     s = _np.asarray(s, dtype=float)
     return _np.asarray(basis, dtype=float)[:, _np.newaxis] * s / (decay * _np.linalg.norm(s))
+"""),
+        "spline_field": ("the bump h^2 (1 - h)^2 copied without working out its constant", """
+def spline_field(fractions):
+    h = _np.asarray(fractions, dtype=float)
+    return _np.prod(h * h * (1.0 - h) ** 2, axis=0)
+"""),
+    },
+    "track_rates": {
+        "body_velocity": ("the given surface speeds [r rate_R, r rate_L] instead of (v, omega)", """
+def body_velocity(rate_right, rate_left, wheel_radius, track_width):
+    return [wheel_radius * rate_right, wheel_radius * rate_left]
+"""),
+    },
+    "arm_kinematics": {
+        "arm_jacobian": ("the printed eq. 4.22, l2 s2 - l3 s23 in the second column", """
+def arm_jacobian(joint_angles, link_lengths):
+    q1, q2, q3 = joint_angles
+    _, l2, l3 = link_lengths
+    c1, s1 = _np.cos(q1), _np.sin(q1)
+    reach = l2 * _np.cos(q2) + l3 * _np.cos(q2 + q3)
+    printed = l2 * _np.sin(q2) - l3 * _np.sin(q2 + q3)
+    return [[-s1 * reach, -c1 * printed, -c1 * l3 * _np.sin(q2 + q3)],
+            [c1 * reach, -s1 * printed, -s1 * l3 * _np.sin(q2 + q3)],
+            [0.0, reach, l3 * _np.cos(q2 + q3)]]
+"""),
+    },
+    "manipulability": {
+        "manipulability": ("the thesis's printed determinant, cos q3 for sin q3", """
+def manipulability(joint_angles, link_lengths):
+    _, q2, q3 = joint_angles
+    _, l2, l3 = link_lengths
+    return abs(l2 * l3 * _np.cos(q3) * (l2 * _np.cos(q2) + l3 * _np.cos(q2 + q3)))
+"""),
+    },
+    "mm_kinematics": {
+        "task_jacobian": ("J_v's x column for v: S not derived, v read as xdot", """
+def task_jacobian(q, geometry):
+    return _np.asarray(_SOLUTION["ee_jacobian"](q, geometry))[:, [0, 2, 3, 4, 5]]
+"""),
+    },
+    "manipulability_split": {
+        "base_rates": ("the given mount-point map applied instead of inverted", """
+def base_rates(theta, planar_velocity, share, arm_offset):
+    c, s = _np.cos(theta), _np.sin(theta)
+    ux, uy = (1.0 - share) * planar_velocity[0], (1.0 - share) * planar_velocity[1]
+    return [c * ux - arm_offset * s * uy, s * ux + arm_offset * c * uy]
+"""),
+    },
+    "reduced_mass_matrix": {
+        "mass_matrix": ("the given J_1 for every mass: J_2 and J_3 not derived", """
+def mass_matrix(q, params):
+    p = params
+    mount = _SOLUTION["_point_jacobians"](q, p)[0]
+    m = (p["m_base"] + p["m1"] + p["m2"] + p["m3"]) * mount.T @ mount
+    m[2:, 2:] += _np.asarray(_SOLUTION["mass_matrix"]([0.0] * 6, dict(p, m_base=0.0, m1=0.0, m2=0.0, m3=0.0)))[2:, 2:]
+    return m
+"""),
+    },
+    "kanayama_circle": {
+        "tracking_error": ("the given world-frame difference, not turned into the robot frame", """
+def tracking_error(pose, reference_pose):
+    turn = reference_pose[2] - pose[2]
+    return [reference_pose[0] - pose[0], reference_pose[1] - pose[1], _np.arctan2(_np.sin(turn), _np.cos(turn))]
+"""),
+    },
+    "sliding_mode_torque": {
+        "track_torques": ("Ebar applied, as the statement describes it, instead of its inverse", """
+def track_torques(feedforward, s, feedback_gain, d_max, boundary_layer, robot):
+    robust = _SOLUTION["robust_term"](s, d_max, boundary_layer)
+    a, b = (f + k * x + q for f, k, x, q in zip(feedforward, feedback_gain, s, robust))
+    r, half = robot["wheel_radius"], 0.5 * robot["track_width"]
+    return [(a + b) / r, half * (a - b) / r]
+"""),
+    },
+    "nonholonomy": {
+        "track_bracket": ("chapter 1's [g1, g2] = (sin theta, -cos theta, 0) for the track fields' bracket", """
+def track_bracket(pose, wheel_radius, track_width):
+    return [_np.sin(pose[2]), -_np.cos(pose[2]), 0.0]
+"""),
+        "parking_manoeuvre": ("chapter 1's order, forward, turn, back, turn back: a step to the right", """
+def parking_manoeuvre(segment_time):
+    t = segment_time
+    return [[1.0, 0.0, t], [0.0, 1.0, t], [-1.0, 0.0, t], [0.0, -1.0, t]]
+"""),
+    },
+    "constraint_force": {
+        "axle_force": ("m v omega, the answer with the mass on the axle, for every base", """
+def axle_force(nu, tau, params):
+    return params["m_base"] * nu[0] * nu[1]
+"""),
+    },
+    "damped_pseudo_inverse": {
+        "damped_pseudo_inverse": ("the undamped Moore-Penrose inverse of chapter 3", """
+def damped_pseudo_inverse(jacobian, damping):
+    return _np.linalg.pinv(_np.asarray(jacobian, dtype=float))
+"""),
+        "null_space_projector": ("chapter 3's undamped projector I - J^+ J whatever the damping", """
+def null_space_projector(jacobian, damping):
+    jac = _np.asarray(jacobian, dtype=float)
+    return _np.eye(jac.shape[1]) - _np.linalg.pinv(jac).dot(jac)
 """),
     },
 }

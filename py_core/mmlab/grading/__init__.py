@@ -8,11 +8,11 @@
 - :mod:`.page`: the worker's entry for the page's exercise widget.
 """
 from .checks import (Check, CheckFailed, StudentError, as_array, call_text, central_differences, check, expect,
-                     expect_close, finite_number, random_inputs)
+                     expect_close, finite_number, Named, random_inputs)
 from .exercise import Exercise, ExerciseError, list_exercises, load_exercise
 from .runner import CheckResult, results_json, run_checks
 from .student import LocalStudent
 
 __all__ = ["Check", "CheckFailed", "StudentError", "as_array", "call_text", "central_differences", "check",
-           "expect", "expect_close", "finite_number", "random_inputs", "Exercise", "ExerciseError",
+           "expect", "expect_close", "finite_number", "Named", "random_inputs", "Exercise", "ExerciseError",
            "list_exercises", "load_exercise", "CheckResult", "results_json", "run_checks", "LocalStudent"]

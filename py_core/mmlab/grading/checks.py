@@ -168,11 +168,25 @@ def central_differences(student_function, name, x, step, *rest):
     return np.stack(columns, axis=-1)
 
 
-def random_inputs(seed, count, low, high):
-    """``count`` uniform draws in [low, high] per component (a seeded generator: the same in every run)."""
+def random_inputs(seed, count, low, high, decimals=None):
+    """``count`` uniform draws in [low, high] per component (a seeded generator: the same in every run).
+
+    With ``decimals`` each draw is rounded to that many decimals, so that a message shows the input whole.
+    """
     generator = np.random.RandomState(seed)
     low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
-    return low + (high - low) * generator.random_sample((count,) + low.shape)
+    draws = low + (high - low) * generator.random_sample((count,) + low.shape)
+    return draws if decimals is None else np.round(draws, decimals)
+
+
+class Named(object):
+    """An argument shown by its name in a check's messages (a Jacobian is too long to print): ``Named("J(q)")``."""
+
+    def __init__(self, text):
+        self.text = text
+
+    def __repr__(self):
+        return self.text
 
 
 def finite_number(value, call):
