@@ -154,6 +154,40 @@ function resultsTable(options, out, page, widget) {
     `(<code>python -m mmlab results</code>); the thesis reports no numbers to set beside them.</p></div>`;
 }
 
+// a claim's verdict (mmlab.claims) and the class of its badge
+const VERDICT_CLASS = { reproduced: "reproduced", partly: "partly", "not reproduced": "not-reproduced",
+  "not yet in the lab": "not-yet", "not testable": "not-testable" };
+
+/** Measure the thesis's claims under CPython (`mmlab claims`, which runs their scenarios); run once for the site. */
+function measureClaims(options, out, where) {
+  const file = path.join(out, "data", "claims.json");
+  python(options, ["claims", "--out", file], where);
+  const { claims } = JSON.parse(fs.readFileSync(file, "utf8"));
+  for (const claim of claims) {
+    if (!Object.prototype.hasOwnProperty.call(VERDICT_CLASS, claim.verdict)) {
+      throw new Error(`${where}: claim ${claim.label}: unknown verdict "${claim.verdict}"; known: ${Object.keys(VERDICT_CLASS).join(", ")}`);
+    }
+  }
+  return claims;
+}
+
+/** A claims widget's static HTML: one row per claim, its verdict as a badge beside the value measured. */
+function claimsTable(claims, widget) {
+  const rows = claims.map((c) => {
+    const kind = VERDICT_CLASS[c.verdict];
+    const measured = c.measured ? escapeHtml(c.measured) : '<span class="claims-none">—</span>';
+    const note = c.note ? `<p class="claims-note">${escapeHtml(c.note)}</p>` : "";
+    return `<tr data-claim="${escapeHtml(c.label)}" data-verdict="${kind}"><th scope="row">${escapeHtml(c.label)}</th>` +
+      `<td>${escapeHtml(c.thesis)}</td><td>${escapeHtml(c.test)}</td><td class="claims-measured">${measured}</td>` +
+      `<td class="claims-verdict"><span class="verdict verdict-${kind}">${escapeHtml(c.verdict)}</span>${note}</td></tr>`;
+  }).join("\n");
+  return `<div class="claims-table" id="widget-${escapeHtml(widget.id)}"><table><thead><tr><th scope="col">claim</th>` +
+    `<th scope="col">the thesis says</th><th scope="col">the lab's test</th><th scope="col">measured</th><th scope="col">verdict</th>` +
+    `</tr></thead><tbody>${rows}</tbody></table><p class="results-note">Measured when this site was built, by running the ` +
+    `scenarios of each claim's test (<code>python -m mmlab claims</code>; the tests in <code>tests/core</code> check the same ` +
+    `values).</p></div>`;
+}
+
 /** The exercise folders as the pages need them: `mmlab exercises --json`, run once. */
 function readExercises(options, out) {
   const file = path.join(out, "data", "exercises.all.json");
@@ -237,6 +271,7 @@ export function build(argv = []) {
   const figures = []; // every figure widget, drawn at once after the pages (mmlab figures)
   const chapters = readChapters(md);
   const writtenExercises = new Map();
+  let claims = null; // the thesis's claims, measured at the first claims widget (mmlab claims)
   const bakes = []; // every scenario widget's bake request, run at once after the pages (bakeAll)
   chapters.forEach((chapter, index) => {
     const widgets = [];
@@ -274,13 +309,20 @@ export function build(argv = []) {
         log(`measured ${chapter.file} results "${widget.id}" over ${widget.runs.length} runs (${Date.now() - t0} ms)`);
         continue;
       }
+      if (widget.type === "claims") {
+        const measured = claims === null;
+        if (measured) claims = measureClaims(options, options.out, `${chapter.file}:${widget.line}: widget "${widget.id}"`);
+        widget.html = claimsTable(claims, widget);
+        log(`${measured ? "measured" : "reused"} ${chapter.file} claims "${widget.id}": ${claims.length} claims (${Date.now() - t0} ms)`);
+        continue;
+      }
       widget.payload = bakeRequest(options.out, chapter, widget, bakes);
     }
     for (const step of chapter.htmlSteps) {
       step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
         const w = widgets[Number(k)];
         if (w.type === "figure") return w.html;
-        if (w.type === "results" || w.type === "exercise") return w.html + (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
+        if (w.type === "results" || w.type === "exercise" || w.type === "claims") return w.html + (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");
         return `<div class="widget" data-widget="${w.type}" data-payload="${w.payload}" id="widget-${w.id}">` +
           `<p class="widget-loading">Loading the baked run of <code>scenarios/${w.scenario}</code>…</p></div>` +
           (w.caption ? `<p class="widget-caption">${renderInline(md, w.caption, chapter.file, w.line)}</p>` : "");

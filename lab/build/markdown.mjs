@@ -40,6 +40,15 @@
 //   caption: The base seen from above ...
 //   alt: The base at heading theta, its body frame at the axle midpoint ...
 //   ```
+//
+// A claims widget is the table of the thesis's claims C1-C17 with the lab's verdict on each, measured when
+// the site is built (`mmlab claims`, run once for the site):
+//
+//   ```widget
+//   type: claims
+//   id: verdicts
+//   caption: ...        (optional)
+//   ```
 
 import katex from "katex";
 import * as yaml from "js-yaml";
@@ -56,11 +65,13 @@ const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", views: "
 // scenario: one live simulation; results: a table measured by the build over several runs (static);
 // exercise: a statement, an editor and the exercise's public checks run in the page
 // figure: a drawing made by the lab's Python at build time (mmlab figures), numbered, with a caption and alt text
-export const WIDGET_TYPES = ["scenario", "results", "exercise", "figure"];
+// claims: the thesis's claims with the lab's verdicts, measured by the build (mmlab claims; static)
+export const WIDGET_TYPES = ["scenario", "results", "exercise", "figure", "claims"];
 const WIDGET_NEEDS = { scenario: ["type", "id", "scenario"], results: ["type", "id", "runs", "metrics"],
-  exercise: ["type", "id", "exercise"], figure: ["type", "id", "figure", "caption", "alt"] };
+  exercise: ["type", "id", "exercise"], figure: ["type", "id", "figure", "caption", "alt"], claims: ["type", "id"] };
 // the fields a type takes, where it takes fewer than all
-const WIDGET_ONLY = { exercise: ["type", "id", "exercise", "caption"], figure: ["type", "id", "figure", "caption", "alt"] };
+const WIDGET_ONLY = { exercise: ["type", "id", "exercise", "caption"], figure: ["type", "id", "figure", "caption", "alt"],
+  claims: ["type", "id", "caption"] };
 const FRONT_KEYS = { title: "string", order: "number", summary: "string", slug: "string" };
 // an explicit anchor at the end of a heading, `### Title {#id}`, and the form an id must have
 const EXPLICIT_ID = /\s*\{#([^{}\s]*)\}\s*$/;

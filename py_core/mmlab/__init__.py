@@ -11,7 +11,8 @@ Its packages are layers, each importing only from those below it (checked by imp
 * :mod:`mmlab.scenarios` - the scenario file format only: schema, validation, provenance;
 * :mod:`mmlab.sim` - runs: each scenario kind assembled into a plant and a controller and run;
 * :mod:`mmlab.viz` - what a finished run shows: scenes, meshcat commands, page payloads;
-* :mod:`mmlab.cli`, :mod:`mmlab.worker` (the page's entry) and :mod:`mmlab.grading` on top.
+* :mod:`mmlab.cli`, :mod:`mmlab.worker` (the page's entry), :mod:`mmlab.grading` and :mod:`mmlab.claims`
+  (the thesis's claims measured, with a verdict each) on top.
 
 A scenario kind ``K`` has a module named after it in ``scenarios``, ``sim`` and ``viz``.  It runs
 unchanged in CPython and in Pyodide (Python >= 3.8, NumPy >= 1.17).

@@ -18,6 +18,10 @@
       list the exercises (or write what the pages need of them).
   figures [NAME ...] --out DIR | --list
       draw the chapters' figures as SVG files (the site build does).
+  results SPEC.json --out table.json
+      measure a results chapter's table of runs.
+  claims --out claims.json
+      measure the thesis's claims C1-C17 against the lab's tests, with a verdict each (the results chapter).
 
 Exit codes: 0 success (for grade and grade-all: grading completed, whatever the scores),
 2 a scenario, an exercise (or the command line) is invalid,
@@ -78,6 +82,11 @@ def _parser():
     results.add_argument("spec", help='a JSON file: {"runs": [{"label", "scenario", "set"}], "metrics": [...]}')
     results.add_argument("--scenarios", default="scenarios", help="where the scenario files are")
     results.add_argument("--out", required=True)
+
+    claims = commands.add_parser("claims", help="measure the thesis's claims C1-C17 and give each a verdict")
+    claims.add_argument("--scenarios", default="scenarios", help="where the scenario files are")
+    claims.add_argument("--out", required=True, help='write {"claims": [{label, thesis, test, scope, measured, '
+                                                     'verdict, note}]} here')
 
     limits = argparse.ArgumentParser(add_help=False)
     limits.add_argument("--hidden", metavar="DIR", help="hidden checks: DIR/EXERCISE/checks.py (CI only)")
@@ -308,6 +317,18 @@ def cmd_results(args):
     return 0
 
 
+def cmd_claims(args):
+    """Every claim measured, one line per claim on stderr; the table written as JSON."""
+    from . import claims
+
+    def progress(index, total, row, seconds):
+        print("mmlab claims: [{}/{}] {}: {} ({:.0f} ms)".format(index, total, row["label"], row["verdict"],
+                                                                1000 * seconds), file=sys.stderr)
+
+    _write_json(args.out, claims.table(args.scenarios, progress))
+    return 0
+
+
 def _limits(args):
     from .grading.isolation import Confinement
     from .grading.sandbox import Limits
@@ -479,8 +500,8 @@ def cmd_exercises(args):
 
 
 COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
-            "bake-batch": cmd_bake_batch, "results": cmd_results, "figures": cmd_figures, "grade": cmd_grade,
-            "grade-all": cmd_grade_all, "exercises": cmd_exercises}
+            "bake-batch": cmd_bake_batch, "results": cmd_results, "claims": cmd_claims, "figures": cmd_figures,
+            "grade": cmd_grade, "grade-all": cmd_grade_all, "exercises": cmd_exercises}
 
 
 def main(argv=None):

@@ -53,3 +53,17 @@ test("a figure widget needs a known figure, a caption and an alt text that says 
   assert.throws(() => step(block(good.map((l) => (l.startsWith("alt") ? "alt: A base." : l)))), /alt text says what/);
   assert.throws(() => step(block([...good, "scenario: x.yaml"])), /a figure widget takes no "scenario"/);
 });
+
+test("a claims widget takes an id and an optional caption, nothing else", () => {
+  const md = createRenderer();
+  const block = (lines) => "```widget\n" + lines.join("\n") + "\n```\n";
+  const widgets = [];
+  const html = renderStep(md, { markdown: block(["type: claims", "id: verdicts", "caption: The verdicts."]), bodyLine: 10 },
+    "pages/99-test.md", widgets);
+  assert.equal(html.trim(), "@@WIDGET0@@");
+  assert.deepEqual([widgets[0].type, widgets[0].id, widgets[0].caption], ["claims", "verdicts", "The verdicts."]);
+  const step = (body) => renderStep(md, { markdown: body, bodyLine: 10 }, "pages/99-test.md", []);
+  assert.throws(() => step(block(["type: claims"])), /a claims widget needs "id"/);
+  assert.throws(() => step(block(["type: claims", "id: v", "scenario: base_circle.yaml"])),
+    /a claims widget takes no "scenario"; its fields: type, id, caption/);
+});
