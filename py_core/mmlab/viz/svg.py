@@ -18,6 +18,8 @@ MUTED = "#7b8794"
 ACCENT = "#00798c"
 WARM = "#d1495b"
 PURPLE = "#8f2d56"
+GOLD = "#b7791f"
+SOFT = "#f5f7fa"  # a block's fill
 FONT = "system-ui, -apple-system, 'Segoe UI', sans-serif"
 
 
@@ -127,3 +129,85 @@ class Drawing(object):
         parts += self.items
         parts.append("</svg>")
         return "\n".join(parts) + "\n"
+
+
+# --- text with subscripts, blocks of a block diagram, plot axes ----------------------------------
+
+def _segments(words):
+    """Split ``a_{b}c^{d}`` into (text, shift) pieces: shift -1 for a subscript, +1 for a superscript."""
+    pieces, k, plain = [], 0, ""
+    while k < len(words):
+        if words[k] in "_^" and k + 1 < len(words) and words[k + 1] == "{":
+            end = words.index("}", k + 2)
+            if plain:
+                pieces.append((plain, 0))
+                plain = ""
+            pieces.append((words[k + 2:end], -1 if words[k] == "_" else 1))
+            k = end + 1
+        else:
+            plain += words[k]
+            k += 1
+    if plain:
+        pieces.append((plain, 0))
+    return pieces
+
+
+def rich_text(drawing, at, words, color=INK, size=13, anchor="middle", italic=False, offset=(0.0, 0.0), bold=False):
+    """Like :meth:`Drawing.text`, but ``x_{c}`` writes c as a subscript and ``x^{2}`` 2 as a superscript."""
+    x, y = drawing.point(at)
+    style = ' font-style="italic"' if italic else ""
+    style += ' font-weight="600"' if bold else ""
+    parts, level = [], 0.0
+    for text, shift in _segments(words):
+        target = {-1: 0.3 * size, 0: 0.0, 1: -0.4 * size}[shift]
+        small = ' font-size="{:g}"'.format(round(0.72 * size, 1)) if shift else ""
+        parts.append('<tspan dy="{:g}"{}>{}</tspan>'.format(round(target - level, 2), small, escape(text)))
+        level = target
+    drawing.items.append('<text x="{:.2f}" y="{:.2f}" fill="{}" font-size="{}" text-anchor="{}" font-family="{}"{}>{}'
+                         '</text>'.format(x + offset[0], y - offset[1], color, size, anchor, FONT, style,
+                                          "".join(parts)))
+
+
+def block(drawing, centre, size, lines, color=INK, fill=SOFT, dash=None):
+    """A block of a block diagram: a rounded box with one to three centred lines (the first in bold)."""
+    (x0, y1), (x1, y0) = drawing.point((centre[0] - size[0] / 2, centre[1] - size[1] / 2)), \
+        drawing.point((centre[0] + size[0] / 2, centre[1] + size[1] / 2))
+    extra = ' stroke-dasharray="{}"'.format(dash) if dash else ""
+    drawing.items.append('<rect x="{:.2f}" y="{:.2f}" width="{:.2f}" height="{:.2f}" rx="6" fill="{}" stroke="{}" '
+                         'stroke-width="1.5"{} />'.format(x0, y0, x1 - x0, y1 - y0, fill, color, extra))
+    spacing = 17.0 / drawing.scale
+    top = centre[1] + spacing * (len(lines) - 1) / 2.0
+    for k, words in enumerate(lines):
+        rich_text(drawing, (centre[0], top - k * spacing), words, color if k == 0 else INK, 13 if k == 0 else 12,
+                  offset=(0.0, -4.0), bold=(k == 0))
+
+
+class Axes(object):
+    """A plot frame inside a drawing: data (x, y) to drawing units, with ticks and axis labels."""
+
+    def __init__(self, drawing, corner, size, x_range, y_range):
+        self.drawing, self.corner, self.size = drawing, corner, size
+        self.x_range, self.y_range = x_range, y_range
+
+    def to(self, x, y):
+        (x0, x1), (y0, y1) = self.x_range, self.y_range
+        return (self.corner[0] + (x - x0) / (x1 - x0) * self.size[0],
+                self.corner[1] + (y - y0) / (y1 - y0) * self.size[1])
+
+    def frame(self, x_ticks, y_ticks, x_label, y_label, x_format="{:g}", y_format="{:g}"):
+        d = self.drawing
+        (x0, x1), (y0, y1) = self.x_range, self.y_range
+        d.line(self.to(x0, y0), self.to(x1, y0), INK, 1.0)
+        d.line(self.to(x0, y0), self.to(x0, y1), INK, 1.0)
+        tick = 5.0 / d.scale
+        for x in x_ticks:
+            d.line(self.to(x, y0), (self.to(x, y0)[0], self.to(x, y0)[1] - tick), INK, 1.0)
+            d.text(self.to(x, y0), x_format.format(x), MUTED, size=11, offset=(0.0, -18.0))
+        for y in y_ticks:
+            d.line(self.to(x0, y), (self.to(x0, y)[0] - tick, self.to(x0, y)[1]), INK, 1.0)
+            d.text(self.to(x0, y), y_format.format(y), MUTED, size=11, anchor="end", offset=(-8.0, -4.0))
+        rich_text(d, self.to(0.5 * (x0 + x1), y0), x_label, INK, 12, offset=(0.0, -36.0))
+        rich_text(d, self.to(x0, y1), y_label, INK, 12, anchor="start", offset=(-34.0, 14.0))
+
+    def curve(self, xs, ys, color, width=2.0, dash=None):
+        self.drawing.polyline([self.to(x, y) for x, y in zip(xs, ys)], color, width, dash=dash)
