@@ -10,7 +10,7 @@ import math
 def body_velocity(rate_right, rate_left, wheel_radius, track_width):
     """[v, omega] [m/s, rad/s] from the right and left sprocket rates.
 
-    Each track's contact line moves forward at wheel_radius * rate; a point P of the rigid base moves at
+    Each track's contact point moves forward at wheel_radius * rate; a point P of the rigid base moves at
     v u(theta) + omega z x OP (O the axle midpoint).  Solve for v and omega.
     """
     raise NotImplementedError

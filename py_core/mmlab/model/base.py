@@ -1,7 +1,7 @@
 """Kinematics of the tracked base, modelled as a differential drive.
 
-The tracks are treated as rigid wheels of radius ``wheel_radius`` whose
-contact lines are ``track_width`` apart (thesis section 4.2; sources.html#track-width).  The pose is ``q = [x, y, theta]``:
+The tracks are treated as rigid wheels of radius ``wheel_radius``, each touching the ground at one
+point under its sprocket axis, the two ``track_width`` apart (thesis section 4.2; sources.html#track-width).  The pose is ``q = [x, y, theta]``:
 (x, y) the midpoint of the track axle in the world frame (m), theta the
 heading, counter-clockwise from the world x axis (rad).  The body velocity is
 ``nu = [v, omega]``: forward speed (m/s) and yaw rate (rad/s).  Track rates are
@@ -85,6 +85,28 @@ def track_rates_from_body_velocity(body_velocity, wheel_radius, track_width):
     v = body_velocity[..., 0]
     omega = body_velocity[..., 1]
     return stack_last((v + 0.5 * w * omega) / r, (v - 0.5 * w * omega) / r)
+
+
+def turning_radius(rate_right, rate_left, track_width):
+    """The signed radius [m] of the circle the axle midpoint drives at constant sprocket rates [rad/s].
+
+    ``R = v / omega = (W/2) (rate_right + rate_left) / (rate_right - rate_left)``, from
+    :func:`body_velocity_from_track_rates` (the wheel radius cancels).  The circle's centre lies on
+    the axle's line, R to the left of the axle midpoint (to the right for R < 0).  Equal rates drive
+    a straight line: ``inf`` (with the sign of the rates' sum; ``nan`` when both are 0, the base at
+    rest).  Opposite rates spin the base in place: 0.
+
+        >>> turning_radius(6.0, 4.0, 0.3)      # (0.15 m) (10 / 2): 0.75 m to the left
+        0.75
+        >>> turning_radius(4.0, 6.0, 0.3), turning_radius(5.0, -5.0, 0.3), turning_radius(5.0, 5.0, 0.3)
+        (-0.75, 0.0, inf)
+    """
+    right, left = float(rate_right), float(rate_left)
+    w = check_positive(track_width, "track_width")
+    total, difference = right + left, right - left
+    if difference == 0.0:
+        return math.copysign(math.inf, total) if total != 0.0 else math.nan
+    return 0.5 * w * total / difference
 
 
 def base_constraint_matrix(pose):

@@ -49,7 +49,7 @@ SCHEMA = Section(dict(header(
         "start": vector3("Where the reference starts", "reference start", -100.0, 100.0),
         "forward_speed": Quantity("m/s", "Smooth curve: speed along x.", -1.4, 1.4, label="forward speed", step=0.01),
         "sway": Quantity("m", "Smooth curve: amplitude of the sideways sway.", 0.0, 2.0, label="sway", step=0.01),
-        "dip": Quantity("m", "Smooth curve: depth of the dip in z.", -1.0, 1.0, label="dip", step=0.01),
+        "dip": Quantity("m", "Smooth curve: amplitude of the dip in z, z_d = z0 - dip (1 - cos(2 pi t / period)); the curve dips 2 dip.", -1.0, 1.0, label="dip", step=0.01),
         "period": Quantity("s", "Smooth curve: period of the sway and the dip.", 0.1, 600.0, label="period"),
         "side": Quantity("m", "Cornered path: side of the square.", 0.01, 20.0, label="side", step=0.01),
         "rise": Quantity("m", "Cornered path: how far z climbs over one side and falls over the next.", -2.0, 2.0,

@@ -2,10 +2,12 @@
 from __future__ import annotations
 
 from .meshcat import scene_to_meshcat
-from .scene import base_tracking_scene
+from .scene import base_drive_scene, base_tracking_scene
 from .views import SERIES_DECIMALS, curve, line_view, value_item
 
 METRIC_LABELS = {
+    "turning_radius_predicted": ("turning radius predicted from the rates", "m"),
+    "turning_radius_measured": ("turning radius fitted to the path", "m"),
     "tracking_error_rms": ("RMS position error", "m"),
     "tracking_error_max": ("largest position error", "m"),
     "tracking_error_final": ("final position error", "m"),
@@ -14,7 +16,10 @@ METRIC_LABELS = {
 
 
 def payload(scenario, trace):
-    """The base on its reference: 3D view, the robot-frame errors, the path, the result."""
+    """The base on its reference: 3D view, the robot-frame errors, the path, the result (or, open loop, the
+    drive: :func:`drive_payload`)."""
+    if scenario.values["controller"]["type"] == "track_rates":
+        return drive_payload(scenario, trace)
     series, units = trace.flat_columns(SERIES_DECIMALS)
     m = trace.metrics
     views = {
@@ -34,3 +39,47 @@ def payload(scenario, trace):
     return {"series": series, "units": units, "metrics": m, "status": trace.status,
             "meshcat": scene_to_meshcat(base_tracking_scene(scenario.values["robot"], trace)),
             "views": views, "default_views": ["3d", "metrics", "errors", "path"]}
+
+
+SHAPES = {"circle": "a circle", "straight": "a straight line", "still": "a turn in place", "at rest": "at rest"}
+
+
+def _radius_item(key, label, value, shape):
+    """A radius, or the words for a path that has none (a straight line; nothing for a base at rest)."""
+    if value is None:
+        words = "none: a straight line" if shape == "straight" else "none"
+        return {"key": key, "label": label, "value": words, "unit": ""}
+    return value_item(key, label, value, "m")
+
+
+def drive_payload(scenario, trace):
+    """An open-loop drive: 3D view, the path, the pose over time, and the measured path beside the prediction."""
+    series, units = trace.flat_columns(SERIES_DECIMALS)
+    # shown to a nanometre (the fit's rounding, 1e-14 m, would print as noise); trace.metrics keep every digit
+    m = {key: round(value, 9) if isinstance(value, float) else value for key, value in trace.metrics.items()}
+    shape = m["path_shape"]
+    views = {
+        "3d": {"type": "meshcat", "caption": "The base (grey body, dark tracks, orange nose) driven by constant "
+                                             "sprocket rates from the origin, heading along +x; its path in teal."},
+        "path": {"type": "path", "title": "Path of the axle midpoint, top view", "paths": [
+            {"x": "x", "y": "y", "label": "base", "color": "#00798c"}]},
+        "pose": line_view("Pose", [curve("x", "x", "m"), curve("y", "y", "m"), curve("theta", "θ", "rad", "right")]),
+        "metrics": {"type": "values", "title": "Predicted and measured", "items": [
+            value_item("v", "v = r (φ̇_R + φ̇_L) / 2", m["v"], "m/s"),
+            value_item("omega", "ω = r (φ̇_R − φ̇_L) / W", m["omega"], "rad/s"),
+            _radius_item("turning_radius_predicted", "R predicted, (W/2)(φ̇_R + φ̇_L)/(φ̇_R − φ̇_L)",
+                         m["turning_radius_predicted"], "at rest" if shape == "at rest" else "straight"),
+            {"key": "path_shape", "label": "path driven", "value": SHAPES[shape], "unit": ""},
+            _radius_item("turning_radius_measured", "R measured (circle fitted to the path; + left)",
+                         m["turning_radius_measured"], shape),
+            value_item("centre_x_measured", "centre x measured", m["centre_x_measured"], "m")
+            if m["centre_x_measured"] is not None else {"key": "centre_x_measured", "label": "centre x measured",
+                                                          "value": "none", "unit": ""},
+            value_item("centre_y_measured", "centre y measured", m["centre_y_measured"], "m")
+            if m["centre_y_measured"] is not None else {"key": "centre_y_measured", "label": "centre y measured",
+                                                          "value": "none", "unit": ""},
+            value_item("heading_final", "final heading θ", m["heading_final"], "rad")]},
+    }
+    return {"series": series, "units": units, "metrics": trace.metrics, "status": trace.status,
+            "meshcat": scene_to_meshcat(base_drive_scene(scenario.values["robot"], trace)),
+            "views": views, "default_views": ["3d", "metrics", "path"]}

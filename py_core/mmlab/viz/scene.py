@@ -134,6 +134,22 @@ def base_tracking_scene(robot, trace, max_frames=MAX_FRAMES):
     return {"objects": objects, "frames": frames, "camera": camera}
 
 
+def base_drive_scene(robot, trace, max_frames=MAX_FRAMES):
+    """The scene of an open-loop drive: the base and its path, no reference, and a camera on the path."""
+    series = trace.series
+    pose = np.asarray(series["pose"])
+    indices = frame_indices(len(series["t"]), max_frames)
+    objects = tracked_base_objects(robot) + [path_line("robot_path", pose[:, :2], PATH_COLOR, height=0.005)]
+    frames = {"t": np.round(np.asarray(series["t"])[indices], 6).tolist(),
+              "poses": {"base": np.round(planar_frames(pose[indices]), 6).tolist()}}
+    low, high = pose[:, :2].min(axis=0), pose[:, :2].max(axis=0)
+    centre = 0.5 * (low + high)
+    span = max(float(np.max(high - low)), 1.0)
+    camera = {"target": [float(centre[0]), float(centre[1]), 0.0],
+              "position": [float(centre[0]) - 0.45 * span, float(centre[1]) - 0.75 * span, 0.75 * span]}
+    return {"objects": objects, "frames": frames, "camera": camera}
+
+
 def matrix_to_quaternion(rotation):
     """Unit quaternions [w, x, y, z] of rotation matrices (..., 3, 3) -> (..., 4) (Shepperd's method)."""
     r = np.asarray(rotation, dtype=float)
