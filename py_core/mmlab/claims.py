@@ -488,7 +488,9 @@ CLAIMS = (
           "II below 0.2 over the run and 0.05 between the corners", measure=_c12),
     Claim("C13", "in Case II the error does not grow, and the height error is zero",
           "horizontal RMS below 2 cm, height RMS below half of it", measure=_c13,
-          claims_more="the thesis says the height error is zero at all times; the lab measures it small, not zero"),
+          claims_more="the thesis says the height error is zero at all times; the lab measures it small, not zero: "
+                      "the base cannot move the end effector vertically, and the arm's channels carry its gravity "
+                      "and the joints' disturbances"),
     Claim("C14", "on an impossible path the controller does \u201cits best effort\u201d",
           "nothing diverges, torques stay at their limits, the weights do not grow, the arm reaches the top of its "
           "reach", measure=_c14),

@@ -9,7 +9,7 @@ import fs from "node:fs";
 import path from "node:path";
 import { test } from "node:test";
 
-import { CHAPTER, newPage, ROOT, RUNTIME_TIMEOUT, SITE, siteAndBrowser, WIDGET_STEP } from "./helpers.mjs";
+import { CHAPTER, newPage, ROOT, RUNTIME_TIMEOUT, SITE, siteAndBrowser, WIDGET, WIDGET_STEP } from "./helpers.mjs";
 
 const config = JSON.parse(/<script type="application\/json" id="mmlab-config">(.*?)<\/script>/s
   .exec(fs.readFileSync(path.join(SITE, CHAPTER), "utf8"))[1]);
@@ -48,7 +48,7 @@ test("runtime=cdn boots the modern Pyodide in the worker and reports what failed
   // Python started (the modern loader works in the worker); then NumPy, which only the real CDN has, did not load
   assert.match(text, /NumPy did not load from https:\/\/cdn\.jsdelivr\.net\/pyodide\/v0\.29\.5\/full\/ \(ModuleNotFoundError: No module named .numpy.\)/);
   assert.match(text, /The page keeps showing the baked runs/);
-  assert.equal(await page.locator(".widget").getAttribute("data-origin"), "baked");
+  assert.equal(await page.locator(`#widget-${WIDGET}`).getAttribute("data-origin"), "baked");
   await page.context().close();
 });
 

@@ -1,49 +1,56 @@
-// The first chapter page in headless Chromium with the bundled runtime: steps, the baked
-// run before Python loads, live re-runs, refused values, divergence, and no console errors.
+// Chapter pages in headless Chromium with the bundled runtime: the first chapter's steps, and on the
+// kinematic base's circle widget (chapter 5) the baked run before Python loads, live re-runs, refused
+// values, divergence, and no console errors.
 
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import path from "node:path";
 import { test } from "node:test";
 
-import { CHAPTER, metricText, newPage, openReadyChapter, pixelStats, RUNTIME_TIMEOUT, setControl, SITE, siteAndBrowser, WIDGET_STEP } from "./helpers.mjs";
+import { BAKED, CHAPTER, metricText, newPage, openReadyChapter, pixelStats, RUNTIME_TIMEOUT, setControl, SITE, siteAndBrowser, WIDGET, WIDGET_STEP } from "./helpers.mjs";
 
 const shared = siteAndBrowser();
-const baked = JSON.parse(fs.readFileSync(path.join(SITE, "data", "base-kinematics--circle.json"), "utf8"));
+const baked = JSON.parse(fs.readFileSync(path.join(SITE, "data", BAKED), "utf8"));
+const FIRST = "base-kinematics.html"; // the first chapter, for the tests about reading a chapter
+const SELECTOR = `#widget-${WIDGET}`;
 
 test("the index lists the chapters with links that work", async () => {
   const page = await newPage(shared.browser);
   await page.goto(shared.site.url);
-  const link = page.locator(`ol.chapters a[href="${CHAPTER}"]`);
+  const link = page.locator(`ol.chapters a[href="${FIRST}"]`);
   assert.match(await link.textContent(), /The tracked base: kinematics and the nonholonomic constraint/);
   await link.click();
-  await page.waitForURL(`**/${CHAPTER}`);
+  await page.waitForURL(`**/${FIRST}`);
   assert.deepEqual(page.problems, []);
   await page.context().close();
 });
 
 test("a chapter reads step by step: deep links, previous/next, progress", async () => {
   const page = await newPage(shared.browser);
-  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#the-nonholonomic-constraint`);
+  await page.goto(`${shared.site.url}${FIRST}?runtime=bundled#the-nonholonomic-constraint`);
   const current = page.locator("section.step.current");
   assert.equal(await current.getAttribute("id"), "the-nonholonomic-constraint");
   assert.equal(await page.locator("section.step:visible").count(), 1);
-  assert.equal(await page.locator(".step-progress .current").textContent(), "4");
-  assert.equal(await page.locator(".step-progress .total").textContent(), "8");
+  // the progress counts the chapter's steps (their number is the page's own, whatever the chapter holds)
+  const ids = await page.locator("section.step").evaluateAll((steps) => steps.map((step) => step.id));
+  const at = ids.indexOf("the-nonholonomic-constraint");
+  assert.ok(at >= 0 && ids[at + 1] === "the-null-space-s-q", JSON.stringify(ids));
+  assert.equal(await page.locator(".step-progress .current").textContent(), String(at + 1));
+  assert.equal(await page.locator(".step-progress .total").textContent(), String(ids.length));
   assert.ok(await current.locator(".katex").count() > 0, "the step's math is rendered by KaTeX");
   await current.locator(".step-nav a.next").click();
   await page.waitForFunction(() => location.hash === "#the-null-space-s-q");
-  assert.equal(await page.locator(".step-progress .current").textContent(), "5");
+  assert.equal(await page.locator(".step-progress .current").textContent(), String(at + 2));
   await page.locator("section.step.current .step-nav a.prev").click();
   await page.waitForFunction(() => location.hash === "#the-nonholonomic-constraint");
-  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#step-2`);
+  await page.goto(`${shared.site.url}${FIRST}?runtime=bundled#step-2`);
   assert.equal(await page.locator("section.step.current").getAttribute("id"), "track-rates-and-the-body-velocity");
   // visited steps are marked in the step list, and survive a reload
   await page.reload();
   assert.ok(await page.locator('.step-list a.visited[href="#the-null-space-s-q"]').count() === 1);
   // "show all steps" shows the whole chapter at once
   await page.locator(".show-all").check();
-  assert.equal(await page.locator("section.step:visible").count(), 8);
+  assert.equal(await page.locator("section.step:visible").count(), ids.length);
   assert.deepEqual(page.problems, []);
   await page.context().close();
 });
@@ -56,13 +63,13 @@ test("the baked run shows before Python loads; a control change re-runs it live"
   let held = 0;
   await page.context().route("**/pyodide/0.17.1/pyodide.asm.wasm", async (route) => { held++; await gate; await route.continue(); });
   await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
-  const widget = page.locator(".widget[data-widget='scenario']");
+  const widget = page.locator(SELECTOR);
   await widget.locator("[data-metric='tracking_error_final']").waitFor();
   assert.equal(await widget.getAttribute("data-origin"), "baked");
   assert.notEqual(await page.locator("#runtime-status").getAttribute("data-state"), "ready");
   assert.match(await page.locator("#runtime-status").textContent(), /loading/);
   // the metrics shown are the baked payload's
-  const bakedFinal = await metricText(page, "tracking_error_final");
+  const bakedFinal = await metricText(widget, "tracking_error_final");
   assert.equal(Number(bakedFinal), Number(Number(baked.metrics.tracking_error_final).toExponential(3)));
   // the error plot and the 3D view have drawn something
   await page.waitForTimeout(300);
@@ -82,9 +89,9 @@ test("the baked run shows before Python loads; a control change re-runs it live"
   const status = await page.locator("#runtime-status").textContent();
   assert.match(status, /Pyodide 0\.17\.1 \(bundled runtime\), Python 3\.8\.\d+, NumPy 1\.17\.\d+/);
 
-  await setControl(page, "controller.gains.K1", 0.5);
-  await page.waitForSelector(".widget[data-origin='live']", { timeout: 30000 });
-  const liveFinal = await metricText(page, "tracking_error_final");
+  await setControl(widget, "controller.gains.K1", 0.5);
+  await page.waitForSelector(`${SELECTOR}[data-origin='live']`, { timeout: 30000 });
+  const liveFinal = await metricText(widget, "tracking_error_final");
   assert.notEqual(liveFinal, bakedFinal);
   assert.match(await widget.locator(".widget-status").textContent(), /Live run in the page \(Pyodide, Python 3\.8/);
   assert.match(await k1.locator("label").textContent(), /K1/);
@@ -100,44 +107,44 @@ test("the baked run shows before Python loads; a control change re-runs it live"
 
 test("out-of-range values are refused with the allowed range; divergence is reported", async () => {
   const page = await openReadyChapter(shared);
-  const widget = page.locator(".widget");
+  const widget = page.locator(SELECTOR);
   const k1 = widget.locator(".control[data-path='controller.gains.K1']");
-  await setControl(page, "controller.gains.K1", 25);
+  await setControl(widget, "controller.gains.K1", 25);
   assert.equal(await k1.locator(".problem").isVisible(), true);
   assert.match(await k1.locator(".problem").textContent(), /25 is outside the allowed range: > 0 and ≤ 20 1\/s/);
   assert.equal(await widget.getAttribute("data-origin"), "baked", "a refused value must not start a run");
 
-  const goodFinal = await metricText(page, "tracking_error_final");
-  await setControl(page, "simulation.dt", 0.2);
-  await page.waitForSelector(".widget[data-origin='live']", { timeout: 30000 });
-  const stableFinal = await metricText(page, "tracking_error_final");
+  const goodFinal = await metricText(widget, "tracking_error_final");
+  await setControl(widget, "simulation.dt", 0.2);
+  await page.waitForSelector(`${SELECTOR}[data-origin='live']`, { timeout: 30000 });
+  const stableFinal = await metricText(widget, "tracking_error_final");
   assert.notEqual(stableFinal, goodFinal);
-  await setControl(page, "controller.gains.K1", 15);
-  await page.waitForSelector(".widget[data-diverged='true']", { timeout: 30000 });
+  await setControl(widget, "controller.gains.K1", 15);
+  await page.waitForSelector(`${SELECTOR}[data-diverged='true']`, { timeout: 30000 });
   const notice = await widget.locator(".widget-notice").textContent();
   assert.match(notice, /This run diverged at t = 1\.60 s: the position error .* exceeded the bound of 50 m\. Showing the last good result\./);
-  assert.equal(await metricText(page, "tracking_error_final"), stableFinal, "the last good result stays");
+  assert.equal(await metricText(widget, "tracking_error_final"), stableFinal, "the last good result stays");
   assert.deepEqual(page.problems, []);
   await page.context().close();
 });
 
 test("a stopped run keeps the last good result and the runtime comes back", async () => {
   const page = await openReadyChapter(shared);
-  const widget = page.locator(".widget");
-  const before = await metricText(page, "tracking_error_final");
+  const widget = page.locator(SELECTOR);
+  const before = await metricText(widget, "tracking_error_final");
   // a long, fine-stepped run (130000 steps) that a click stops long before it ends
-  await setControl(page, "simulation.dt", 0.0002);
+  await setControl(widget, "simulation.dt", 0.0002);
   await widget.locator(".stop-run").click();
-  await page.waitForSelector(".widget[data-state='idle']");
+  await page.waitForSelector(`${SELECTOR}[data-state='idle']`);
   assert.match(await widget.locator(".widget-notice").textContent(), /The run was stopped\. Showing the last good result\./);
-  assert.equal(await metricText(page, "tracking_error_final"), before);
-  await setControl(page, "simulation.dt", 0.02);
-  await page.waitForSelector(".widget[data-origin='live']", { timeout: RUNTIME_TIMEOUT });
+  assert.equal(await metricText(widget, "tracking_error_final"), before);
+  await setControl(widget, "simulation.dt", 0.02);
+  await page.waitForSelector(`${SELECTOR}[data-origin='live']`, { timeout: RUNTIME_TIMEOUT });
   assert.equal(await page.locator("#runtime-status").getAttribute("data-state"), "ready");
   // a run over the time limit is stopped the same way, and says so
   await page.evaluate(() => { window.mmlabRuntime.runTimeLimitMs = 1500; });
-  await setControl(page, "simulation.dt", 0.0002);
-  await page.waitForSelector(".widget-notice:has-text('time limit')", { timeout: 30000 });
+  await setControl(widget, "simulation.dt", 0.0002);
+  await page.waitForSelector(`${SELECTOR} .widget-notice:has-text('time limit')`, { timeout: 30000 });
   assert.match(await widget.locator(".widget-notice").textContent(),
     /The run went over the 1\.5 s time limit and was stopped\. Showing the last good result\./);
   assert.equal(await widget.getAttribute("data-origin"), "live");
@@ -151,8 +158,8 @@ test("without any runtime the page keeps the baked run and says so", async () =>
   await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
   await page.waitForSelector("#runtime-status[data-state='failed']", { timeout: RUNTIME_TIMEOUT });
   assert.match(await page.locator("#runtime-status").textContent(), /unavailable .* The page keeps showing the baked runs\./);
-  assert.equal(await page.locator(".widget").getAttribute("data-origin"), "baked");
-  assert.equal(Number(await metricText(page, "tracking_error_final")),
+  assert.equal(await page.locator(SELECTOR).getAttribute("data-origin"), "baked");
+  assert.equal(Number(await metricText(page.locator(SELECTOR), "tracking_error_final")),
     Number(Number(baked.metrics.tracking_error_final).toExponential(3)));
   await page.context().close();
 });

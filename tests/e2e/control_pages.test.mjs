@@ -11,9 +11,15 @@ const shared = siteAndBrowser();
 const CASES = [
   {
     name: "the base-control page: a weak K2 leaves the base beside the path longer",
-    page: "base-control.html", step: "try-it-the-base-on-a-circle", widget: "circle",
+    page: "base-control.html", step: "try-it-the-torque-loop-on-a-circle", widget: "circle",
     change: ["controller.gains.K2", 0.5], metric: "tracking_error_rms",
     check: (baked, live) => assert.ok(Number(live) > Number(baked), `${baked} -> ${live}`),
+  },
+  {
+    name: "the base-control page, the PD baseline: a stiffer yaw loop shrinks the model-free loop's standing error",
+    page: "base-control.html", step: "without-the-torque-loop-s-model-the-kinematic-only-baseline", widget: "baseline", threeD: false,
+    change: ["controller.kp.omega", 70], metric: "tracking_error_rms",
+    check: (baked, live) => assert.ok(Number(live) < Number(baked), `${baked} -> ${live}`),
   },
   {
     name: "the sliding-mode page: without the CMAC the error is larger and the CMAC views say why",

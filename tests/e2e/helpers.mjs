@@ -17,8 +17,12 @@ export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "
 export const SITE = process.env.MMLAB_SITE || path.join(ROOT, "build");
 export const PYTHON = process.env.MMLAB_PYTHON || path.join(ROOT, ".venv", "bin", "python");
 export const CHROMIUM = process.env.CHROMIUM_PATH || "/usr/bin/chromium";
-export const CHAPTER = "base-kinematics.html";
-export const WIDGET_STEP = "try-it-the-base-on-a-circle";
+// The chapter and step of the kinematic base's circle widget, the one the runtime tests drive (chapter 5's
+// "kinematic" widget, scenario base_circle.yaml); WIDGET is its id, BAKED its baked payload in build/data.
+export const CHAPTER = "base-control.html";
+export const WIDGET_STEP = "try-it-the-kinematic-law-alone";
+export const WIDGET = "kinematic";
+export const BAKED = "base-control--kinematic.json";
 export const RUNTIME_TIMEOUT = 90000;
 
 /** The built site on a free local port, mounted at `prefix`; `url` ends with the prefix. */
@@ -116,7 +120,7 @@ export function siteAndBrowser(options) {
   return shared;
 }
 
-/** A new page on the widget's step of the first chapter, once Python is ready (bundled runtime). */
+/** A new page on the kinematic widget's step (CHAPTER, WIDGET_STEP), once Python is ready (bundled runtime). */
 export async function openReadyChapter(shared) {
   await shared.start();
   const page = await newPage(shared.browser);

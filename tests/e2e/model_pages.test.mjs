@@ -29,6 +29,15 @@ const CASES = [
     },
   },
   {
+    name: "the whole-robot page: the elbow stretched, the task Jacobian keeps rank 3",
+    page: "whole-robot.html", step: "try-it-move-while-the-hand-stays-still", widget: "redundancy",
+    change: ["configuration.q3", 0], metric: "rank",
+    check: (baked, live) => {
+      assert.equal(baked, "3");
+      assert.equal(live, "3", "the base's columns span the plane: an arm singularity does not lower the rank");
+    },
+  },
+  {
     name: "the dynamics page, free motion: a coarse step breaks energy conservation",
     page: "dynamics.html", step: "try-it-free-motion", widget: "free",
     change: ["simulation.dt", 0.04], metric: "total_energy_change",
@@ -39,6 +48,15 @@ const CASES = [
     page: "dynamics.html", step: "try-it-a-torque-pulse", widget: "pulse",
     change: ["controller.amplitude.tau2", 0], metric: "max_constraint_force",
     check: (baked, live) => assert.notEqual(live, baked),
+  },
+  {
+    name: "the dynamics page, torque pulse: equal track torques need no sideways force",
+    page: "dynamics.html", step: "try-it-a-torque-pulse", widget: "pulse",
+    change: ["controller.amplitude.tau_L", 3], metric: "max_constraint_force",
+    check: (baked, live) => {
+      assert.ok(Number(baked) > 1, baked);
+      assert.equal(Number(live), 0, `lambda with tau_R = tau_L: ${live}`);
+    },
   },
 ];
 

@@ -6,11 +6,12 @@ import fs from "node:fs";
 import path from "node:path";
 import { before, test } from "node:test";
 
-import { cpythonMetrics, openReadyChapter, rawScenario, SITE, siteAndBrowser } from "./helpers.mjs";
+import { BAKED, cpythonMetrics, openReadyChapter, rawScenario, SITE, siteAndBrowser } from "./helpers.mjs";
 
 const shared = siteAndBrowser();
 let page;
-const baked = JSON.parse(fs.readFileSync(path.join(SITE, "data", "base-kinematics--circle.json"), "utf8"));
+// the kinematic base on its circle (chapter 5's "kinematic" widget, base_circle.yaml), as the build baked it
+const baked = JSON.parse(fs.readFileSync(path.join(SITE, "data", BAKED), "utf8"));
 
 before(async () => {
   page = await openReadyChapter(shared);

@@ -5,7 +5,7 @@
 import assert from "node:assert/strict";
 import { test } from "node:test";
 
-import { CHAPTER, metricText, newPage, RUNTIME_TIMEOUT, setControl, siteAndBrowser, WIDGET_STEP } from "./helpers.mjs";
+import { CHAPTER, metricText, newPage, RUNTIME_TIMEOUT, setControl, siteAndBrowser, WIDGET, WIDGET_STEP } from "./helpers.mjs";
 
 const shared = siteAndBrowser({ prefix: "/courses/mm-lab/" });
 
@@ -18,10 +18,11 @@ test("the site works from a sub-path of a static host", async () => {
   await page.waitForURL(`**/courses/mm-lab/${CHAPTER}`);
   await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`);
   await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
-  const before = await metricText(page, "tracking_error_rms");
-  await setControl(page, "controller.gains.K3", 1.0);
-  await page.waitForSelector(".widget[data-origin='live']", { timeout: 30000 });
-  assert.notEqual(await metricText(page, "tracking_error_rms"), before);
+  const widget = page.locator(`#widget-${WIDGET}`);
+  const before = await metricText(widget, "tracking_error_rms");
+  await setControl(widget, "controller.gains.K3", 1.0);
+  await page.waitForSelector(`#widget-${WIDGET}[data-origin='live']`, { timeout: 30000 });
+  assert.notEqual(await metricText(widget, "tracking_error_rms"), before);
   assert.deepEqual(missing, []);
   assert.deepEqual(page.problems, []);
   await page.context().close();

@@ -19,10 +19,10 @@ As the lab reads the thesis's section 7 (sources.html#surface-reading and the en
 
       f = Mbar (v_c_dot + Lambda e_dot) + Cbar nu + Fbar + Gbar + Mbar_dot s / 2
 
-  so that along the closed loop ``d/dt (s^T Mbar s / 2) = s^T (f - f_hat + tau_d)
+  so that along the closed loop ``d/dt (s^T Mbar s / 2) = s^T (f - f_hat - tau_d)
   - s^T K_s s - d_max ||s||^2 / (||s|| + delta)`` (tau_d the disturbance in
   the same coordinates): negative whenever ||s|| is large enough against
-  ||f - f_hat + tau_d|| (thesis 7.27-7.31; uniformly ultimately bounded, sources.html#stability-claim).
+  ||f - f_hat - tau_d|| (thesis 7.27-7.31; uniformly ultimately bounded, sources.html#stability-claim).
 """
 from __future__ import annotations
 
@@ -70,7 +70,7 @@ def lyapunov_surface(s, mass_matrix):
 
 
 def ultimate_bound(uncertainty, gain_min, d_max, boundary):
-    """The ||s|| beyond which V_s must decrease, for ||f - f_hat + tau_d|| <= uncertainty.
+    """The ||s|| beyond which V_s must decrease, for ||f - f_hat - tau_d|| <= uncertainty.
 
     V_s_dot <= ||s|| (uncertainty - K_min ||s|| - d_max ||s|| / (||s|| + delta)), negative once
     K_min ||s|| + d_max ||s||/(||s|| + delta) > uncertainty; solved for ||s|| (a quadratic).

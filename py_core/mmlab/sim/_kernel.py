@@ -23,7 +23,7 @@ of eqs. 5.13-5.15).  Neither depends on x, y or theta: the reduced dynamics look
 the base stands.
 
 With the arm joints held (dq1 = dq2 = dq3 = 0) the first two rows govern nu = [v, omega]:
-``Mbar nu_dot + hbar(nu) + Fbar(nu) + Ebar tau_d = Ebar tau``, tau = [tau_R, tau_L], where Mbar
+``Mbar nu_dot + hbar(nu) + Fbar(nu) = Ebar (tau + tau_d)``, tau = [tau_R, tau_L], where Mbar
 (2x2) is constant and hbar a quadratic form in (v, omega).  For the bare base with its mass m a
 distance d ahead of the axle, ``Mbar = [[m, 0], [0, I + m d^2]]``, ``hbar = [-m d omega^2,
 m d v omega]``.  :func:`locked_base` takes Mbar and the quadratic form's coefficients from
