@@ -284,7 +284,8 @@ def _c10(runs):
               ("the CMAC pretrained offline, as S8-1's", v["pretraining"] == "nominal_model")]
     limits = [("with a CMAC that starts from zero and learns only online (5 % below sliding mode alone)",
                v["from_zero"] < 0.95 * v["alone"]),
-              ("on the spiral (the same 5 %)", v["spiral_with_cmac"] < 0.95 * v["spiral_alone"])]
+              ("on the spiral, where its RMS error must also be 5 % below sliding mode alone's",
+               v["spiral_with_cmac"] < 0.95 * v["spiral_alone"])]
     text = ("circle RMS errors: CMAC {}, sliding mode alone {} ({}), kinematic baseline {}, exact model {}; "
             "a CMAC from zero {} of sliding mode alone; on the spiral the CMAC {} of it").format(
         _mm(v["with_cmac"]), _mm(v["alone"]), _ratio(v["with_cmac"], v["alone"]), _mm(v["kinematic"]), _mm(v["exact"]),
@@ -410,6 +411,15 @@ def _c13(runs):
     return Measurement(text, values, checks)
 
 
+def _c15(runs):
+    """Section 8.6's summary: the claims it restates (C6, C8, C11-C13), their bands all holding."""
+    parts = [("C6", _c6(runs)), ("C8", _c8(runs)), ("C11", _c11(runs)), ("C12", _c12(runs)), ("C13", _c13(runs))]
+    values = dict((label, m.values) for label, m in parts)
+    checks = [("{}: {}".format(label, what), ok) for label, m in parts for what, ok in m.checks]
+    text = "the bands of {} all hold".format(", ".join(label for label, _ in parts))
+    return Measurement(text, values, checks)
+
+
 def _c14(runs):
     scenario = runs.scenario(INFEASIBLE)
     trace = runs.run(INFEASIBLE)
@@ -496,8 +506,8 @@ CLAIMS = (
           "reach", measure=_c14),
     Claim("C15", "the method gives zero tracking error whatever the path's shape, smoothly, adaptively and robustly, "
                  "and the error never grows (section 8.6)",
-          "none of its own", NOT_YET + ": section 8.6's summary as one claim",
-          note="it restates C6, C8 and C11-C13, which the lab tests one by one (above)"),
+          "the bands of the claims it restates, C6, C8 and C11-C13", measure=_c15,
+          claims_more="the errors are small and bounded on every path the lab runs, never zero (C6, C11, C13)"),
     Claim("C16", "dV/dt \u2264 \u2212K_min |s|\u00b2: the loop is uniformly ultimately bounded",
           "V_s falls at every step where |s| exceeds 1.2 times its bound", measure=_c16,
           claims_more="the printed inequality would make V fall wherever s is not zero; the lab shows it falls outside "

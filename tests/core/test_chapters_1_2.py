@@ -81,6 +81,12 @@ def test_the_manoeuvre_steps_are_what_figure_1_2_measures():
         assert shown(float(np.linalg.norm(predicted)), texts[6 + k])  # t_s^2 |[g1, g2]|
         assert float(predicted[1]) == pytest.approx(-t * t, abs=1e-9)  # the bracket's step points right
         assert shown(100.0 * (1.0 - sideways / (t * t)), texts[9 + k])
+    # the third-order term: the drift along the start heading, t_s (1 - cos t_s) for unit rates
+    drifts = re.search(r"ahead of its\s+start \(([\d.]+) m, ([\d.]+) m and ([\d.]+) m\)", CHAPTER_1)
+    assert drifts, "the manoeuvre's drift along the heading in chapter 1"
+    for (t, moved, _), text in zip(steps, drifts.groups()):
+        assert moved[0] == pytest.approx(t * (1.0 - math.cos(t)), abs=1e-9)
+        assert shown(moved[0], text), (moved[0], text)
     # the figure's alt text rounds the same steps to millimetres
     for (_, moved, _), text in zip(steps, re.search(r"ending below the start line by ([\d.]+), ([\d.]+) and ([\d.]+) m",
                                                     CHAPTER_1).groups()):

@@ -145,6 +145,9 @@ def test_the_surface_stays_inside_the_boundary_layer():
         assert shown(sizes[0], a) and shown(sizes[1], b)
         assert shown(sizes[0] / delta, ra) and shown(sizes[1] / delta, rb)
         assert shown(d_max / delta, find(r"d_\{\\max\}/\\delta = ([\d.]+)", text).group(1))
+        # the gain d_max / (||s|| + delta) over both runs: from its smallest, at Case II's largest ||s||, to d_max/delta
+        lowest = find(r"\(\\lVert s\\rVert \+ \\delta\)\$\s+between ([\d.]+) and", text).group(1)
+        assert shown(d_max / (max(sizes) + delta), lowest), (d_max / (max(sizes) + delta), lowest)
     assert max(sizes) < 0.5 * delta  # well inside: the robust term's gain stays within 1/1.5 of d_max/delta
     assert "with $d_{\\max} = " + "{:g}$".format(d_max) in CH7
 

@@ -19,7 +19,7 @@ LABELS = ["C{}".format(n) for n in range(1, 18)]
 EXPECTED = {"C1": claims.NOT_YET, "C2": claims.NOT_YET, "C3": claims.REPRODUCED, "C4": claims.NOT_YET,
             "C5": claims.NOT_YET, "C6": claims.PARTLY, "C7": claims.PARTLY, "C8": claims.REPRODUCED,
             "C9": claims.REPRODUCED, "C10": claims.PARTLY, "C11": claims.PARTLY, "C12": claims.REPRODUCED,
-            "C13": claims.PARTLY, "C14": claims.REPRODUCED, "C15": claims.NOT_YET, "C16": claims.PARTLY,
+            "C13": claims.PARTLY, "C14": claims.REPRODUCED, "C15": claims.PARTLY, "C16": claims.PARTLY,
             "C17": claims.NOT_TESTABLE}
 
 
