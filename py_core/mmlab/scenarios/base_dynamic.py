@@ -65,9 +65,9 @@ SCHEMA = Section(dict(header(
                               "The feed-forward f_hat: the CMAC, none (sliding mode alone), or the real robot's "
                               "exact model (computed torque, the best case)."),
         "cmac": cmac_section(BASE_CMAC_RANGE),
-        "kp": pair("PD velocity loop stiffness", (("v", "N s/m"), ("omega", "N m s/rad")), 0.0, 1.0e5, "Kp",
+        "kp": pair("PD velocity loop stiffness", (("v", "N s/m"), ("omega", "N m s/rad")), 0.0, 1.0e5, "k_P",
                     step=1.0),
-        "kd": pair("PD velocity loop damping", (("v", "N s^2/m"), ("omega", "N m s^2/rad")), 0.0, 1.0e4, "Kd",
+        "kd": pair("PD velocity loop damping", (("v", "N s^2/m"), ("omega", "N m s^2/rad")), 0.0, 1.0e4, "k_D",
                     step=0.1),
         "torque_limit": Quantity("N m", "Each sprocket's torque is clipped to +-this (saturation is reported).",
                                  0.0, 1.0e4, exclusive_minimum=True, label="torque limit", step=0.1),
