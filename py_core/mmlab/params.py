@@ -185,3 +185,172 @@ def preset(name):
         return PRESETS[name]
     except KeyError:
         raise ValueError("unknown preset {!r}; known presets: {}".format(name, ", ".join(PRESETS)))
+
+
+# --- The planar mobile manipulator and its beam (the two-robot wing) -------------------------------------------
+#
+# The planar robot is the tracked base of ``preset("thesis")`` carrying a 2-link arm whose two joints turn about
+# VERTICAL axes, so robot and object move in the horizontal plane: the thesis's spatial arm re-posed in the plane
+# (the thesis's arm pitches its links 2 and 3; here they yaw, and its waist link 1 has no part to play).  Its
+# kinematics and grasp constraints are :mod:`mmlab.model.planar_manipulator`.  It is kept apart from
+# :data:`PRESETS`, whose parameter sets are the spatial robot's (every scenario kind that reads ``robot.preset``).
+
+PLANAR_FIELDS = (
+    # name, unit, lower bound, whether the bound is exclusive, what it is
+    ("wheel_radius", "m", 0.0, True, "radius of the track sprockets"),
+    ("track_width", "m", 0.0, True, "distance between the track centre lines (full width)"),
+    ("arm_offset", "m", 0.0, False, "distance from the axle midpoint forward to the arm base (joint 1's axis)"),
+    ("m_base", "kg", 0.0, True, "mass of the tracked base"),
+    ("I_base", "kg m^2", 0.0, True, "yaw inertia of the base about its mass centre"),
+    ("l_a", "m", 0.0, True, "length of link a (joint 1 to joint 2)"),
+    ("l_b", "m", 0.0, True, "length of link b (joint 2 to the end effector)"),
+    ("m_a", "kg", 0.0, False, "mass of link a"),
+    ("m_b", "kg", 0.0, False, "mass of link b"),
+    ("com_a", "m", 0.0, False, "distance from joint 1 along link a to its mass centre"),
+    ("com_b", "m", 0.0, False, "distance from joint 2 along link b to its mass centre"),
+    ("I_a", "kg m^2", 0.0, False, "yaw inertia of link a about its mass centre"),
+    ("I_b", "kg m^2", 0.0, False, "yaw inertia of link b about its mass centre"),
+)
+PLANAR_FIELD_NAMES = tuple(f[0] for f in PLANAR_FIELDS)
+
+_REPOSED = " (the thesis's link {} re-posed in the plane: its joint yaws instead of pitching)"
+_UNIFORM_LINK = ("the thesis's arm re-posed in the plane (the thesis gives no mass centres); a planar rigid-body "
+                 "model needs each link's mass centre, and a uniform link has it at its middle (the spatial preset's "
+                 "point masses at the link ends, sources.html#mass-model, are that model's own lab choice)")
+
+
+def _from_thesis(name, note=""):
+    """A planar value copied from ``preset("thesis")`` with that preset's provenance, and a note of the re-posing."""
+    spatial = PRESETS["thesis"]
+    tag = dict(spatial.provenance[name])
+    if note:
+        tag["ref" if tag["source"] == "thesis" else "why"] += note
+    return getattr(spatial, name), tag
+
+
+def _planar_thesis():
+    values, tags = OrderedDict(), {}
+    for field in ("wheel_radius", "track_width", "arm_offset", "m_base", "I_base"):
+        values[field], tags[field] = _from_thesis(field)
+    for planar, spatial, link in (("l_a", "l2", 2), ("l_b", "l3", 3), ("m_a", "m2", 2), ("m_b", "m3", 3)):
+        values[planar], tags[planar] = _from_thesis(spatial, _REPOSED.format(link))
+    for planar, spatial, link in (("I_a", "I2", 2), ("I_b", "I3", 3)):
+        values[planar], tags[planar] = _from_thesis(spatial, "; the same slender rod yawing about its centre"
+                                                    + _REPOSED.format(link))
+    values["com_a"] = 0.5 * values["l_a"]
+    values["com_b"] = 0.5 * values["l_b"]
+    tags["com_a"] = {"source": "assumed", "why": _UNIFORM_LINK}
+    tags["com_b"] = {"source": "assumed", "why": _UNIFORM_LINK}
+    return OrderedDict((k, values[k]) for k in PLANAR_FIELD_NAMES), tags
+
+
+def _check_fields(fields, values, provenance):
+    """Raise ValueError naming the first value of ``fields`` that is missing, not finite or impossible, or a
+    value without provenance."""
+    for name, unit, low, exclusive, _ in fields:
+        if name not in values:
+            raise ValueError("missing parameter: {}".format(name))
+        if name not in provenance:
+            raise ValueError("provenance missing for: {}".format(name))
+        number = float(values[name])
+        if not math.isfinite(number) or (number <= low if exclusive else number < low):
+            raise ValueError("{}: {!r} is not physically possible; it must be {} {:g} {}".format(
+                name, values[name], ">" if exclusive else ">=", low, unit))
+
+
+_PlanarTuple = namedtuple("_PlanarTuple", PLANAR_FIELD_NAMES + ("provenance", "name"))
+
+
+class PlanarParams(_PlanarTuple):
+    """The planar mobile manipulator's parameters: one attribute per name in :data:`PLANAR_FIELDS` (SI units),
+    plus ``provenance`` (field -> {"source", "ref" or "why"}) and ``name``.
+
+        >>> p = planar_preset("planar-thesis")
+        >>> p.l_a, p.l_b, p.arm_offset, p.m_a, p.m_b
+        (0.2, 0.2, 0.2, 3.0, 2.0)
+        >>> p.provenance["l_a"]["ref"]
+        "Table 8.1 (the thesis's link 2 re-posed in the plane: its joint yaws instead of pitching)"
+    """
+
+    __slots__ = ()
+
+    def __new__(cls, values, provenance, name="custom"):
+        _check_fields(PLANAR_FIELDS, values, provenance)
+        tags = MappingProxyType({k: MappingProxyType(dict(provenance[k])) for k in PLANAR_FIELD_NAMES})
+        return _PlanarTuple.__new__(cls, *[float(values[k]) for k in PLANAR_FIELD_NAMES], provenance=tags, name=name)
+
+    def as_dict(self):
+        """The values as a plain dict (name -> float)."""
+        return OrderedDict((k, getattr(self, k)) for k in PLANAR_FIELD_NAMES)
+
+
+PLANAR_PRESETS = OrderedDict([("planar-thesis", PlanarParams(*_planar_thesis(), name="planar-thesis"))])
+
+
+def planar_preset(name="planar-thesis"):
+    """The named planar robot's parameters; ValueError listing the known names for an unknown one."""
+    try:
+        return PLANAR_PRESETS[name]
+    except KeyError:
+        raise ValueError("unknown planar preset {!r}; known planar presets: {}".format(name, ", ".join(PLANAR_PRESETS)))
+
+
+BEAM_FIELDS = (
+    ("length", "m", 0.0, True, "length of the beam along its axis"),
+    ("width", "m", 0.0, True, "width of the beam across its axis (drawing and contact only)"),
+    ("mass", "kg", 0.0, True, "mass of the beam"),
+    ("inertia", "kg m^2", 0.0, True, "yaw inertia of the beam about its centre"),
+    ("grasp_margin", "m", 0.0, False, "distance from each end of the beam in to its grasp point"),
+)
+BEAM_FIELD_NAMES = tuple(f[0] for f in BEAM_FIELDS)
+
+_BEAM_DEFAULTS = OrderedDict([
+    ("length", (1.0, "the thesis gives its object only as a drawing (chapter 6); 1 m is a length the two planar "
+                     "robots can hold side by side, each arm reaching 0.4 m")),
+    ("width", (0.05, "the thesis gives no dimensions; a 5 cm bar, narrow beside its length")),
+    ("mass", (2.0, "the thesis gives no payload; 2 kg, the mass of the arm's own last link (Table 8.1, m3), "
+                   "a load the arms can carry (in the plane gravity is borne vertically and does not enter)")),
+    ("grasp_margin", (0.1, "the thesis gives no grasp points; each end effector holds the beam 0.1 m in from its end")),
+])
+_BEAM_INERTIA_WHY = "a uniform slender bar about its centre, m L^2 / 12 (the width's share, m w^2 / 12, neglected)"
+
+
+_BeamTuple = namedtuple("_BeamTuple", BEAM_FIELD_NAMES + ("provenance",))
+
+
+class BeamParams(_BeamTuple):
+    """The carried object: a rigid beam, one attribute per name in :data:`BEAM_FIELDS` (SI units), plus ``provenance``.
+
+        >>> b = beam_params()
+        >>> b.length, b.mass, round(b.inertia, 6), b.provenance["inertia"]["source"]
+        (1.0, 2.0, 0.166667, 'assumed')
+        >>> beam_params(length=2.0, mass=3.0).inertia
+        1.0
+    """
+
+    __slots__ = ()
+
+    def __new__(cls, values, provenance):
+        _check_fields(BEAM_FIELDS, values, provenance)
+        if not 2.0 * float(values["grasp_margin"]) < float(values["length"]):
+            raise ValueError("grasp_margin: {!r} m from each end leaves no beam between the grasps of a {!r} m "
+                             "beam; it must be < length / 2".format(values["grasp_margin"], values["length"]))
+        tags = MappingProxyType({k: MappingProxyType(dict(provenance[k])) for k in BEAM_FIELD_NAMES})
+        return _BeamTuple.__new__(cls, *[float(values[k]) for k in BEAM_FIELD_NAMES], provenance=tags)
+
+
+def beam_params(length=None, width=None, mass=None, grasp_margin=None, provenance=None):
+    """A uniform beam: the defaults (all ``assumed``, each with its reason) with any value given here replacing
+    its default (provenance ``provenance[name]``, or 'assumed: set by the caller').  The inertia always follows
+    from the mass and length, ``m L^2 / 12`` [kg m^2]."""
+    given = {"length": length, "width": width, "mass": mass, "grasp_margin": grasp_margin}
+    values, tags = OrderedDict(), {}
+    for name, (value, why) in _BEAM_DEFAULTS.items():
+        if given[name] is None:
+            values[name], tags[name] = value, {"source": "assumed", "why": why}
+        else:
+            values[name] = given[name]
+            tags[name] = dict((provenance or {}).get(name) or {"source": "assumed", "why": "set by the caller"})
+    values["inertia"] = float(values["mass"]) * float(values["length"]) ** 2 / 12.0
+    tags["inertia"] = {"source": "assumed", "why": _BEAM_INERTIA_WHY}
+    return BeamParams(values, tags)

@@ -6,7 +6,8 @@ import pytest
 
 # The modules whose docstrings show examples (a new example in another module: add it here).
 MODULES = ["mmlab.kinematics", "mmlab.dynamics", "mmlab.params", "mmlab.model.base", "mmlab.model.arm",
-           "mmlab.model.actuation", "mmlab.model.kinematics", "mmlab.control.backstepping", "mmlab.sim.reference"]
+           "mmlab.model.actuation", "mmlab.model.kinematics", "mmlab.control.backstepping", "mmlab.sim.reference",
+           "mmlab.model.planar_manipulator"]
 
 
 @pytest.mark.parametrize("name", MODULES)
