@@ -13,8 +13,11 @@ import pytest
 
 from conftest import ROOT
 
-pytest.importorskip("pymunk", reason="pymunk is a test dependency of the pymunk engine: pip install 'mmlab[test]' "
-                                     "(pymunk==7.4.0)")
+if os.environ.get("CI"):  # CI installs the test extra: a missing pymunk there is a broken setup, not a skip
+    import pymunk  # noqa: F401
+else:
+    pytest.importorskip("pymunk", reason="pymunk is a test dependency of the pymunk engine: pip install 'mmlab[test]' "
+                                         "(pymunk==7.4.0)")
 
 from mmlab.sim.pymunk_world import PymunkPairWorld, default_config  # noqa: E402
 
