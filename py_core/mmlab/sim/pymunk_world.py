@@ -559,12 +559,7 @@ class PymunkPairWorld(object):
         out["t"] = [self.time]
         table = None if callable(torques) else np.asarray(torques, dtype=float)
         for i in range(steps):
-            if callable(torques):
-                tau = torques(self.time, state)
-            elif table.ndim == 3:
-                tau = table[i]
-            else:
-                tau = table
+            tau = step_torques(torques, table, i, self.time, state)
             previous = state
             state = self.step(tau)
             for key in keys_state + keys_step:
@@ -574,6 +569,14 @@ class PymunkPairWorld(object):
             out["external_impulse"].append(out["external_impulse"][-1] + state["external_impulse"])
             out["t"].append(self.time)
         return {key: np.array(value) for key, value in out.items()}
+
+
+def step_torques(torques, table, step, time, state):
+    """The torques (n, 4) [N m] of step ``step``: ``torques(time, state)`` when callable, else row ``step`` of a
+    (steps, n, 4) ``table``, or the (n, 4) ``table`` held for every step."""
+    if callable(torques):
+        return torques(time, state)
+    return table[step] if table.ndim == 3 else table
 
 
 def _slip_over_step(q0, q1, dt):
