@@ -78,6 +78,7 @@ import math
 import numpy as np
 
 from ..model import planar_manipulator as planar
+from ..model.planar_dynamics import rod_inertia
 from ..params import preset
 
 PYMUNK_VERSION = "7.4.0"
@@ -271,7 +272,7 @@ class PymunkPairWorld(object):
 
         length, mass, width = float(cfg["beam_length"]), float(cfg["beam_mass"]), float(cfg["beam_width"])
         beam_pose = [float(v) for v in cfg["beam_pose"]]
-        self.beam = pymunk.Body(mass, mass * (length ** 2 + width ** 2) / 12.0)
+        self.beam = pymunk.Body(mass, rod_inertia(mass, length, width))
         self.beam.angle = beam_pose[2]  # angles first: pymunk turns a body about its mass centre
         self.beam.position = (beam_pose[0], beam_pose[1])
         space.add(self.beam)
@@ -279,7 +280,7 @@ class PymunkPairWorld(object):
         m_a, m_w = float(cfg["m_a"]), float(cfg["m_waist"])
         total_a = m_a + m_w
         cg_a = m_a * self.la / 2.0 / total_a
-        inertia_a = (m_a * self.la ** 2 / 12.0 + m_a * (self.la / 2.0 - cg_a) ** 2
+        inertia_a = (rod_inertia(m_a, self.la) + m_a * (self.la / 2.0 - cg_a) ** 2
                      + float(cfg["I_waist"]) + m_w * cg_a ** 2)
         m_b = float(cfg["m_b"])
         half_groove = float(cfg["groove_half_length"])
@@ -313,7 +314,7 @@ class PymunkPairWorld(object):
             rob.link_a.angle = theta + q1
             rob.link_a.position = (x + self.d * math.cos(theta), y + self.d * math.sin(theta))
             rob.cg_a = cg_a
-            rob.link_b = pymunk.Body(m_b, m_b * self.lb ** 2 / 12.0)
+            rob.link_b = pymunk.Body(m_b, rod_inertia(m_b, self.lb))
             rob.link_b.center_of_gravity = (self.lb / 2.0, 0.0)
             ax, ay = rob.link_a.position
             rob.link_b.angle = theta + q1 + q2
