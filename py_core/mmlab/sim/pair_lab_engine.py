@@ -32,7 +32,7 @@ import numpy as np
 
 from ..model import planar_dynamics as dyn
 from ..model import planar_manipulator as planar
-from .pymunk_world import _check_config, default_config, grasp_pose, place_for_grasp, step_torques
+from .pymunk_world import check_config, default_config, place_for_grasp, step_torques
 
 N_TAU = dyn.N_TAU
 _RK4_WEIGHTS = (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)
@@ -49,7 +49,7 @@ class LabPairWorld(object):
     def __init__(self, config=None, gains=dyn.DEFAULT_GAINS):
         self.config = copy.deepcopy(config) if config is not None else default_config()
         cfg = self.config
-        _check_config(cfg)
+        check_config(cfg)
         self.model = dyn.mass_model(cfg)
         self.beam = dyn.beam_mass(cfg)
         self.gains = gains
@@ -67,7 +67,7 @@ class LabPairWorld(object):
                 if np.abs(planar.grasp_residual(q, beam_pose, grasp, self.model)).max() > 1e-9:
                     raise ValueError("robots[{}].q: the grasp does not hold at the start".format(k))
             else:
-                q = place_for_grasp(grasp_pose(beam_pose, grasp.s, grasp.angle), float(spec["theta"]),
+                q = place_for_grasp(planar.beam_grasp_pose(beam_pose, grasp.s, grasp.angle), float(spec["theta"]),
                                     float(spec["q1"]), cfg)
             robots.append(q)
             grasps.append(grasp)

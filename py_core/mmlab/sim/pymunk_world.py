@@ -167,7 +167,8 @@ PROVENANCE = {
 }
 
 
-def _check_config(config):
+def check_config(config):
+    """ValueError naming the first bad field of a world description (both engines read the same one)."""
     for key in ("wheel_radius", "track_width", "arm_offset", "m_base", "I_base", "l_a", "m_a", "l_b", "m_b",
                 "beam_length", "beam_mass", "dt", "groove_half_length"):
         value = float(config[key])
@@ -258,7 +259,7 @@ class PymunkPairWorld(object):
         pymunk = _pymunk()
         self.config = copy.deepcopy(config) if config is not None else default_config()
         cfg = self.config
-        _check_config(cfg)
+        check_config(cfg)
         self.dt = float(cfg["dt"])
         self.substeps = int(cfg["substeps"])
         self.h = self.dt / self.substeps
