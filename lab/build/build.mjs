@@ -298,7 +298,7 @@ export function build(argv = []) {
         continue;
       }
       if (widget.type === "figure") {
-        const number = `${chapter.front.order}.${figures.filter((f) => f.chapterFile === chapter.file).length + 1}`;
+        const number = `${index + 1}.${figures.filter((f) => f.chapterFile === chapter.file).length + 1}`;
         widget.chapterFile = chapter.file;
         figures.push(widget);
         widget.html = figureHtml(md, chapter, widget, number);

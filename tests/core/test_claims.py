@@ -44,7 +44,7 @@ def test_every_claim_is_listed_once_in_order():
 
 
 def test_the_claims_in_the_lab_are_those_of_the_sources_chapter():
-    text = (ROOT / "pages" / "09-sources.md").read_text(encoding="utf-8")
+    text = (ROOT / "pages" / "90-sources.md").read_text(encoding="utf-8")
     section = text[text.index("{#claims-as-tests}"):]
     section = section[:section.index("\n### ")]
     in_table = re.findall(r"^\| (C\d+) \|", section, re.M)

@@ -1,5 +1,5 @@
 """The project stands on its own: pages, docstrings, scenarios, exercises and browser code cite the
-lab's own sources chapter (pages/09-sources.md), never the developers' digests or design notes
+lab's own sources chapter (pages/90-sources.md), never the developers' digests or design notes
 outside the project, and every ``sources.html#anchor`` they cite exists there."""
 import re
 
@@ -8,7 +8,7 @@ from conftest import ROOT
 OUTSIDE = re.compile(r"seed_(thesis|papers)\w*|DESIGN\.md|shared/reference|(?<![.\w])digest\b(?!\()|\breading R\d\b|"
                      r"\b(decision|decisions|gap) G\d+\b")
 CITATION = re.compile(r"sources\.html#([A-Za-z0-9_-]+)")
-SOURCES = ROOT / "pages" / "09-sources.md"
+SOURCES = ROOT / "pages" / "90-sources.md"
 
 
 def _files():
