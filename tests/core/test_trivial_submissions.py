@@ -218,6 +218,35 @@ def null_space_projector(jacobian, damping):
     return _np.eye(jac.shape[1]) - _np.linalg.pinv(jac).dot(jac)
 """),
     },
+    "planar_arm": {
+        "arm_jacobian": ("column 2 with its sign flipped", """
+def arm_jacobian(q_arm, l_a, l_b):
+    jac = _np.array(_SOLUTION["arm_jacobian"](q_arm, l_a, l_b))
+    jac[:, 1] = -jac[:, 1]
+    return jac
+"""),
+        "best_posture": ("the stretched arm, where the reach (not w) is largest", """
+def best_posture(l_a, l_b):
+    return [0.0, l_a * l_b]
+"""),
+    },
+    "follower_step": {
+        "world_wrench_change": ("the change rotated by -phi_e, as wrench_in_wrist_frame does (world to wrist)", """
+def world_wrench_change(q, reading, reading0):
+    return _SOLUTION["world_wrench_change"]([q[0], q[1], -q[2], -q[3], -q[4]], reading, reading0)
+"""),
+        "follower_step": ("the base given the whole planar velocity: the (1 - mu) missing", """
+def follower_step(q, reading, reading0, gains, robot):
+    change = _SOLUTION["world_wrench_change"](q, reading, reading0)
+    twist = _np.array([gains["K_F"] * change[0], gains["K_F"] * change[1], gains["K_M"] * change[2]])
+    base = _np.array(_SOLUTION["base_rates"](q, twist[:2], 0.0, robot))
+    jac = _SOLUTION["_task_jacobian"](q, robot)
+    arm_jac, damping = jac[:, 2:], gains["damping"]
+    arm = _np.linalg.solve(arm_jac.T.dot(arm_jac) + damping * damping * _np.eye(2),
+                           arm_jac.T.dot(twist - jac[:, :2].dot(base)))
+    return _np.concatenate((base, arm))
+"""),
+    },
 }
 
 
