@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from mmlab import dynamics, kinematics
+from mmlab.model import planar_dynamics as dyn
 from mmlab.control.backstepping import (kanayama_command_rate_unchecked, kanayama_command_unchecked,
                                         tracking_error_unchecked)
 from mmlab.params import PRESETS
@@ -186,3 +187,139 @@ def test_rk4_step_floats_is_rk4_step():
     fast = _kernel.rk4_step_floats(rate, 0.1, state, 0.05, 2.0)
     slow = rk4_step(lambda t, x: np.array(rate(t, x, 2.0)), 0.1, np.array(state), 0.05)
     np.testing.assert_allclose(fast, slow, **TOLERANCE)
+
+
+# --- the closed chain of planar robots and a beam (lab issue 12's lab engine) -----------------------------------
+
+CHAIN_TOLERANCE = 1e-10  # relative to each compared vector's largest entry: the twin reorders the KKT solve
+RUN_TOLERANCE = 1e-9     # a 2 s run of both paths
+
+
+def _chain_models():
+    """The default world's mass model, and one whose lengths and masses all differ (d = l_a = l_b in the default
+    would hide a length used in the wrong place)."""
+    from mmlab.sim.pymunk_world import default_config
+
+    default = default_config()
+    distinct = dict(default, arm_offset=0.17, l_a=0.23, l_b=0.19, m_base=31.0, I_base=1.3, m_waist=1.7,
+                    I_waist=0.011, m_a=2.3, m_b=1.1)
+    return [(dyn.mass_model(cfg), dyn.beam_mass(cfg)) for cfg in (default, dict(distinct, beam_mass=3.5))]
+
+
+def _chain_states(n, model, seed, count=12):
+    """Random closed chains of n robots that hold their grasps (planar_manipulator.place_robots_on_beam: each arm
+    base at a random distance and direction from its grasp point, a random heading and elbow), then the same
+    coordinates nudged off the grasps (so Baumgarte's position term and the angle's wrap enter), with random
+    velocities and torques."""
+    from mmlab.model import planar_manipulator as planar
+
+    rng = np.random.RandomState(seed)
+    out = []
+    reach = model.l_a + model.l_b
+    for _ in range(count):
+        q_o = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-np.pi, np.pi)])
+        s = np.sort(rng.uniform(-0.5, 0.5, n))
+        poses = []
+        for s_k in s:
+            point = q_o[:2] + s_k * np.array([np.cos(q_o[2]), np.sin(q_o[2])])
+            r, alpha, theta = rng.uniform(0.3, 0.9) * reach, rng.uniform(-np.pi, np.pi), rng.uniform(-np.pi, np.pi)
+            arm_base = point - r * np.array([np.cos(alpha), np.sin(alpha)])
+            poses.append([arm_base[0] - model.arm_offset * np.cos(theta),
+                          arm_base[1] - model.arm_offset * np.sin(theta), theta])
+        placed = planar.place_robots_on_beam(q_o, s, poses, model, elbows=rng.choice([-1, 1], n))
+        assert np.abs(planar.closed_chain_residual(placed.coordinates, placed.grasps, model)).max() < 1e-12
+        w = rng.uniform(-1.0, 1.0, 4 * n + 3)
+        tau = rng.uniform(-3.0, 3.0, (n, 4))
+        out.append((placed.coordinates, w, tau, placed.grasps))
+        out.append((placed.coordinates + rng.uniform(-1e-3, 1e-3, 5 * n + 3), w, tau, placed.grasps))
+    return out
+
+
+def _close(fast, reference, tolerance=CHAIN_TOLERANCE):
+    reference = np.asarray(reference, dtype=float).ravel()
+    np.testing.assert_allclose(np.asarray(fast, dtype=float), reference, rtol=tolerance,
+                               atol=tolerance * max(1.0, np.abs(reference).max()))
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_the_chain_twin_is_chain_accelerations(n):
+    from mmlab.model import planar_manipulator as planar
+
+    for index, (model, beam) in enumerate(_chain_models()):
+        for gains in (dyn.DEFAULT_GAINS, dyn.BaumgarteGains(3.0, 0.7)):
+            for z, w, tau, grasps in _chain_states(n, model, seed=10 * n + index):
+                c = _kernel.chain_constants(model, beam, grasps, gains)
+                ref = dyn.chain_accelerations(z, w, tau, grasps, model, beam, gains)
+                s = z.tolist() + w.tolist()
+                sdot, wrenches, residual, velocity = _kernel.chain_derivatives_floats(s, tau.ravel().tolist(), c)
+                _close(sdot[:5 * n + 3], dyn.chain_rate(z, w, n))
+                _close(sdot[5 * n + 3:], ref.w_dot)
+                _close(wrenches, ref.wrenches)
+                _close(residual, ref.residual)
+                _close(velocity, ref.constraint_velocity)
+                _close(_kernel.chain_residual_floats(s, c), planar.closed_chain_residual(z, grasps, model))
+                _close([_kernel.chain_energy_floats(s, c)], [dyn.chain_energy(z, w, n, model, beam)])
+                phi_e = z[:5 * n].reshape(n, 5)[:, 2:].sum(axis=1)
+                _close(_kernel.wrist_wrenches_floats(wrenches, phi_e.tolist()),
+                       planar.wrench_in_wrist_frame(ref.wrenches, phi_e))
+
+
+def _chain_config(n):
+    """The default world, or with a third robot holding the beam's middle from the front (n = 3)."""
+    from mmlab.sim.pymunk_world import default_config
+
+    config = default_config()
+    if n == 3:
+        config["robots"].append({"s": 0.05, "grasp_angle": -np.pi / 2, "theta": -np.pi / 2, "q1": 0.3})
+    return config
+
+
+@pytest.mark.parametrize("n, duration", [(2, 2.0), (3, 0.5)])
+def test_the_lab_engines_fast_path_runs_as_its_reference(n, duration):
+    from mmlab.sim.pair_lab_engine import LabPairWorld
+
+    config = _chain_config(n)
+    rng = np.random.RandomState(20 + n)
+    start = rng.uniform(-0.3, 0.3, 4 * n + 3)
+    steps = int(round(duration / config["dt"]))
+    torques = rng.uniform(-0.6, 0.6, (n, 4)) * np.sign(np.sin(np.arange(steps) * 0.02))[:, None, None]
+    runs = []
+    for fast in (True, False):
+        world = LabPairWorld(config, fast=fast)
+        world.set_velocity(start)
+        runs.append(world.run(torques, duration))
+    fast_run, reference = runs
+    assert sorted(fast_run) == sorted(reference)
+    for key in reference:
+        assert fast_run[key].shape == reference[key].shape, key
+        np.testing.assert_allclose(fast_run[key][1:], reference[key][1:], rtol=RUN_TOLERANCE, atol=RUN_TOLERANCE,
+                                   err_msg=key)
+    assert np.isnan(fast_run["wrench_world"][0]).all()
+    assert np.abs(fast_run["beam"][-1] - fast_run["beam"][0]).max() > 0.01  # the beam moved
+    # step() and run() with a controller (a callable reading the state) take the same path
+    worlds = [LabPairWorld(config, fast=fast) for fast in (True, False)]
+    states = [world.run(lambda t, state: -0.5 * state["nu"], 0.1) for world in worlds]
+    for key in states[1]:
+        np.testing.assert_allclose(states[0][key][1:], states[1][key][1:], rtol=RUN_TOLERANCE, atol=RUN_TOLERANCE)
+    last = [world.step(torques[0]) for world in worlds]
+    assert sorted(last[0]) == sorted(last[1])
+    for key in last[1]:
+        np.testing.assert_allclose(last[0][key], last[1][key], rtol=RUN_TOLERANCE, atol=RUN_TOLERANCE, err_msg=key)
+
+
+def test_the_fast_path_follows_replaced_gains_and_refuses_non_finite_torques():
+    from mmlab.sim.pair_lab_engine import LabPairWorld
+
+    worlds = [LabPairWorld(fast=fast) for fast in (True, False)]
+    for world in worlds:
+        world.set_velocity(np.full(11, 0.2))
+        world.z = world.z + 1e-3  # off the grasps, so that Baumgarte's terms matter
+        world.step(np.full((2, 4), 0.3))
+        world.gains = dyn.BaumgarteGains(0.0, 0.0)  # Baumgarte's terms off from here on
+    after = [world.step(np.full((2, 4), 0.3)) for world in worlds]
+    for key in after[1]:
+        np.testing.assert_allclose(after[0][key], after[1][key], rtol=RUN_TOLERANCE, atol=RUN_TOLERANCE, err_msg=key)
+    with pytest.raises(ValueError, match="tau"):
+        worlds[0].step(np.full((2, 4), np.nan))
+    with pytest.raises(ValueError, match="tau"):
+        worlds[0].run(np.full((2, 4), np.inf), 0.01)

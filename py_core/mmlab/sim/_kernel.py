@@ -3,8 +3,9 @@
 One small state per step is where NumPy's per-call cost dominates (the reduced model is 25x
 faster per state here, more in Pyodide), so the closed-loop runs call these instead.  Each is a
 twin of a formula whose home is elsewhere (named in its section), and ``tests/core/test_kernel.py``
-holds every pair equal to 1e-12 over random states for every preset, so this fast path can never
-drift from the model that the MuJoCo tests check.  Only :mod:`mmlab.sim` imports this module (an
+holds every pair equal to 1e-12 over random states for every preset (the closed chain's twin to
+1e-10: it reorders the KKT solve), so this fast path can never drift from the model that the MuJoCo
+tests check.  Only :mod:`mmlab.sim` imports this module (an
 import-linter contract in CI).
 
 The reduced model is written in the base's own frame, where it is shortest.  There each point
@@ -461,3 +462,294 @@ def rk4_step_floats(rate, t, state, dt, control):
     k4 = rate(t + dt, [a + dt * b for a, b in zip(state, k3)], control)
     sixth = dt / 6.0
     return [a + sixth * (b + 2.0 * c + 2.0 * d + e) for a, b, c, d, e in zip(state, k1, k2, k3, k4)]
+
+
+# --- the closed chain of planar robots holding a beam: twin of mmlab.model.planar_dynamics.chain_accelerations,
+# chain_rate, closed_chain_residual and chain_energy, and of mmlab.sim.pair_lab_engine.LabPairWorld's RK4 step
+#
+# The same equations rearranged, exactly in exact arithmetic (tests/core/test_kernel.py holds them equal to the
+# NumPy model to 1e-10, for 1, 2 and 3 robots, and a 2 s run of both paths to 1e-9):
+#
+# * One robot's Mbar and hbar from dot products.  Every body's mass centre is ``axle + d u0 + rho_a u1 + rho_b u2``
+#   (u_i = (cos a_i, sin a_i) for a_0 = theta, a_1 = theta + q1, a_2 = theta + q1 + q2; n_i = u_i turned a quarter
+#   left; planar_dynamics' bodies have (rho_a, rho_b) = (0, 0) twice, (l_a/2, 0), (l_a, l_b/2)), so its velocity
+#   columns for nu = [v, omega, dq1, dq2] are  u0,  d n0 + J1,  J1 = rho_a n1 + rho_b n2,  J2 = rho_b n2,  and its
+#   acceleration at nu_dot = 0 is  ``a = v omega n0 - (d w0^2 u0 + rho_a w1^2 u1 + rho_b w2^2 u2)``  (w0 = omega,
+#   w1 = w0 + dq1, w2 = w1 + dq2; the first term is J Sdot nu, the rest dJ/dt qdot).  ``Mbar = sum_b m_b (J S)^T
+#   (J S)`` plus the yaw inertias, ``hbar = sum_b m_b (J S)^T a``, and every product u_i . u_j, u_i . n_j is a
+#   cosine or sine of q1, q2 or q1 + q2: summed over the bodies first, only the mass moments Mt = sum m,
+#   Sa = sum m rho_a, Sb = sum m rho_b, Saa = sum m rho_a^2, Sbb = sum m rho_b^2, Sab = sum m rho_a rho_b remain.
+# * The KKT system by block elimination (the Schur complement G Mbar^-1 G^T, solved block by block).  Robot k:
+#   ``Mbar_k wd_k - G_k^T lam_k = f_k`` (f_k = Ebar tau_k - hbar_k); the beam: ``Mo a_o + sum_k P_k^T lam_k = 0``
+#   (its columns of G are -P_k, P_k = [[1, 0, -s_k sin phi_o], [0, 1, s_k cos phi_o], [0, 0, 1]]); the grasps:
+#   ``G_k wd_k - P_k a_o = r_k``.  With Mbar_k = L L^T (Cholesky), U = L^-1 G_k^T, u = L^-1 f_k:
+#   D_k = U^T U = G_k Mbar_k^-1 G_k^T (3 x 3, positive definite: J_e S has rank 3 when d > 0) and
+#   e_k = r_k - U^T u; then  ``lam_k = D_k^-1 (e_k + P_k a_o)``,  ``(Mo + sum P_k^T D_k^-1 P_k) a_o =
+#   -sum P_k^T D_k^-1 e_k``  and  ``wd_k = L^-T (u + U lam_k)``: 4 x 4 and 3 x 3 solves only, linear in n.
+
+ChainConstants = namedtuple("ChainConstants", [
+    "n", "arm_offset", "l_a", "l_b", "mass", "sa", "sb", "saa", "sbb", "sab", "i_base", "i_arm", "i_b",
+    "inv_r", "half_w_r", "beam_mass", "beam_inertia", "s", "angle", "damping", "stiffness"])
+ChainConstants.__doc__ = """What :func:`chain_derivatives_floats` needs, bound once (:func:`chain_constants`): the
+number of robots, d, l_a, l_b [m], the mass moments Mt [kg], Sa, Sb [kg m], Saa, Sbb, Sab [kg m^2] (the section's
+comment), the yaw inertias [kg m^2] turning with theta alone (I_base), with theta + q1 (I_waist and link a's
+m l^2 / 12) and with phi_e (link b's), Ebar's 1/r and W/(2 r) [1/m], the beam's mass [kg] and inertia [kg m^2],
+the grasps' s [m] and angle [rad] per robot, and Baumgarte's 2 zeta omega_b [1/s] and omega_b^2 [1/s^2]."""
+
+
+def chain_constants(model, beam, grasps, gains):
+    """:class:`ChainConstants` of a :class:`mmlab.model.planar_dynamics.PlanarMassModel` (all robots alike), a
+    ``BeamMass``, the grasps (a ``Grasp`` (s, angle) per robot) and ``BaumgarteGains``."""
+    m_a, m_b, l_a, l_b = model.m_a, model.m_b, model.l_a, model.l_b
+    # (mass, rho_a, rho_b) of the bodies: base and waist at the arm base, link a's middle, link b's middle
+    bodies = ((model.m_base + model.m_waist, 0.0, 0.0), (m_a, 0.5 * l_a, 0.0), (m_b, l_a, 0.5 * l_b))
+    r = model.wheel_radius
+    return ChainConstants(
+        len(grasps), model.arm_offset, l_a, l_b, sum(m for m, _, _ in bodies), sum(m * ra for m, ra, _ in bodies),
+        sum(m * rb for m, _, rb in bodies), sum(m * ra * ra for m, ra, _ in bodies),
+        sum(m * rb * rb for m, _, rb in bodies), sum(m * ra * rb for m, ra, rb in bodies), model.I_base,
+        model.I_waist + m_a * l_a * l_a / 12.0, m_b * l_b * l_b / 12.0, 1.0 / r, 0.5 * model.track_width / r,
+        beam.mass, beam.inertia, tuple(float(g[0]) for g in grasps), tuple(float(g[1]) for g in grasps),
+        2.0 * gains.zeta * gains.omega, gains.omega * gains.omega)
+
+
+def _robot_mass_floats(cq1, sq1, cq2, c12, s12, c):
+    """Robot k's reduced mass matrix Mbar_k (4 x 4, nu = [v, omega, dq1, dq2]) from the cosines and sines of q1,
+    q2 and q1 + q2 and a :class:`ChainConstants`: its entries above the diagonal and on it, (m01, m03, m11, m12,
+    m13, m22, m23); m00 is the robot's mass, m02 = m01 and m33 = sbb + i_b (the derivation above)."""
+    d, sa, sb, sab, i_ab = c.arm_offset, c.sa, c.sb, c.sab, c.i_arm + c.i_b
+    na = sa * cq1 + sb * c12
+    j11 = c.saa + c.sbb + 2.0 * sab * cq2
+    m22 = j11 + i_ab
+    m23 = sab * cq2 + c.sbb + c.i_b
+    return (-(sa * sq1 + sb * s12), -sb * s12, c.mass * d * d + 2.0 * d * na + j11 + c.i_base + i_ab, d * na + m22,
+            d * sb * c12 + m23, m22, m23)
+
+
+def chain_derivatives_floats(s, tau, c):
+    """The closed chain's state rate at one state, in floats: (sdot, wrenches, residual, constraint_velocity).
+
+    ``s`` = z + w, the chain's coordinates z = [q_1, ..., q_n, q_o] (5 n + 3) then its velocities w = [nu_1, ...,
+    nu_n, qdot_o] (4 n + 3), a flat list of floats; ``tau`` the torques [tau_R, tau_L, tau_1, tau_2] [N m] of every
+    robot in turn (4 n floats); ``c`` a :class:`ChainConstants`.  ``sdot`` = zdot + w_dot (zdot = B(z) w,
+    :func:`mmlab.model.planar_dynamics.chain_rate`), then as :func:`mmlab.model.planar_dynamics.chain_accelerations`'
+    fields, flat: ``wrenches`` (3 n; [f_x, f_y, m] of each robot, the beam's wrench on its end effector in world
+    axes [N, N, N m]), ``residual`` c(z) (3 n) [m, m, rad] and ``constraint_velocity`` G w (3 n).
+    """
+    (n, d, l_a, l_b, mt, sa, sb, saa, sbb, sab, i_base, i_arm, i_b, inv_r, half_w_r, beam_mass, beam_inertia,
+     grasp_s, grasp_angle, damping, stiffness) = c
+    cos, sin, sqrt = math.cos, math.sin, math.sqrt
+    pi, two_pi = math.pi, 2.0 * math.pi
+    sbb_b = sbb + i_b
+    nb = 5 * n
+    nw = nb + 3
+    xo, yo, phio = s[nb], s[nb + 1], s[nb + 2]
+    vxo, vyo, dphio = s[nw + 4 * n], s[nw + 4 * n + 1], s[nw + 4 * n + 2]
+    cpo, spo = cos(phio), sin(phio)
+    dphio2 = dphio * dphio
+    zdot, residual, velocity, robots = [], [], [], []
+    b00, b01, b02, b11, b12, b22 = beam_mass, 0.0, 0.0, beam_mass, 0.0, beam_inertia
+    g0 = g1 = g2 = 0.0
+    for k in range(n):
+        i5, i4 = 5 * k, 4 * k
+        th, q1, q2 = s[i5 + 2], s[i5 + 3], s[i5 + 4]
+        j = nw + i4
+        v, om, dq1, dq2 = s[j], s[j + 1], s[j + 2], s[j + 3]
+        a1 = th + q1
+        a2 = a1 + q2
+        c0, s0, c1, s1, c2, s2 = cos(th), sin(th), cos(a1), sin(a1), cos(a2), sin(a2)
+        zdot += (v * c0, v * s0, om, dq1, dq2)
+        q12 = q1 + q2
+        cq1, sq1, cq2, sq2, c12, s12 = cos(q1), sin(q1), cos(q2), sin(q2), cos(q12), sin(q12)
+        w1 = om + dq1
+        w2 = w1 + dq2
+        w0s, w1s, w2s = om * om, w1 * w1, w2 * w2
+        vom = v * om
+        dw0s = d * w0s
+        # the reduced mass matrix Mbar (upper triangle) and hbar
+        m01, m03, m11, m12, m13, m22, m23 = _robot_mass_floats(cq1, sq1, cq2, c12, s12, c)
+        sabq = sab * sq2
+        h3 = sb * (vom * c12 + dw0s * s12) + sabq * w1s
+        h2 = sa * (vom * cq1 + dw0s * sq1) + h3 - sabq * w2s
+        h1 = d * (mt * vom - sa * w1s * sq1 - sb * w2s * s12) + h2
+        h0 = -(mt * dw0s + sa * w1s * cq1 + sb * w2s * c12)
+        t_r, t_l = tau[i4], tau[i4 + 1]
+        f0 = (t_r + t_l) * inv_r - h0
+        f1 = (t_r - t_l) * half_w_r - h1
+        f2 = tau[i4 + 2] - h2
+        f3 = tau[i4 + 3] - h3
+        # G_k = J_e S: rows x, y (and phi: 0, 1, 1, 1), columns v, omega, dq1, dq2
+        j2x, j2y = -l_b * s2, l_b * c2
+        j1x, j1y = j2x - l_a * s1, j2y + l_a * c1
+        jwx, jwy = j1x - d * s0, j1y + d * c0
+        s_k = grasp_s[k]
+        px, py = -s_k * spo, s_k * cpo
+        c_x = s[i5] + d * c0 + l_a * c1 + l_b * c2 - xo - s_k * cpo
+        c_y = s[i5 + 1] + d * s0 + l_a * s1 + l_b * s2 - yo - s_k * spo
+        c_p = pi - (pi - (a2 - phio - grasp_angle[k])) % two_pi
+        gw_x = c0 * v + jwx * om + j1x * dq1 + j2x * dq2 - vxo - px * dphio
+        gw_y = s0 * v + jwy * om + j1y * dq1 + j2y * dq2 - vyo - py * dphio
+        gw_p = om + dq1 + dq2 - dphio
+        kd, ka, kb, ks = dw0s, l_a * w1s, l_b * w2s, s_k * dphio2
+        r_x = vom * s0 + kd * c0 + ka * c1 + kb * c2 - ks * cpo - damping * gw_x - stiffness * c_x
+        r_y = -vom * c0 + kd * s0 + ka * s1 + kb * s2 - ks * spo - damping * gw_y - stiffness * c_y
+        r_p = -damping * gw_p - stiffness * c_p
+        residual += (c_x, c_y, c_p)
+        velocity += (gw_x, gw_y, gw_p)
+        # Mbar = L L^T; forward substitution on f and G's rows: u = L^-1 f, U = L^-1 G^T
+        l00 = sqrt(mt)
+        i0 = 1.0 / l00
+        l10, l30 = m01 * i0, m03 * i0
+        l11 = sqrt(m11 - l10 * l10)
+        i1 = 1.0 / l11
+        l21 = (m12 - l10 * l10) * i1
+        l31 = (m13 - l30 * l10) * i1
+        l22 = sqrt(m22 - l10 * l10 - l21 * l21)
+        i2 = 1.0 / l22
+        l32 = (m23 - l30 * l10 - l31 * l21) * i2
+        l33 = sqrt(sbb_b - l30 * l30 - l31 * l31 - l32 * l32)
+        i3 = 1.0 / l33
+        u0 = f0 * i0
+        u1 = (f1 - l10 * u0) * i1
+        u2 = (f2 - l10 * u0 - l21 * u1) * i2
+        u3 = (f3 - l30 * u0 - l31 * u1 - l32 * u2) * i3
+        x0 = c0 * i0
+        x1 = (jwx - l10 * x0) * i1
+        x2 = (j1x - l10 * x0 - l21 * x1) * i2
+        x3 = (j2x - l30 * x0 - l31 * x1 - l32 * x2) * i3
+        y0 = s0 * i0
+        y1 = (jwy - l10 * y0) * i1
+        y2 = (j1y - l10 * y0 - l21 * y1) * i2
+        y3 = (j2y - l30 * y0 - l31 * y1 - l32 * y2) * i3
+        p1 = i1
+        p2 = (1.0 - l21 * p1) * i2
+        p3 = (1.0 - l31 * p1 - l32 * p2) * i3
+        # D = U^T U = G Mbar^-1 G^T and e = r - U^T u = r - G Mbar^-1 f
+        dxx = x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3
+        dxy = x0 * y0 + x1 * y1 + x2 * y2 + x3 * y3
+        dxp = x1 * p1 + x2 * p2 + x3 * p3
+        dyy = y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3
+        dyp = y1 * p1 + y2 * p2 + y3 * p3
+        dpp = p1 * p1 + p2 * p2 + p3 * p3
+        e_x = r_x - (x0 * u0 + x1 * u1 + x2 * u2 + x3 * u3)
+        e_y = r_y - (y0 * u0 + y1 * u1 + y2 * u2 + y3 * u3)
+        e_p = r_p - (p1 * u1 + p2 * u2 + p3 * u3)
+        # Q = D^-1 by cofactors; t = Q e; the beam's system gathers P^T Q P and -P^T t
+        a00 = dyy * dpp - dyp * dyp
+        a01 = dxp * dyp - dxy * dpp
+        a02 = dxy * dyp - dxp * dyy
+        inv = 1.0 / (dxx * a00 + dxy * a01 + dxp * a02)
+        q00, q01, q02 = a00 * inv, a01 * inv, a02 * inv
+        q11 = (dxx * dpp - dxp * dxp) * inv
+        q12 = (dxp * dxy - dxx * dyp) * inv
+        q22 = (dxx * dyy - dxy * dxy) * inv
+        t0 = q00 * e_x + q01 * e_y + q02 * e_p
+        t1 = q01 * e_x + q11 * e_y + q12 * e_p
+        t2 = q02 * e_x + q12 * e_y + q22 * e_p
+        qp0 = q02 + px * q00 + py * q01
+        qp1 = q12 + px * q01 + py * q11
+        qp2 = q22 + px * q02 + py * q12
+        b00 += q00
+        b01 += q01
+        b02 += qp0
+        b11 += q11
+        b12 += qp1
+        b22 += qp2 + px * qp0 + py * qp1
+        g0 -= t0
+        g1 -= t1
+        g2 -= t2 + px * t0 + py * t1
+        robots.append((l10, l21, l30, l31, l32, i0, i1, i2, i3, u0, u1, u2, u3, x0, x1, x2, x3, y0, y1, y2, y3,
+                       p1, p2, p3, q00, q01, q02, q11, q12, q22, t0, t1, t2, px, py))
+    # the beam's acceleration a_o: (Mo + sum P^T Q P) a_o = -sum P^T t, by Cholesky
+    l00 = sqrt(b00)
+    l10, l20 = b01 / l00, b02 / l00
+    l11 = sqrt(b11 - l10 * l10)
+    l21 = (b12 - l20 * l10) / l11
+    l22 = sqrt(b22 - l20 * l20 - l21 * l21)
+    u0 = g0 / l00
+    u1 = (g1 - l10 * u0) / l11
+    ao2 = (g2 - l20 * u0 - l21 * u1) / l22 / l22
+    ao1 = (u1 - l21 * ao2) / l11
+    ao0 = (u0 - l10 * ao1 - l20 * ao2) / l00
+    w_dot, wrenches = [], []
+    for (l10, l21, l30, l31, l32, i0, i1, i2, i3, u0, u1, u2, u3, x0, x1, x2, x3, y0, y1, y2, y3,
+         p1, p2, p3, q00, q01, q02, q11, q12, q22, t0, t1, t2, px, py) in robots:
+        # lambda = t + Q P a_o, then wd = L^-T (u + U lambda)
+        pa0, pa1 = ao0 + px * ao2, ao1 + py * ao2
+        lx = t0 + q00 * pa0 + q01 * pa1 + q02 * ao2
+        ly = t1 + q01 * pa0 + q11 * pa1 + q12 * ao2
+        lp = t2 + q02 * pa0 + q12 * pa1 + q22 * ao2
+        wrenches += (lx, ly, lp)
+        b3 = (u3 + x3 * lx + y3 * ly + p3 * lp) * i3
+        b2 = (u2 + x2 * lx + y2 * ly + p2 * lp - l32 * b3) * i2
+        b1 = (u1 + x1 * lx + y1 * ly + p1 * lp - l21 * b2 - l31 * b3) * i1
+        b0 = (u0 + x0 * lx + y0 * ly - l10 * b1 - l10 * b2 - l30 * b3) * i0
+        w_dot += (b0, b1, b2, b3)
+    zdot += (vxo, vyo, dphio)
+    zdot += w_dot
+    zdot += (ao0, ao1, ao2)
+    return zdot, wrenches, residual, velocity
+
+
+def chain_rk4_step_floats(s, tau, dt, c):
+    """One step ``dt`` [s] of :meth:`mmlab.sim.pair_lab_engine.LabPairWorld.step`'s classical RK4 with ``tau`` held,
+    on s = z + w (:func:`chain_derivatives_floats`): (s after the step, wrench), ``wrench`` (3 n) the four stages'
+    multipliers weighted (1, 2, 2, 1) / 6, the step's average grasp wrenches."""
+    half = 0.5 * dt
+    derivatives = chain_derivatives_floats
+    k1, l1 = derivatives(s, tau, c)[:2]
+    k2, l2 = derivatives([a + half * b for a, b in zip(s, k1)], tau, c)[:2]
+    k3, l3 = derivatives([a + half * b for a, b in zip(s, k2)], tau, c)[:2]
+    k4, l4 = derivatives([a + dt * b for a, b in zip(s, k3)], tau, c)[:2]
+    b1, b2 = dt / 6.0, dt / 3.0
+    c1, c2 = 1.0 / 6.0, 1.0 / 3.0
+    return ([a + (b1 * p + b2 * q + b2 * r + b1 * t) for a, p, q, r, t in zip(s, k1, k2, k3, k4)],
+            [c1 * p + c2 * q + c2 * r + c1 * t for p, q, r, t in zip(l1, l2, l3, l4)])
+
+
+def chain_residual_floats(s, c):
+    """The grasp residual c(z) (3 n) [m, m, rad] of s = z + ... (the angle wrapped into (-pi, pi]), as
+    :func:`mmlab.model.planar_manipulator.closed_chain_residual`."""
+    cos, sin, pi, two_pi = math.cos, math.sin, math.pi, 2.0 * math.pi
+    n, d, l_a, l_b = c.n, c.arm_offset, c.l_a, c.l_b
+    xo, yo, phio = s[5 * n], s[5 * n + 1], s[5 * n + 2]
+    cpo, spo = cos(phio), sin(phio)
+    out = []
+    for k in range(n):
+        x, y, th, q1, q2 = s[5 * k:5 * k + 5]
+        a1 = th + q1
+        a2 = a1 + q2
+        s_k = c.s[k]
+        out += (x + d * cos(th) + l_a * cos(a1) + l_b * cos(a2) - xo - s_k * cpo,
+                y + d * sin(th) + l_a * sin(a1) + l_b * sin(a2) - yo - s_k * spo,
+                pi - (pi - (a2 - phio - c.angle[k])) % two_pi)
+    return out
+
+
+def chain_energy_floats(s, c):
+    """The chain's kinetic energy 1/2 w^T Mbar w [J] at s = z + w, as :func:`mmlab.model.planar_dynamics.chain_energy`
+    (Mbar_k from the section's dot products)."""
+    n, mt, sbb = c.n, c.mass, c.sbb
+    nw = 5 * n + 3
+    total = 0.0
+    for k in range(n):
+        q1, q2 = s[5 * k + 3], s[5 * k + 4]
+        v, om, dq1, dq2 = s[nw + 4 * k:nw + 4 * k + 4]
+        cq1, sq1, cq2, c12, s12 = math.cos(q1), math.sin(q1), math.cos(q2), math.cos(q1 + q2), math.sin(q1 + q2)
+        m01, m03, m11, m12, m13, m22, m23 = _robot_mass_floats(cq1, sq1, cq2, c12, s12, c)
+        m33 = sbb + c.i_b
+        total += (mt * v * v + m11 * om * om + m22 * dq1 * dq1 + m33 * dq2 * dq2
+                  + 2.0 * (m01 * v * (om + dq1) + m03 * v * dq2 + m12 * om * dq1 + m13 * om * dq2 + m23 * dq1 * dq2))
+    vx, vy, dphi = s[nw + 4 * n:nw + 4 * n + 3]
+    return 0.5 * (total + c.beam_mass * (vx * vx + vy * vy) + c.beam_inertia * dphi * dphi)
+
+
+def wrist_wrenches_floats(wrench, phi_e):
+    """The wrenches (3 n, world axes) in each wrist frame (x along link b at ``phi_e[k]`` [rad], y to its left):
+    ``[R(phi_e)^T f, m]``, as :func:`mmlab.model.planar_manipulator.wrench_in_wrist_frame`."""
+    out = []
+    for k, phi in enumerate(phi_e):
+        ce, se = math.cos(phi), math.sin(phi)
+        fx, fy = wrench[3 * k], wrench[3 * k + 1]
+        out += (ce * fx + se * fy, ce * fy - se * fx, wrench[3 * k + 2])
+    return out

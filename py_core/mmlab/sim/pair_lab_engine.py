@@ -23,15 +23,25 @@ near 1e-9 m instead of drifting.  The
 reported wrench of a step is its average over the step, as pymunk_world's: the stages' multipliers
 weighted as RK4 weighs them (1, 2, 2, 1) / 6, i.e. the quadrature of the impulse over the step
 divided by dt, the same quadrature that advances the velocities.
+
+Two paths compute the same step: by default (``fast=True``) the float twin
+:func:`mmlab.sim._kernel.chain_rk4_step_floats` (the same equations rearranged, plain Python floats: NumPy's
+per-call cost dominates arrays this small, most of all in the browser's runtime), with the state's grasp
+residual, energy and wrist wrenches from its twins too; with ``fast=False`` the reference path, NumPy
+and :func:`mmlab.model.planar_dynamics.chain_accelerations` at every stage.  tests/core/test_kernel.py
+holds the two equal (accelerations and multipliers to 1e-10, a 2 s run to 1e-9); bench/pair_lab_engine.py
+times both.
 """
 from __future__ import annotations
 
 import copy
+import math
 
 import numpy as np
 
 from ..model import planar_dynamics as dyn
 from ..model import planar_manipulator as planar
+from . import _kernel
 from .pymunk_world import check_config, default_config, place_for_grasp, step_torques
 
 N_TAU = dyn.N_TAU
@@ -43,10 +53,11 @@ class LabPairWorld(object):
 
     ``world = LabPairWorld(config)`` (a pymunk_world config dict, default :func:`default_config`);
     ``world.state()``, ``world.step(tau)`` and ``world.run(torques, duration)`` as pymunk_world's.
-    ``gains`` Baumgarte's (:class:`mmlab.model.planar_dynamics.BaumgarteGains`).
+    ``gains`` Baumgarte's (:class:`mmlab.model.planar_dynamics.BaumgarteGains`); ``fast`` the float twin
+    (default) or, False, the NumPy reference path (the module docstring).
     """
 
-    def __init__(self, config=None, gains=dyn.DEFAULT_GAINS):
+    def __init__(self, config=None, gains=dyn.DEFAULT_GAINS, fast=True):
         self.config = copy.deepcopy(config) if config is not None else default_config()
         cfg = self.config
         check_config(cfg)
@@ -75,6 +86,15 @@ class LabPairWorld(object):
         self.grasps = tuple(grasps)
         self.z = planar.chain_coordinates(robots, beam_pose)
         self.w = np.zeros(4 * self.n + 3)
+        self.fast = bool(fast)
+        self._constants, self._bound_gains = None, None
+
+    def _chain(self):
+        """The fast path's :class:`mmlab.sim._kernel.ChainConstants`, bound again if ``gains`` was replaced."""
+        if self._constants is None or self._bound_gains is not self.gains:
+            self._constants = _kernel.chain_constants(self.model, self.beam, self.grasps, self.gains)
+            self._bound_gains = self.gains
+        return self._constants
 
     # -- the state ------------------------------------------------------------------------------
 
@@ -92,10 +112,17 @@ class LabPairWorld(object):
         """``q`` (n, 5), ``nu`` (n, 4), ``beam`` [x_o, y_o, phi_o], ``beam_velocity`` [vx, vy, omega], ``slip``
         (n,) (zero by construction: qdot = S nu), ``grasp_residual`` (n, 3), ``energy`` [J]."""
         n = self.n
+        if self.fast:
+            s = self.z.tolist() + self.w.tolist()
+            c = self._chain()
+            residual = np.array(_kernel.chain_residual_floats(s, c)).reshape(n, 3)
+            energy = _kernel.chain_energy_floats(s, c)
+        else:
+            residual = planar.closed_chain_residual(self.z, self.grasps, self.model).reshape(n, 3)
+            energy = dyn.chain_energy(self.z, self.w, n, self.model, self.beam)
         return {"q": self.z[:5 * n].reshape(n, 5).copy(), "nu": self.w[:4 * n].reshape(n, 4).copy(),
                 "beam": self.z[5 * n:].copy(), "beam_velocity": self.w[4 * n:].copy(), "slip": np.zeros(n),
-                "grasp_residual": planar.closed_chain_residual(self.z, self.grasps, self.model).reshape(n, 3),
-                "energy": dyn.chain_energy(self.z, self.w, n, self.model, self.beam)}
+                "grasp_residual": residual, "energy": energy}
 
     def _rate(self, z, w, tau):
         acc = dyn.chain_accelerations(z, w, tau, self.grasps, self.model, self.beam, self.gains)
@@ -106,6 +133,8 @@ class LabPairWorld(object):
         and ``wrench_wrist`` (n, 3) [N, N, N m], the average over the step of the beam's wrench on each end
         effector (world axes; the wrist frame: x along link b, y to its left)."""
         tau = np.asarray(tau, dtype=float).reshape(self.n, N_TAU)
+        if self.fast:
+            return self._fast_step(tau)
         h, z, w = self.dt, self.z, self.w
         k1z, k1w, l1 = self._rate(z, w, tau)
         k2z, k2w, l2 = self._rate(z + 0.5 * h * k1z, w + 0.5 * h * k1w, tau)
@@ -123,6 +152,32 @@ class LabPairWorld(object):
         out["time"] = self.time
         return out
 
+    def _advance(self, tau):
+        """The fast path's step: z, w and time advanced; returns the state after it as flat lists of floats
+        (s = z + w, the grasp residual (3 n), the energy [J], the step's wrench (3 n))."""
+        if not np.isfinite(tau).all():
+            raise ValueError("tau: every entry must be finite, got {}".format(tau))
+        c = self._chain()
+        s, wrench = _kernel.chain_rk4_step_floats(self.z.tolist() + self.w.tolist(), tau.ravel().tolist(), self.dt, c)
+        size = 5 * self.n + 3
+        self.z = np.array(s[:size])
+        self.w = np.array(s[size:])
+        self.time += self.dt
+        return s, _kernel.chain_residual_floats(s, c), _kernel.chain_energy_floats(s, c), wrench
+
+    def _phi_e(self, s):
+        return [s[5 * k + 2] + s[5 * k + 3] + s[5 * k + 4] for k in range(self.n)]
+
+    def _fast_step(self, tau):
+        s, residual, energy, wrench = self._advance(tau)
+        n = self.n
+        return {"q": self.z[:5 * n].reshape(n, 5).copy(), "nu": self.w[:4 * n].reshape(n, 4).copy(),
+                "beam": self.z[5 * n:].copy(), "beam_velocity": self.w[4 * n:].copy(), "slip": np.zeros(n),
+                "grasp_residual": np.array(residual).reshape(n, 3), "energy": energy,
+                "wrench_world": np.array(wrench).reshape(n, 3),
+                "wrench_wrist": np.array(_kernel.wrist_wrenches_floats(wrench, self._phi_e(s))).reshape(n, 3),
+                "time": self.time}
+
     def run(self, torques, duration):
         """Run for ``duration`` [s] (whole steps); ``torques`` (n, 4) held, (steps, n, 4) one row per step, or a
         callable ``torques(t, state) -> (n, 4)``.  Returns arrays with a leading axis of samples at t = 0, dt,
@@ -130,6 +185,8 @@ class LabPairWorld(object):
         (N, n), ``grasp_residual`` (N, n, 3), ``energy`` (N,), ``wrench_world`` and ``wrench_wrist`` (N, n, 3),
         NaN at index 0 (no step yet), as :meth:`mmlab.sim.pymunk_world.PymunkPairWorld.run`."""
         steps = int(round(duration / self.dt))
+        if self.fast and not callable(torques):
+            return self._fast_run(np.asarray(torques, dtype=float), steps)
         state = self.state()
         keys_state = ("q", "nu", "beam", "beam_velocity", "slip", "grasp_residual", "energy")
         out = {key: [state[key]] for key in keys_state}
@@ -144,6 +201,42 @@ class LabPairWorld(object):
                 out[key].append(state[key])
             out["t"].append(self.time)
         return {key: np.array(value) for key, value in out.items()}
+
+    def _fast_run(self, table, steps):
+        """run() with a torque table on the fast path: the state kept in floats from step to step, the rows
+        gathered and the arrays built once (NumPy's per-call cost would otherwise rival the step's)."""
+        n, c, dt = self.n, self._chain(), self.dt
+        if not np.isfinite(table).all():
+            raise ValueError("tau: every entry must be finite, got {}".format(table))
+        if table.ndim == 3:
+            if len(table) < steps:
+                raise IndexError("torques: {} rows for {} steps".format(len(table), steps))
+            taus = table[:steps].reshape(steps, N_TAU * n).tolist()
+        else:
+            taus = [table.reshape(N_TAU * n).tolist()] * steps
+        s = self.z.tolist() + self.w.tolist()
+        rows, residuals, energies = [s], [_kernel.chain_residual_floats(s, c)], [_kernel.chain_energy_floats(s, c)]
+        wrenches, wrists, times = [[math.nan] * (3 * n)], [[math.nan] * (3 * n)], [self.time]
+        step, residual_of, energy_of, wrist_of = (_kernel.chain_rk4_step_floats, _kernel.chain_residual_floats,
+                                                  _kernel.chain_energy_floats, _kernel.wrist_wrenches_floats)
+        for tau in taus:
+            s, wrench = step(s, tau, dt, c)
+            self.time += dt
+            rows.append(s)
+            residuals.append(residual_of(s, c))
+            energies.append(energy_of(s, c))
+            wrenches.append(wrench)
+            wrists.append(wrist_of(wrench, self._phi_e(s)))
+            times.append(self.time)
+        size = 5 * n + 3
+        self.z, self.w = np.array(s[:size]), np.array(s[size:])
+        rows = np.array(rows)
+        count = len(times)
+        return {"q": rows[:, :5 * n].reshape(count, n, 5), "nu": rows[:, size:size + 4 * n].reshape(count, n, 4),
+                "beam": rows[:, 5 * n:size], "beam_velocity": rows[:, size + 4 * n:], "slip": np.zeros((count, n)),
+                "grasp_residual": np.array(residuals).reshape(count, n, 3), "energy": np.array(energies),
+                "wrench_world": np.array(wrenches).reshape(count, n, 3),
+                "wrench_wrist": np.array(wrists).reshape(count, n, 3), "t": np.array(times)}
 
 
 def run(torques, duration, config=None):
