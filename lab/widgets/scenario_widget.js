@@ -11,6 +11,7 @@ import { MeshcatView } from "../views/meshcat_view.js";
 import { LinePlot, PathPlot } from "../views/plots.js";
 import { Playback } from "../views/playback.js";
 import { MatrixView, ValuesView } from "../views/tables.js";
+import { frameAt, TopdownView } from "../views/topdown_view.js";
 import { ControlPanel } from "./control_panel.js";
 
 function nearestIndex(values, target) {
@@ -46,7 +47,9 @@ export class ScenarioWidget {
 
   build(baked) {
     const order = baked.view_order;
-    const has3d = order.some((name) => baked.views[name].type === "meshcat");
+    // the 3D and the top-down views take the main column; plots and tables the side
+    const isMain = (type) => type === "meshcat" || type === "topdown";
+    const has3d = order.some((name) => isMain(baked.views[name].type));
     this.root.innerHTML = `
       <header class="widget-head">
         <h3>${escapeHtml(baked.scenario.title)}</h3>
@@ -69,7 +72,7 @@ export class ScenarioWidget {
       const figure = document.createElement("figure");
       figure.className = `view view-${spec.type}`;
       figure.dataset.view = name;
-      (spec.type === "meshcat" ? main : side).appendChild(figure);
+      (isMain(spec.type) ? main : side).appendChild(figure);
       this.views[name] = this.createView(figure, spec, baked);
       this.viewTypes[name] = spec.type;
     }
@@ -102,6 +105,15 @@ export class ScenarioWidget {
       this.meshcat = view;
       return view;
     }
+    if (spec.type === "topdown") {
+      const view = new TopdownView(figure, null);
+      this.topdown = view;
+      // without a 3D view the top-down view carries the playback controls
+      if (!this.playback && spec.t.length > 1 && !baked.view_order.some((name) => baked.views[name].type === "meshcat")) {
+        this.playback = new Playback(view.playbackSlot, { onFrame: (i, t) => this.onFrame(i, t) });
+      }
+      return view;
+    }
     if (spec.type === "line") return new LinePlot(figure, spec);
     if (spec.type === "path") return new PathPlot(figure, spec);
     if (spec.type === "matrix") return new MatrixView(figure);
@@ -128,7 +140,7 @@ export class ScenarioWidget {
       else if (spec.type === "line" || spec.type === "path") view.update(payload.series, spec);
       else view.update(spec);
     }
-    if (this.playback) this.playback.load(payload.meshcat.frames.t);
+    if (this.playback) this.playback.load(this.clockTimes(payload));
     else if (this.meshcat) this.meshcat.setFrame(0);
     const rt = payload.runtime;
     const where = origin === "baked"
@@ -143,11 +155,26 @@ export class ScenarioWidget {
     this.root.dataset.origin = origin;
   }
 
+  /** The playback clock's frame times: the top-down view's when there is one (its frames are the finest), else the 3D view's. */
+  clockTimes(payload) {
+    const topdown = payload.view_order.find((name) => payload.views[name].type === "topdown");
+    if (topdown) return payload.views[topdown].t;
+    return payload.meshcat.frames.t;
+  }
+
   onFrame(index, t) {
-    if (this.meshcat) this.meshcat.setFrame(index);
+    // one clock for every view: each shows its own frame at (or just before) time t
+    const playing = Boolean(this.playback && this.playback.playing);
+    if (this.meshcat) {
+      const times = this.current.meshcat.frames.t;
+      this.meshcat.setFrame(times === this.playback?.times ? index : frameAt(times, t));
+    }
     for (const name of this.current.view_order) {
       const view = this.views[name];
-      if (view instanceof LinePlot) view.setMarker(t);
+      if (view instanceof TopdownView) {
+        const times = this.current.views[name].t;
+        view.setFrame(times === this.playback?.times ? index : frameAt(times, t), { playing });
+      } else if (view instanceof LinePlot) view.setMarker(t);
       else if (view instanceof PathPlot) view.setMarkerIndex(nearestIndex(this.current.series.t || [], t));
     }
   }

@@ -42,10 +42,16 @@ def planar_frames(pose, height=0.0):
 
 
 def frame_indices(count, max_frames=MAX_FRAMES):
-    """Indices of at most ``max_frames`` evenly strided samples out of ``count``, always keeping the last."""
+    """Indices of at most ``max_frames`` evenly strided samples out of ``count``, always keeping the last.
+
+    The stride ceil((count - 1) / (max_frames - 1)) leaves room for the last sample (a stride of
+    ceil(count / max_frames) could give max_frames strided samples and then append the last one).
+    """
     if count <= 0:
         return np.zeros(0, dtype=int)
-    stride = max(1, int(math.ceil(count / float(max_frames))))
+    if max_frames < 2:
+        return np.array([count - 1])
+    stride = max(1, int(math.ceil((count - 1) / float(max_frames - 1))))
     indices = np.arange(0, count, stride)
     if indices[-1] != count - 1:
         indices = np.append(indices, count - 1)
@@ -261,4 +267,109 @@ def mobile_manipulator_scene(params, times, q, extra_objects=(), max_frames=MAX_
         "frames": {"t": np.round(np.asarray(times, dtype=float)[indices], 6).tolist(),
                    "poses": {node: np.round(rows, 6).tolist() for node, rows in poses.items()}},
         "camera": camera_around(visible, 1.7),
+    }
+
+
+# --- Two planar mobile manipulators holding one beam (lab issue 12) ---------------------------------------------
+#
+# The planar robot's arm turns about vertical axes, so its links lie in one horizontal plane.  The 3D view draws
+# that plane at PLANAR_ARM_HEIGHT above the ground: a drawing choice (the planar model has no heights), high
+# enough to clear the base's body, and the beam, held by the end effectors, at the same height.
+
+PAIR_ROBOT_COLORS = (0x1f6fb4, 0xc8641a)  # leader blue, follower orange: the top-down view's (mmlab.viz.topdown)
+PAIR_BEAM_COLOR = 0x7a6a55
+PLANAR_ARM_HEIGHT = 0.25  # m, drawing only (see above)
+PLANAR_LINK_WIDTH = 0.03  # m, drawing only: the links' square cross-section
+BEAM_THICKNESS = 0.03  # m, drawing only: the beam's height (its length and width are the run's)
+
+
+def _darker(color, factor=0.7):
+    return sum(int(((color >> shift) & 0xff) * factor) << shift for shift in (16, 8, 0))
+
+
+def planar_robot_objects(params, node, color, look=None):
+    """One planar mobile manipulator's base (body, two tracks, heading marker), pedestal and two links.
+
+    Nodes: ``node + "_base"`` (axle midpoint on the ground, x the heading), ``node + "_link_a"`` (at joint 1,
+    x along link a) and ``node + "_link_b"`` (at joint 2, x along link b), both at PLANAR_ARM_HEIGHT.
+    """
+    look = dict(DEFAULT_APPEARANCE, **(look or {}))
+    robot = {"wheel_radius": params.wheel_radius, "track_width": params.track_width, "appearance": look}
+    base = node + "_base"
+    objects = tracked_base_objects(robot, node=base)
+    objects[0] = dict(objects[0], color=color)  # the body: the robot's colour
+    body_top = 0.5 * params.wheel_radius + look["body_height"]
+    pedestal = max(PLANAR_ARM_HEIGHT - body_top, 0.01)
+    link_color = _darker(color)
+    objects += [
+        {"path": base + "/pedestal", "shape": "box", "size": [look["pedestal_width"], look["pedestal_width"], pedestal],
+         "origin": [params.arm_offset, 0.0, body_top + 0.5 * pedestal], "color": PEDESTAL_COLOR, "opacity": 1.0},
+        {"path": node + "_link_a/body", "shape": "box", "size": [params.l_a, PLANAR_LINK_WIDTH, PLANAR_LINK_WIDTH],
+         "origin": [0.5 * params.l_a, 0.0, 0.0], "color": link_color, "opacity": 1.0},
+        {"path": node + "_link_a/joint", "shape": "sphere", "radius": 0.8 * PLANAR_LINK_WIDTH,
+         "origin": [0.0, 0.0, 0.0], "color": JOINT_COLOR, "opacity": 1.0},
+        {"path": node + "_link_b/body", "shape": "box", "size": [params.l_b, PLANAR_LINK_WIDTH, PLANAR_LINK_WIDTH],
+         "origin": [0.5 * params.l_b, 0.0, 0.0], "color": link_color, "opacity": 1.0},
+        {"path": node + "_link_b/joint", "shape": "sphere", "radius": 0.8 * PLANAR_LINK_WIDTH,
+         "origin": [0.0, 0.0, 0.0], "color": JOINT_COLOR, "opacity": 1.0},
+        {"path": node + "_link_b/gripper", "shape": "sphere", "radius": 0.6 * PLANAR_LINK_WIDTH,
+         "origin": [params.l_b, 0.0, 0.0], "color": color, "opacity": 1.0},
+    ]
+    return objects
+
+
+def planar_pair_scene(params, t, robots_q, beam_pose, beam_length, beam_width, extras=(), max_frames=MAX_FRAMES,
+                      names=None):
+    """The 3D scene of planar mobile manipulators holding one beam, animated over ``t`` (N,) [s].
+
+    ``params`` a :class:`mmlab.params.PlanarParams` (one for all, or a list, one per robot); ``robots_q`` a list
+    of (N, 5) planar q = [x, y, theta, q1, q2]; ``beam_pose`` (N, 3) [x_o, y_o, phi_o]; ``beam_length``,
+    ``beam_width`` [m]; ``extras`` further static objects (paths, markers).  Nodes ``<name>_base``,
+    ``<name>_link_a``, ``<name>_link_b`` per robot (``names`` default "leader", "follower", then "robot2", ...)
+    and ``beam``.  The arm points come from :func:`mmlab.model.planar_manipulator.arm_points`.
+    """
+    from ..model.planar_manipulator import arm_points
+
+    times = np.asarray(t, dtype=float)
+    count = len(times)
+    robots_q = [np.asarray(q, dtype=float) for q in robots_q]
+    if not robots_q:
+        raise ValueError("robots_q: at least one robot is needed")
+    per_robot = list(params) if isinstance(params, (list, tuple)) and not hasattr(params, "l_a") else \
+        [params] * len(robots_q)
+    if len(per_robot) != len(robots_q):
+        raise ValueError("params: {} parameter sets for {} robots".format(len(per_robot), len(robots_q)))
+    if names is None:
+        names = ["leader", "follower"] + ["robot{}".format(k) for k in range(2, len(robots_q))]
+    for k, q in enumerate(robots_q):
+        if q.shape != (count, 5):
+            raise ValueError("robots_q[{}]: shape {} does not match the {} samples of t (expected ({}, 5))".format(
+                k, q.shape, count, count))
+    beam_pose = np.asarray(beam_pose, dtype=float)
+    if beam_pose.shape != (count, 3):
+        raise ValueError("beam_pose: shape {} does not match the {} samples of t".format(beam_pose.shape, count))
+    indices = frame_indices(count, max_frames)
+    objects, poses, visible = [], {}, [beam_pose[:, :2]]
+    for k, (q, p) in enumerate(zip(robots_q, per_robot)):
+        node = names[k]
+        objects += planar_robot_objects(p, node, PAIR_ROBOT_COLORS[k % len(PAIR_ROBOT_COLORS)])
+        qs = q[indices]
+        points = arm_points(qs, p)
+        poses[node + "_base"] = planar_frames(qs[:, :3])
+        poses[node + "_link_a"] = planar_frames(np.column_stack((points[:, 0], qs[:, 2] + qs[:, 3])),
+                                                PLANAR_ARM_HEIGHT)
+        poses[node + "_link_b"] = planar_frames(np.column_stack((points[:, 1], qs[:, 2] + qs[:, 3] + qs[:, 4])),
+                                                PLANAR_ARM_HEIGHT)
+        visible.append(q[:, :2])
+    objects.append({"path": "beam/body", "shape": "box", "size": [float(beam_length), float(beam_width), BEAM_THICKNESS],
+                    "origin": [0.0, 0.0, 0.0], "color": PAIR_BEAM_COLOR, "opacity": 1.0})
+    poses["beam"] = planar_frames(beam_pose[indices], PLANAR_ARM_HEIGHT)
+    flat = np.vstack(visible)
+    points3 = np.column_stack((flat, np.zeros(len(flat))))
+    points3 = np.vstack((points3, [[float(flat[:, 0].mean()), float(flat[:, 1].mean()), PLANAR_ARM_HEIGHT]]))
+    return {
+        "objects": objects + list(extras),
+        "frames": {"t": np.round(times[indices], 6).tolist(),
+                   "poses": {node: np.round(rows, 6).tolist() for node, rows in poses.items()}},
+        "camera": camera_around(points3, 0.75),
     }

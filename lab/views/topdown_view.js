@@ -1,0 +1,750 @@
+// The 2D top-down view of a two-robot transport run: a canvas that draws, for the current frame, what
+// the spec (mmlab.viz.topdown.topdown_view) holds: the beam, each tracked base with its tracks and heading,
+// each arm (points computed in Python), the grasp wrenches as arrows to scale, trails up to the current
+// time, ghosts and snapshot marks, over a metre grid.  It computes no physics: every position it draws
+// is in the spec, or a rectangle placed at a pose the spec gives.
+//
+// It follows the widget's playback clock (setFrame), pans (drag, arrow keys), zooms (wheel, pinch, + and -
+// keys and buttons), fits the whole run, and keeps a text readout of the frame for screen readers.
+// Per frame it draws only the current frame; trails are Path2D prefixes built once per payload.
+
+const GRID_STEPS = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100];
+const SCALE_BARS = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5];
+const TRAIL_CHUNK = 64; // points per Path2D prefix step: the tail past the last prefix is at most this long
+const READOUT_INTERVAL_MS = 1000; // the readout changes at most once a second while playing
+const ZOOM_STEP = 1.25;
+const PAN_STEP_PX = 40;
+const BACKGROUND = "#ffffff";
+const GRID_COLOR = "#e4e8ea";
+const GRID_AXIS_COLOR = "#c3cbcf";
+const LABEL_COLOR = "#5b6b73";
+const TRACK_DARKEN = 0.45;
+const TIMING_SAMPLES = 8192;
+
+/** The largest index k with times[k] <= t (0 when t is before the first time). */
+export function frameAt(times, t) {
+  if (!times || times.length === 0) return 0;
+  let lo = 0, hi = times.length - 1;
+  if (t >= times[hi]) return hi;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (times[mid] <= t + 1e-9) lo = mid; else hi = mid - 1;
+  }
+  return lo;
+}
+
+/** The grid spacing [m]: the smallest of GRID_STEPS drawn at least `minPx` apart at `pxPerMetre`. */
+export function gridStep(pxPerMetre, minPx = 60) {
+  for (const step of GRID_STEPS) if (step * pxPerMetre >= minPx) return step;
+  return GRID_STEPS[GRID_STEPS.length - 1];
+}
+
+/** A number of metres as a grid label: as many decimals as the step needs ("0.5", "-1", "0.25"). */
+export function metreLabel(value, step) {
+  const decimals = Math.max(0, Math.min(3, Math.ceil(-Math.log10(step) - 1e-9)));
+  const text = value.toFixed(decimals);
+  return /^-0(\.0*)?$/.test(text) ? text.slice(1) : text;
+}
+
+/** A number to about three significant figures, for the readout and the legend. */
+export function formatValue(value, digits = 3) {
+  if (!Number.isFinite(value)) return "–";
+  if (value === 0) return "0";
+  const magnitude = Math.abs(value);
+  if (magnitude >= 1000 || magnitude < 1e-3) return value.toExponential(digits - 1).replace("e+", "e");
+  const decimals = Math.max(0, digits - 1 - Math.floor(Math.log10(magnitude)));
+  return value.toFixed(decimals);
+}
+
+/** A time [s] as a short label: "0", "13", "12.5". */
+export function timeLabel(t) {
+  return String(Number(t.toPrecision(4)));
+}
+
+/** The arrow scale bar: a round length [m] drawn between about 36 and 150 px, and what it stands for. */
+export function scaleBar(scale, unit, pxPerMetre) {
+  let metres = 0.1;
+  if (metres * pxPerMetre < 36) metres = SCALE_BARS.find((m) => m * pxPerMetre >= 36) || SCALE_BARS[SCALE_BARS.length - 1];
+  else if (metres * pxPerMetre > 150) metres = [...SCALE_BARS].reverse().find((m) => m * pxPerMetre <= 150) || SCALE_BARS[0];
+  return { metres, px: metres * pxPerMetre, text: `${metres} m = ${formatValue(metres / scale)} ${unitName(unit)}` };
+}
+
+function unitName(unit) {
+  return unit === "N" ? "N" : unit;
+}
+
+/** The box [xmin, ymin, xmax, ymax] that holds everything the spec draws over the whole run. */
+export function specBounds(spec) {
+  const box = [Infinity, Infinity, -Infinity, -Infinity];
+  const add = (x, y, pad = 0) => {
+    if (x - pad < box[0]) box[0] = x - pad;
+    if (y - pad < box[1]) box[1] = y - pad;
+    if (x + pad > box[2]) box[2] = x + pad;
+    if (y + pad > box[3]) box[3] = y + pad;
+  };
+  const half = spec.beam ? 0.5 * spec.beam.length : 0;
+  for (const p of spec.beam ? spec.beam.pose : []) add(p[0], p[1], half);
+  for (const g of spec.ghosts || []) for (const p of g.pose) add(p[0], p[1], half);
+  for (const r of spec.robots || []) {
+    const pad = 0.5 * Math.hypot(r.base_length, r.track_width + r.track_belt_width);
+    for (const p of r.pose) add(p[0], p[1], pad);
+    for (const a of r.arm) for (const point of a) add(point[0], point[1]);
+  }
+  for (const trail of spec.trails || []) for (const p of trail.points) add(p[0], p[1]);
+  if (!Number.isFinite(box[0])) return [-1, -1, 1, 1];
+  return box;
+}
+
+/** Scale [px/m] and origin [px] that fit `box` into width x height CSS px with `margin` px all round. */
+export function fitTransform(box, width, height, margin = 24) {
+  const spanX = Math.max(box[2] - box[0], 0.2), spanY = Math.max(box[3] - box[1], 0.2);
+  const scale = Math.max(1e-6, Math.min((width - 2 * margin) / spanX, (height - 2 * margin) / spanY));
+  const cx = 0.5 * (box[0] + box[2]), cy = 0.5 * (box[1] + box[3]);
+  return { scale, ox: 0.5 * width - scale * cx, oy: 0.5 * height + scale * cy };
+}
+
+function angleText(rad) {
+  return `${formatValue(rad, 3)} rad (${(rad * 180 / Math.PI).toFixed(1)}°)`;
+}
+
+/** The text readout of frame `k`: time, the beam's pose, each robot's pose, each arrow's magnitude and moment. */
+export function readoutText(spec, k) {
+  const parts = [`t = ${spec.t[k].toFixed(2)} s.`];
+  const b = spec.beam.pose[k];
+  parts.push(`Beam: centre (${b[0].toFixed(3)}, ${b[1].toFixed(3)}) m, axis ${angleText(b[2])}.`);
+  for (const r of spec.robots) {
+    const p = r.pose[k];
+    parts.push(`${capitalise(r.name)}: axle midpoint (${p[0].toFixed(3)}, ${p[1].toFixed(3)}) m, heading ${angleText(p[2])}.`);
+  }
+  for (const a of spec.arrows || []) {
+    const v = a.vector[k];
+    let text = `${capitalise(a.name)}: force ${formatValue(Math.hypot(v[0], v[1]))} ${a.unit}`;
+    if (a.moment) text += `, moment ${formatValue(a.moment[k])} ${a.moment_unit || "N m"}`;
+    parts.push(`${text}.`);
+  }
+  return parts.join(" ");
+}
+
+function capitalise(text) {
+  return text ? text[0].toUpperCase() + text.slice(1) : text;
+}
+
+function darken(hex, factor) {
+  const n = parseInt(hex.slice(1), 16);
+  const c = (shift) => Math.round(((n >> shift) & 255) * factor);
+  return `rgb(${c(16)}, ${c(8)}, ${c(0)})`;
+}
+
+function escapeText(text) {
+  return String(text).replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;").replace(/"/g, "&quot;");
+}
+
+/**
+ * The top-down canvas view.  `new TopdownView(container, spec)`; `update(spec)` for a new payload;
+ * `setFrame(index, {playing})` from the playback clock; `fit()`; `stats()` the draw timings.
+ */
+export class TopdownView {
+  constructor(container, spec, { aspect = 0.8, maxHeight = 620 } = {}) {
+    this.container = container;
+    this.aspect = aspect;
+    this.maxHeight = maxHeight;
+    this.index = 0;
+    this.playing = false;
+    this.view = null; // {scale, ox, oy} in CSS px
+    this.userMoved = false;
+    this.follow = false;
+    this.width = 0;
+    this.height = 0;
+    this.dpr = 1;
+    this.drawScheduled = false;
+    this.timings = new Float64Array(TIMING_SAMPLES);
+    this.draws = 0;
+    this.lastReadout = -Infinity;
+    this.readoutTimer = null;
+    this.pointers = new Map();
+    this.build();
+    if (spec) this.update(spec);
+  }
+
+  build() {
+    const c = this.container;
+    this.titleEl = document.createElement("p");
+    this.titleEl.className = "view-title";
+    this.host = document.createElement("div");
+    this.host.className = "topdown-host";
+    this.canvas = document.createElement("canvas");
+    this.canvas.className = "topdown-canvas";
+    this.canvas.tabIndex = 0;
+    this.canvas.setAttribute("role", "img");
+    this.tools = document.createElement("div");
+    this.tools.className = "topdown-tools";
+    this.tools.innerHTML = `
+      <button type="button" class="zoom-out" aria-label="Zoom out" title="Zoom out (−)">−</button>
+      <button type="button" class="zoom-in" aria-label="Zoom in" title="Zoom in (+)">+</button>
+      <button type="button" class="fit" title="Frame the whole run (0)">Fit</button>
+      <button type="button" class="follow" aria-pressed="false" title="Keep the beam in the middle">Follow</button>
+      <span class="topdown-hint">drag to pan, wheel or +/− to zoom</span>`;
+    this.host.append(this.canvas);
+    this.legend = document.createElement("div");
+    this.legend.className = "topdown-legend";
+    this.readout = document.createElement("p");
+    this.readout.className = "topdown-readout";
+    this.readout.setAttribute("aria-live", "polite");
+    this.captionEl = document.createElement("figcaption");
+    this.captionEl.className = "view-caption";
+    // where a widget without a 3D view puts its playback controls: right under the canvas
+    this.playbackSlot = document.createElement("div");
+    this.playbackSlot.className = "topdown-playback";
+    c.append(this.titleEl, this.host, this.tools, this.playbackSlot, this.legend, this.readout, this.captionEl);
+    this.ctx = this.canvas.getContext("2d");
+
+    this.tools.querySelector(".zoom-in").addEventListener("click", () => this.zoomBy(ZOOM_STEP));
+    this.tools.querySelector(".zoom-out").addEventListener("click", () => this.zoomBy(1 / ZOOM_STEP));
+    this.tools.querySelector(".fit").addEventListener("click", () => this.fit());
+    this.followButton = this.tools.querySelector(".follow");
+    this.followButton.addEventListener("click", () => this.setFollow(!this.follow));
+    this.canvas.addEventListener("keydown", (event) => this.onKey(event));
+    this.canvas.addEventListener("wheel", (event) => this.onWheel(event), { passive: false });
+    this.canvas.addEventListener("pointerdown", (event) => this.onPointerDown(event));
+    this.canvas.addEventListener("pointermove", (event) => this.onPointerMove(event));
+    const release = (event) => {
+      this.pointers.delete(event.pointerId);
+      if (this.pointers.size === 0) this.canvas.classList.remove("dragging");
+    };
+    this.canvas.addEventListener("pointerup", release);
+    this.canvas.addEventListener("pointercancel", release);
+    if (typeof ResizeObserver !== "undefined") new ResizeObserver(() => this.resize()).observe(this.host);
+  }
+
+  /** Show a new spec (a new payload); the current time and the user's pan/zoom are kept. */
+  update(spec) {
+    const previousTime = this.spec ? this.spec.t[this.index] : 0;
+    this.spec = spec;
+    this.titleEl.textContent = spec.title || "";
+    this.titleEl.hidden = !spec.title;
+    this.captionEl.textContent = spec.caption || "";
+    this.canvas.setAttribute("aria-label", `${spec.title || "Top-down view"}: the beam and the robots seen from above. ` +
+      "The text below the view reads out the current frame. Arrow keys pan, + and − zoom, 0 fits the whole run.");
+    this.prepare();
+    this.index = frameAt(spec.t, previousTime);
+    this.resize(true);
+    if (!this.userMoved || !this.view) this.fit({ byUser: false });
+    this.buildLegend();
+    this.draw();
+    this.updateReadout(true);
+  }
+
+  get frameCount() {
+    return this.spec ? this.spec.t.length : 0;
+  }
+
+  /** Precompute what does not change with the frame: trail prefixes, snapshot outlines, colours, bounds. */
+  prepare() {
+    const spec = this.spec;
+    this.bounds = specBounds(spec);
+    this.trails = (spec.trails || []).map((trail) => {
+      const pts = trail.points;
+      const prefixes = [];
+      const cumulative = new Float64Array(pts.length);
+      let path = new Path2D();
+      for (let i = 0; i < pts.length; i++) {
+        if (i === 0) path.moveTo(pts[0][0], pts[0][1]);
+        else {
+          path.lineTo(pts[i][0], pts[i][1]);
+          cumulative[i] = cumulative[i - 1] + Math.hypot(pts[i][0] - pts[i - 1][0], pts[i][1] - pts[i - 1][1]);
+        }
+        if (i % TRAIL_CHUNK === 0) {
+          prefixes.push(path);
+          path = new Path2D(path);
+        }
+      }
+      return { spec: trail, prefixes, cumulative };
+    });
+    this.robotStyles = spec.robots.map((r) => ({ fill: r.color, track: darken(r.color, TRACK_DARKEN), arm: darken(r.color, 0.75) }));
+    this.momentMax = (spec.arrows || []).map((a) => {
+      let m = 0;
+      if (a.moment) for (const v of a.moment) m = Math.max(m, Math.abs(v));
+      return m;
+    });
+    this.snapshotFrames = (spec.snapshots || []).filter((t) => t >= spec.t[0] - 1e-9 && t <= spec.t[spec.t.length - 1] + 1e-9)
+      .map((t) => ({ t, k: frameAt(spec.t, t) }));
+    const outlines = new Path2D();
+    for (const { k } of this.snapshotFrames) {
+      const b = spec.beam.pose[k];
+      rectPath(outlines, b[0], b[1], b[2], spec.beam.length, spec.beam.width);
+      for (const r of spec.robots) {
+        const p = r.pose[k];
+        rectPath(outlines, p[0], p[1], p[2], r.base_length, r.track_width + r.track_belt_width);
+      }
+    }
+    this.snapshotPath = outlines;
+  }
+
+  resize(quiet = false) {
+    const width = Math.max(this.host.clientWidth, 200);
+    // squarer on a phone, where the page has height to spare and little width
+    const aspect = width < 480 ? Math.max(this.aspect, 1.05) : this.aspect;
+    const height = Math.round(Math.min(width * aspect, this.maxHeight));
+    const dpr = window.devicePixelRatio || 1;
+    if (width === this.width && height === this.height && dpr === this.dpr) return;
+    if (this.view && this.width) {
+      // keep the world point at the middle of the view in the middle
+      this.view.ox += 0.5 * (width - this.width);
+      this.view.oy += 0.5 * (height - this.height);
+    }
+    this.width = width;
+    this.height = height;
+    this.dpr = dpr;
+    this.canvas.style.height = `${height}px`;
+    this.canvas.width = Math.round(width * dpr);
+    this.canvas.height = Math.round(height * dpr);
+    if (this.spec && !this.userMoved) this.fit({ byUser: false, redraw: false });
+    if (!quiet) this.draw();
+  }
+
+  /** Frame the whole run. */
+  fit({ byUser = true, redraw = true } = {}) {
+    if (!this.spec) return;
+    this.view = fitTransform(this.bounds, this.width || 400, this.height || 300);
+    if (byUser) {
+      this.userMoved = false;
+      this.setFollow(false, false);
+    }
+    this.viewChanged(redraw);
+  }
+
+  setFollow(on, redraw = true) {
+    this.follow = on;
+    this.followButton.setAttribute("aria-pressed", on ? "true" : "false");
+    if (on) this.userMoved = true;
+    if (redraw) this.viewChanged(true);
+  }
+
+  zoomBy(factor, cx = 0.5 * this.width, cy = 0.5 * this.height) {
+    if (!this.view) return;
+    const v = this.view;
+    const scale = Math.min(Math.max(v.scale * factor, 2), 20000);
+    const f = scale / v.scale;
+    v.ox = cx - f * (cx - v.ox);
+    v.oy = cy - f * (cy - v.oy);
+    v.scale = scale;
+    this.userMoved = true;
+    this.viewChanged(true);
+  }
+
+  panBy(dx, dy) {
+    if (!this.view) return;
+    this.view.ox += dx;
+    this.view.oy += dy;
+    this.userMoved = true;
+    if (this.follow) this.setFollow(false, false);
+    this.viewChanged(true);
+  }
+
+  viewChanged(redraw) {
+    this.updateScaleBars();
+    if (redraw) this.requestDraw();
+  }
+
+  requestDraw() {
+    if (this.drawScheduled) return;
+    this.drawScheduled = true;
+    requestAnimationFrame(() => {
+      this.drawScheduled = false;
+      this.draw();
+    });
+  }
+
+  onKey(event) {
+    const keys = { ArrowLeft: [PAN_STEP_PX, 0], ArrowRight: [-PAN_STEP_PX, 0], ArrowUp: [0, PAN_STEP_PX], ArrowDown: [0, -PAN_STEP_PX] };
+    if (event.key in keys) this.panBy(...keys[event.key]);
+    else if (event.key === "+" || event.key === "=") this.zoomBy(ZOOM_STEP);
+    else if (event.key === "-" || event.key === "_") this.zoomBy(1 / ZOOM_STEP);
+    else if (event.key === "0") this.fit();
+    else return;
+    event.preventDefault();
+  }
+
+  onWheel(event) {
+    event.preventDefault();
+    const rect = this.canvas.getBoundingClientRect();
+    const delta = event.deltaMode === 1 ? event.deltaY * 16 : event.deltaY;
+    this.zoomBy(Math.exp(-delta * 0.0015), event.clientX - rect.left, event.clientY - rect.top);
+  }
+
+  onPointerDown(event) {
+    this.canvas.focus({ preventScroll: true });
+    this.canvas.setPointerCapture(event.pointerId);
+    this.pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+    this.canvas.classList.add("dragging");
+  }
+
+  onPointerMove(event) {
+    const previous = this.pointers.get(event.pointerId);
+    if (!previous) return;
+    if (this.pointers.size === 2) {
+      // pinch: zoom by the change of the two pointers' distance, about their midpoint
+      const [a, b] = [...this.pointers.values()];
+      const before = Math.hypot(a.x - b.x, a.y - b.y);
+      this.pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+      const [c, d] = [...this.pointers.values()];
+      const after = Math.hypot(c.x - d.x, c.y - d.y);
+      const rect = this.canvas.getBoundingClientRect();
+      if (before > 0) this.zoomBy(after / before, 0.5 * (c.x + d.x) - rect.left, 0.5 * (c.y + d.y) - rect.top);
+      return;
+    }
+    this.pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+    this.panBy(event.clientX - previous.x, event.clientY - previous.y);
+  }
+
+  /** Show frame `index` (the playback clock's); `playing` throttles the readout. */
+  setFrame(index, { playing = false } = {}) {
+    if (!this.spec) return;
+    this.index = Math.max(0, Math.min(index, this.frameCount - 1));
+    this.playing = playing;
+    this.draw();
+    this.updateReadout(!playing);
+  }
+
+  updateReadout(now) {
+    if (!this.spec) return;
+    const elapsed = performance.now() - this.lastReadout;
+    if (now || elapsed >= READOUT_INTERVAL_MS) {
+      if (this.readoutTimer) clearTimeout(this.readoutTimer);
+      this.readoutTimer = null;
+      this.lastReadout = performance.now();
+      this.readout.textContent = readoutText(this.spec, this.index);
+      this.readout.dataset.frame = String(this.index);
+    } else if (!this.readoutTimer) {
+      // a trailing update, so the readout ends on the frame playback stopped at
+      this.readoutTimer = setTimeout(() => {
+        this.readoutTimer = null;
+        this.updateReadout(true);
+      }, READOUT_INTERVAL_MS - elapsed);
+    }
+  }
+
+  buildLegend() {
+    const spec = this.spec;
+    const items = [];
+    for (const r of spec.robots) {
+      items.push(`<li><span class="swatch swatch-fill" style="background:${r.color}"></span>${escapeText(r.name)}</li>`);
+    }
+    items.push(`<li><span class="swatch swatch-fill" style="background:${spec.beam.color || "#7a6a55"}"></span>beam</li>`);
+    for (const g of spec.ghosts || []) {
+      items.push(`<li><span class="swatch swatch-outline" style="border-color:${g.color}"></span>${escapeText(g.name)}</li>`);
+    }
+    for (const trail of spec.trails || []) {
+      const dash = trail.dash ? ` stroke-dasharray="${trail.dash.join(" ")}"` : "";
+      items.push(`<li><svg class="swatch-line" width="28" height="8" aria-hidden="true"><line x1="1" y1="4" x2="27" y2="4" ` +
+        `stroke="${trail.color}" stroke-width="2"${dash}/></svg>${escapeText(trail.name)}</li>`);
+    }
+    if (this.snapshotFrames.length) {
+      items.push(`<li><span class="swatch swatch-outline swatch-snapshot"></span>snapshots at ` +
+        `${this.snapshotFrames.map((s) => `${timeLabel(s.t)} s`).join(", ")}</li>`);
+    }
+    for (const a of spec.arrows || []) {
+      items.push(`<li><svg class="swatch-line" width="28" height="10" aria-hidden="true"><line x1="1" y1="5" x2="21" y2="5" ` +
+        `stroke="${a.color}" stroke-width="2"/><path d="M27 5 L19 1.5 L19 8.5 Z" fill="${a.color}"/></svg>${escapeText(a.name)}` +
+        `${a.moment ? " (arc: moment, counter-clockwise positive)" : ""}</li>`);
+    }
+    // one scale bar per distinct arrow scale
+    const scales = [];
+    for (const a of spec.arrows || []) {
+      if (!scales.some((s) => s.scale === a.scale && s.unit === a.unit)) scales.push({ scale: a.scale, unit: a.unit });
+    }
+    this.scales = scales;
+    const bars = scales.map((s, i) => `<li class="scale-bar-item"><span class="scale-bar" data-scale="${i}"></span>` +
+      `<span class="scale-text" data-scale="${i}"></span></li>`).join("");
+    this.legend.innerHTML = `<ul>${items.join("")}${bars}</ul>`;
+    this.updateScaleBars();
+  }
+
+  updateScaleBars() {
+    if (!this.scales || !this.view) return;
+    this.scales.forEach((s, i) => {
+      const bar = scaleBar(s.scale, s.unit, this.view.scale);
+      const el = this.legend.querySelector(`.scale-bar[data-scale="${i}"]`);
+      const text = this.legend.querySelector(`.scale-text[data-scale="${i}"]`);
+      if (el) el.style.width = `${bar.px.toFixed(1)}px`;
+      if (text) text.textContent = `arrow scale: ${bar.text}`;
+    });
+  }
+
+  /** Draw the current frame. */
+  draw() {
+    if (!this.spec || !this.view || !this.width) return;
+    const start = performance.now();
+    if ((window.devicePixelRatio || 1) !== this.dpr) this.resize(true);
+    const ctx = this.ctx, spec = this.spec, k = this.index, dpr = this.dpr;
+    const v = this.view;
+    if (this.follow) {
+      const b = spec.beam.pose[k];
+      v.ox = 0.5 * this.width - v.scale * b[0];
+      v.oy = 0.5 * this.height + v.scale * b[1];
+    }
+    const s = v.scale, px = 1 / s;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.fillStyle = BACKGROUND;
+    ctx.fillRect(0, 0, this.width, this.height);
+    this.drawGrid(ctx);
+    // world space: metres, y up
+    ctx.setTransform(dpr * s, 0, 0, -dpr * s, dpr * v.ox, dpr * v.oy);
+    ctx.lineJoin = "round";
+    ctx.lineCap = "round";
+
+    // snapshots: faint outlines of the beam and the bases at the marked times
+    if (this.snapshotFrames.length) {
+      ctx.strokeStyle = "rgba(60, 70, 80, 0.45)";
+      ctx.lineWidth = 1 * px;
+      ctx.setLineDash([3 * px, 3 * px]);
+      ctx.stroke(this.snapshotPath);
+      ctx.setLineDash([]);
+    }
+    // trails up to the current frame: the prefix path, then the few points after it
+    for (const trail of this.trails) {
+      const pts = trail.spec.points;
+      const chunk = Math.min(Math.floor(k / TRAIL_CHUNK), trail.prefixes.length - 1);
+      ctx.strokeStyle = trail.spec.color;
+      ctx.lineWidth = 1.5 * px;
+      if (trail.spec.dash) {
+        if (trail.dashScale !== s) {
+          trail.dash = trail.spec.dash.map((d) => d * px); // dash lengths in px, kept until the zoom changes
+          trail.dashScale = s;
+        }
+        ctx.setLineDash(trail.dash);
+      }
+      ctx.globalAlpha = 0.8;
+      if (chunk > 0) ctx.stroke(trail.prefixes[chunk]);
+      const from = chunk * TRAIL_CHUNK;
+      if (k > from) {
+        ctx.lineDashOffset = trail.cumulative[from];
+        ctx.beginPath();
+        ctx.moveTo(pts[from][0], pts[from][1]);
+        for (let i = from + 1; i <= k; i++) ctx.lineTo(pts[i][0], pts[i][1]);
+        ctx.stroke();
+        ctx.lineDashOffset = 0;
+      }
+      ctx.globalAlpha = 1;
+      if (trail.spec.dash) ctx.setLineDash([]);
+    }
+    // ghosts: outlined beams
+    for (const g of spec.ghosts || []) {
+      const p = g.pose[k];
+      ctx.strokeStyle = g.color;
+      ctx.lineWidth = 1.5 * px;
+      ctx.setLineDash([4 * px, 3 * px]);
+      ctx.beginPath();
+      rectPath(ctx, p[0], p[1], p[2], spec.beam.length, spec.beam.width);
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+    // the bases: tracks, body, heading tick
+    spec.robots.forEach((r, i) => this.drawBase(ctx, r, this.robotStyles[i], r.pose[k], px));
+    // the beam: a rectangle and its axis
+    const b = spec.beam.pose[k];
+    ctx.fillStyle = spec.beam.color || "#7a6a55";
+    ctx.globalAlpha = 0.85;
+    ctx.beginPath();
+    rectPath(ctx, b[0], b[1], b[2], spec.beam.length, spec.beam.width);
+    ctx.fill();
+    ctx.globalAlpha = 1;
+    ctx.strokeStyle = "#3b3126";
+    ctx.lineWidth = 1 * px;
+    ctx.stroke();
+    const c = Math.cos(b[2]) * 0.5 * spec.beam.length, sn = Math.sin(b[2]) * 0.5 * spec.beam.length;
+    ctx.strokeStyle = "rgba(255, 255, 255, 0.85)";
+    ctx.setLineDash([6 * px, 4 * px]);
+    ctx.beginPath();
+    ctx.moveTo(b[0] - c, b[1] - sn);
+    ctx.lineTo(b[0] + c, b[1] + sn);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    // the arms: two segments
+    spec.robots.forEach((r, i) => {
+      const a = r.arm[k];
+      ctx.strokeStyle = this.robotStyles[i].arm;
+      ctx.lineWidth = Math.max(3 * px, 0.025);
+      ctx.beginPath();
+      ctx.moveTo(a[0][0], a[0][1]);
+      ctx.lineTo(a[1][0], a[1][1]);
+      ctx.lineTo(a[2][0], a[2][1]);
+      ctx.stroke();
+    });
+    // screen space from here: fixed-size marks
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    for (const r of spec.robots) {
+      const a = r.arm[k];
+      ctx.fillStyle = "#2f2f2f";
+      for (let j = 0; j < 2; j++) {
+        ctx.beginPath();
+        ctx.arc(v.ox + s * a[j][0], v.oy - s * a[j][1], 3.2, 0, 2 * Math.PI);
+        ctx.fill();
+      }
+      // the end effector: a ring in the robot's colour
+      ctx.strokeStyle = r.color;
+      ctx.lineWidth = 2;
+      ctx.fillStyle = "#ffffff";
+      ctx.beginPath();
+      ctx.arc(v.ox + s * a[2][0], v.oy - s * a[2][1], 4.5, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.stroke();
+    }
+    (spec.arrows || []).forEach((a, i) => this.drawArrow(ctx, a, this.momentMax[i], k));
+    this.drawLabels(ctx);
+    const elapsed = performance.now() - start;
+    this.timings[this.draws % TIMING_SAMPLES] = elapsed;
+    this.draws++;
+  }
+
+  drawBase(ctx, r, style, p, px) {
+    const [x, y, theta] = p;
+    const cos = Math.cos(theta), sin = Math.sin(theta);
+    ctx.save();
+    ctx.transform(cos, sin, -sin, cos, x, y); // the base frame: x the heading, y to its left
+    const half = 0.5 * r.base_length, belt = r.track_belt_width, w = r.track_width;
+    ctx.fillStyle = style.track;
+    ctx.fillRect(-half, 0.5 * w - 0.5 * belt, r.base_length, belt);
+    ctx.fillRect(-half, -0.5 * w - 0.5 * belt, r.base_length, belt);
+    ctx.fillStyle = style.fill;
+    ctx.globalAlpha = 0.9;
+    ctx.fillRect(-half, -0.5 * r.base_width, r.base_length, r.base_width);
+    ctx.globalAlpha = 1;
+    ctx.strokeStyle = style.track;
+    ctx.lineWidth = 1 * px;
+    ctx.strokeRect(-half, -0.5 * r.base_width, r.base_length, r.base_width);
+    // heading tick from the axle midpoint to the front, and the axle midpoint
+    ctx.strokeStyle = "#ffffff";
+    ctx.lineWidth = 2 * px;
+    ctx.beginPath();
+    ctx.moveTo(0, 0);
+    ctx.lineTo(half, 0);
+    ctx.moveTo(half - 0.08 * r.base_length, 0.05 * r.base_width);
+    ctx.lineTo(half, 0);
+    ctx.lineTo(half - 0.08 * r.base_length, -0.05 * r.base_width);
+    ctx.stroke();
+    ctx.fillStyle = "#ffffff";
+    ctx.beginPath();
+    ctx.arc(0, 0, 3 * px, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.restore();
+  }
+
+  drawArrow(ctx, a, momentMax, k) {
+    const v = this.view, s = v.scale;
+    const at = a.at[k], f = a.vector[k];
+    const x0 = v.ox + s * at[0], y0 = v.oy - s * at[1];
+    const dx = s * a.scale * f[0], dy = -s * a.scale * f[1];
+    const length = Math.hypot(dx, dy);
+    ctx.strokeStyle = a.color;
+    ctx.fillStyle = a.color;
+    ctx.lineWidth = 2.5;
+    if (length >= 1) {
+      const ux = dx / length, uy = dy / length, head = Math.min(10, 0.6 * length + 3);
+      ctx.beginPath();
+      ctx.moveTo(x0, y0);
+      ctx.lineTo(x0 + dx - ux * head * 0.7, y0 + dy - uy * head * 0.7);
+      ctx.stroke();
+      ctx.beginPath();
+      ctx.moveTo(x0 + dx, y0 + dy);
+      ctx.lineTo(x0 + dx - ux * head - uy * head * 0.45, y0 + dy - uy * head + ux * head * 0.45);
+      ctx.lineTo(x0 + dx - ux * head + uy * head * 0.45, y0 + dy - uy * head - ux * head * 0.45);
+      ctx.closePath();
+      ctx.fill();
+    }
+    if (a.moment && momentMax > 0) {
+      const m = a.moment[k];
+      const share = Math.abs(m) / momentMax;
+      if (share > 0.02) {
+        // an arc about the grasp point, its sweep the moment's share of the run's largest; counter-clockwise
+        // (seen from above, as on the screen) for a positive moment, an arrowhead at its end
+        const radius = 11, sweep = (0.3 + 1.2 * share) * Math.PI, sign = m > 0 ? 1 : -1;
+        const a0 = 0.5 * Math.PI - 0.5 * sign * sweep, a1 = a0 + sign * sweep; // world angles, centred on "up"
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        ctx.arc(x0, y0, radius, -a0, -a1, sign > 0);
+        ctx.stroke();
+        const ex = x0 + radius * Math.cos(a1), ey = y0 - radius * Math.sin(a1);
+        const tx = -Math.sin(a1) * sign, ty = -Math.cos(a1) * sign; // the direction of travel, screen axes
+        const nx = -ty, ny = tx;
+        ctx.beginPath();
+        ctx.moveTo(ex + 6 * tx, ey + 6 * ty);
+        ctx.lineTo(ex - 2 * tx + 4 * nx, ey - 2 * ty + 4 * ny);
+        ctx.lineTo(ex - 2 * tx - 4 * nx, ey - 2 * ty - 4 * ny);
+        ctx.closePath();
+        ctx.fill();
+      }
+    }
+  }
+
+  drawGrid(ctx) {
+    const v = this.view, s = v.scale, w = this.width, h = this.height;
+    const step = gridStep(s);
+    const xmin = -v.ox / s, xmax = (w - v.ox) / s, ymax = v.oy / s, ymin = (v.oy - h) / s;
+    ctx.lineWidth = 1;
+    ctx.font = "11px system-ui, sans-serif";
+    ctx.fillStyle = LABEL_COLOR;
+    ctx.textBaseline = "bottom";
+    ctx.textAlign = "center";
+    const i0 = Math.ceil(xmin / step), i1 = Math.floor(xmax / step);
+    for (let i = i0; i <= i1; i++) {
+      const x = Math.round(v.ox + s * i * step) + 0.5;
+      ctx.strokeStyle = i === 0 ? GRID_AXIS_COLOR : GRID_COLOR;
+      ctx.beginPath();
+      ctx.moveTo(x, 0);
+      ctx.lineTo(x, h);
+      ctx.stroke();
+      if (x > 30 && x < w - 30) ctx.fillText(metreLabel(i * step, step), x, h - 3);
+    }
+    ctx.textAlign = "left";
+    ctx.textBaseline = "middle";
+    const j0 = Math.ceil(ymin / step), j1 = Math.floor(ymax / step);
+    for (let j = j0; j <= j1; j++) {
+      const y = Math.round(v.oy - s * j * step) + 0.5;
+      ctx.strokeStyle = j === 0 ? GRID_AXIS_COLOR : GRID_COLOR;
+      ctx.beginPath();
+      ctx.moveTo(0, y);
+      ctx.lineTo(w, y);
+      ctx.stroke();
+      if (y > 24 && y < h - 20) ctx.fillText(metreLabel(j * step, step), 4, y);
+    }
+  }
+
+  drawLabels(ctx) {
+    const spec = this.spec, v = this.view, s = v.scale;
+    ctx.font = "11px system-ui, sans-serif";
+    ctx.textAlign = "left";
+    ctx.textBaseline = "top";
+    ctx.fillStyle = LABEL_COLOR;
+    // snapshot times beside their beams
+    for (const snap of this.snapshotFrames) {
+      const b = spec.beam.pose[snap.k];
+      ctx.fillText(`${timeLabel(snap.t)} s`, v.ox + s * b[0] + 6, v.oy - s * b[1] + 8);
+    }
+    ctx.textAlign = "right";
+    ctx.fillText("x, y [m]", this.width - 6, 6);
+    ctx.textAlign = "left";
+    ctx.font = "600 12px system-ui, sans-serif";
+    ctx.fillStyle = "#1d2a30";
+    ctx.fillText(`t = ${spec.t[this.index].toFixed(2)} s`, 36, 6);
+  }
+
+  /** Draw timings [ms] of the last draws (at most TIMING_SAMPLES), oldest first, and the count of draws. */
+  stats() {
+    const n = Math.min(this.draws, TIMING_SAMPLES);
+    const out = new Array(n);
+    for (let i = 0; i < n; i++) out[i] = this.timings[(this.draws - n + i) % TIMING_SAMPLES];
+    return { draws: this.draws, times: out };
+  }
+}
+
+/** Add a rectangle of length x width centred at (x, y), its length along angle `phi`, to a path or context. */
+function rectPath(target, x, y, phi, length, width) {
+  const c = Math.cos(phi), s = Math.sin(phi);
+  const hx = 0.5 * length, hy = 0.5 * width;
+  target.moveTo(x + c * hx - s * hy, y + s * hx + c * hy);
+  target.lineTo(x - c * hx - s * hy, y - s * hx + c * hy);
+  target.lineTo(x - c * hx + s * hy, y - s * hx - c * hy);
+  target.lineTo(x + c * hx + s * hy, y + s * hx - c * hy);
+  target.closePath();
+}
