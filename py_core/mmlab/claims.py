@@ -1,4 +1,4 @@
-"""The thesis's claims C1-C17, each with the lab's test of it, measured, and a verdict (``mmlab claims``).
+"""The thesis's claims C1-C22, each with the lab's test of it, measured, and a verdict (``mmlab claims``).
 
 The thesis reports no error sizes, only plots and sentences; the lab turns each sentence into a test
 with a band of its own choosing (sources.html#claims-as-tests).  A :class:`Claim` holds what the
@@ -46,6 +46,10 @@ KINEMATIC = "base_kinematic_pd_circle.yaml"
 CASE_I = "mm_case1_smooth.yaml"
 CASE_II = "mm_case2_corners.yaml"
 INFEASIBLE = "mm_case2_infeasible.yaml"
+PAIR = "pair_transport.yaml"
+PAIR_ARM_ONLY = "pair_transport_arm_only.yaml"
+PAIR_BASE_ONLY = "pair_transport_base_only.yaml"
+NO_COMPARE = {"simulation.compare_engine": "none"}  # the claims measure one engine (the cross-engine bound: its test)
 # the offset start of the base runs (sources.html#offset-starts)
 OFFSET = {"initial_offset.along": -0.2, "initial_offset.lateral": -0.2, "initial_offset.heading": 0.3}
 RADII = (0.5, 1.0, 2.0)  # C6's circles [m]
@@ -451,24 +455,127 @@ def _c14(runs):
     return Measurement(text, values, checks)
 
 
+# --- the two robots (thesis section 6.3; lab issue 12) ---------------------------------------------
+
+# the bands, each from the lab's measurement on the default pair_transport run (50 s, pymunk; the measured
+# values in tests/core/test_pair_transport.py's docstrings), with a margin for the engine's and numpy's versions
+DF_TO_PULL = 1.2         # C18: the follower's |dF| RMS and peak within 1.2 of the leader's pull (measured: 1.00)
+DF_PEAK_BOUND = 30.0     # C18: |dF| below 30 N over the run (measured peak: 15.5 N)
+RESIDUAL_BOUND = 1e-3    # C19: the grasp residual below 1 mm (measured: 6e-6 m)
+HEADING_BOUND = 0.1      # C21: RMS heading difference after 5 s below 0.1 rad (measured: 0.055 rad)
+OMEGA_BOUND = 0.03       # C21: RMS of omega_F - omega_L after 5 s below 0.03 rad/s (measured: 0.015 rad/s)
+LEADER_EE_SHARE = 0.3    # C1: the leader's end-effector error RMS within 0.3 of the sway (measured: 0.011 m on 0.05 m)
+MU_KEPT = 0.5            # C22: the split keeps mu above 0.5 (measured: 0.76); both baselines fall below 0.2 (0.07)
+
+
+def _pair(runs, name=PAIR):
+    return runs.run(name, NO_COMPARE)
+
+
+def _c1(runs):
+    scenario = runs.scenario(PAIR, NO_COMPARE)
+    m = _pair(runs).metrics
+    amplitude = scenario.get("leader.amplitude")
+    v = {"leader_ee_error_rms": m["leader_ee_error_rms"], "amplitude": amplitude,
+         "heading": m["follower_heading_oscillation"], "omega": m["follower_omega_oscillation"]}
+    checks = [("the leader's end-effector error RMS within {:g} of the amplitude".format(LEADER_EE_SHARE),
+               v["leader_ee_error_rms"] < LEADER_EE_SHARE * amplitude),
+              ("RMS of theta_F - theta_L after 5 s below {:g} rad".format(HEADING_BOUND), v["heading"] < HEADING_BOUND),
+              ("RMS of omega_F - omega_L after 5 s below {:g} rad/s".format(OMEGA_BOUND), v["omega"] < OMEGA_BOUND)]
+    text = ("the leader's end-effector error RMS {} on a {} sway; the follower's heading difference RMS {:.3g} rad, "
+            "yaw-rate difference {:.3g} rad/s after 5 s").format(_mm(v["leader_ee_error_rms"]), _mm(amplitude),
+                                                                 v["heading"], v["omega"])
+    return Measurement(text, v, checks)
+
+
+def _c18(runs):
+    m = _pair(runs).metrics
+    v = {k: m[k] for k in ("dF_rms", "dF_peak", "leader_pull_rms", "leader_pull_peak", "dM_rms", "dM_peak")}
+    checks = [("the run finishes", not m["diverged"]),
+              ("|dF| RMS within {:g} of the leader's pull RMS".format(DF_TO_PULL),
+               v["dF_rms"] <= DF_TO_PULL * v["leader_pull_rms"]),
+              ("|dF| peak within {:g} of the leader's pull peak".format(DF_TO_PULL),
+               v["dF_peak"] <= DF_TO_PULL * v["leader_pull_peak"]),
+              ("|dF| below {:g} N throughout".format(DF_PEAK_BOUND), v["dF_peak"] < DF_PEAK_BOUND)]
+    text = "|dF| RMS {:.3g} N, peak {:.3g} N; the leader's pull RMS {:.3g} N, peak {:.3g} N; |dM| RMS {:.3g} N m".format(
+        v["dF_rms"], v["dF_peak"], v["leader_pull_rms"], v["leader_pull_peak"], v["dM_rms"])
+    return Measurement(text, v, checks)
+
+
+def _c19(runs):
+    scenario = runs.scenario(PAIR, NO_COMPARE)
+    m = _pair(runs).metrics
+    limit = scenario.get("simulation.drop_force")
+    v = {"dropped": m["dropped"], "wrench_peak": m["wrench_peak"], "drop_force": limit,
+         "grasp_residual_max": m["grasp_residual_max"]}
+    checks = [("never dropped", not m["dropped"] and not m["diverged"]),
+              ("the largest grasp force below simulation.drop_force", m["wrench_peak"] < limit),
+              ("the grasp residual below {:g} m".format(RESIDUAL_BOUND), m["grasp_residual_max"] < RESIDUAL_BOUND)]
+    text = "largest grasp force {:.3g} N against the {:g} N limit; grasp residual at most {:.2g} m".format(
+        m["wrench_peak"], limit, m["grasp_residual_max"])
+    return Measurement(text, v, checks)
+
+
+def _c20(runs):
+    m = _pair(runs).metrics
+    v = {"corr_mu_arm": m["corr_mu_arm"], "corr_mu_base": m["corr_mu_base"]}
+    checks = [("corr(mu, arm speed) > 0", v["corr_mu_arm"] is not None and v["corr_mu_arm"] > 0.0),
+              ("corr(mu, base speed) < 0", v["corr_mu_base"] is not None and v["corr_mu_base"] < 0.0)]
+    text = "corr(mu, arm speed) {:.2f}, corr(mu, base speed) {:.2f}".format(v["corr_mu_arm"], v["corr_mu_base"])
+    return Measurement(text, v, checks)
+
+
+def _c21(runs):
+    m = _pair(runs).metrics
+    v = {"heading": m["follower_heading_oscillation"], "omega": m["follower_omega_oscillation"]}
+    checks = [("RMS of theta_F - theta_L after 5 s below {:g} rad".format(HEADING_BOUND), v["heading"] < HEADING_BOUND),
+              ("RMS of omega_F - omega_L after 5 s below {:g} rad/s".format(OMEGA_BOUND), v["omega"] < OMEGA_BOUND)]
+    text = "after 5 s: RMS heading difference {:.3g} rad, RMS omega difference {:.3g} rad/s".format(v["heading"],
+                                                                                                     v["omega"])
+    return Measurement(text, v, checks)
+
+
+def _c22(runs):
+    split, arm, base = (_pair(runs, name).metrics for name in (PAIR, PAIR_ARM_ONLY, PAIR_BASE_ONLY))
+    v = {"split": {k: split[k] for k in ("mu_min", "dF_rms", "follower_heading_oscillation", "dropped")},
+         "arm_only": {k: arm[k] for k in ("mu_min", "dF_rms", "follower_heading_oscillation", "dropped")},
+         "base_only": {k: base[k] for k in ("mu_min", "dF_rms", "follower_heading_oscillation", "dropped")}}
+    checks = [("the split keeps mu above {:g}".format(MU_KEPT), split["mu_min"] > MU_KEPT),
+              ("arm only: mu falls below 0.2 (the arm stretches toward its singularity)", arm["mu_min"] < 0.2),
+              ("base only: mu falls below 0.2 (the held arm is dragged toward its singularity)", base["mu_min"] < 0.2),
+              ("the split's heading difference below both baselines'",
+               split["follower_heading_oscillation"] < min(arm["follower_heading_oscillation"],
+                                                           base["follower_heading_oscillation"]))]
+    text = ("lowest mu: split {:.2f}, arm only {:.2f}, base only {:.2f}; |dF| RMS: {:.3g}, {:.3g}, {:.3g} N; heading "
+            "difference RMS: {:.3g}, {:.3g}, {:.3g} rad; none dropped the beam").format(
+        split["mu_min"], arm["mu_min"], base["mu_min"], split["dF_rms"], arm["dF_rms"], base["dF_rms"],
+        split["follower_heading_oscillation"], arm["follower_heading_oscillation"],
+        base["follower_heading_oscillation"])
+    return Measurement(text, v, checks)
+
+
 # --- the claims ----------------------------------------------------------------------------------
 
-TWO_ROBOTS = NOT_YET + ": chapter 6's two-robot study"
 ZERO = "the thesis says the error is zero; the lab measures a small, bounded one, as any controller under disturbances leaves"
 
 CLAIMS = (
     Claim("C1", "in the two-robot test (section 6.3, Fig. 6.6) the end effector tracks the desired motion "
                 "accurately, the base with only small ripples from the arm's motion",
-          "none yet", TWO_ROBOTS, note="the lab models one robot; the cooperating pair is not in it yet"),
+          "the leader's end effector within {:g} of the sinusoid's amplitude (RMS); the follower's base as C21 "
+          "measures it".format(LEADER_EE_SHARE), measure=_c1,
+          claims_more="the thesis says accurately; the lab measures an error of about a fifth of the sway: the "
+                      "follower's drag on the beam is felt by the leader"),
     Claim("C2", "in the two-robot test (section 6.3, Fig. 6.7) the arm moves fastest where the manipulability is "
                 "high, the base where it is low",
-          "none yet", TWO_ROBOTS, note="the lab's manipulability split runs on one robot (chapter 7); the "
-                                       "two-robot figure is not in the lab yet"),
+          "the same measurement as C20: corr(mu, arm speed) > 0 and corr(mu, base speed) < 0", measure=_c20,
+          note="measured on the planar pair (chapter 10); the correlations are weak"),
     Claim("C3", "the base moves only in the plane; the arm alone handles the height",
           "the task Jacobian's height row is zero for the base; the split leaves z to the arm", measure=_c3),
     Claim("C4", "the robots cooperate perfectly when the difference of their forces and torques is zero, the goal "
                 "at all times (sections 6.2, 8.5)",
-          "none yet", TWO_ROBOTS, note="the forces between two robots holding an object are not in the lab yet"),
+          "the same measurement as C18: |dF| bounded against the leader's pull", measure=_c18,
+          claims_more="the thesis's goal is dF = 0 at all times; a follower that learns the leader's motion only "
+                      "from its wrist must feel a force to move, so dF is bounded, not zero"),
     Claim("C5", "the Simulink tests of section 6.4 (a circle, an arc, forward motion, the end effector in 3-D) all "
                 "track accurately despite the dynamic uncertainties",
           "none yet", NOT_YET + ": chapter 6's Simulink tests",
@@ -515,6 +622,28 @@ CLAIMS = (
     Claim("C17", "better accuracy than earlier methods",
           "no comparison is shown; the lab's baselines are new results",
           note="the results tables above set the lab's own baselines beside the thesis's controllers"),
+)
+CLAIMS = CLAIMS + (
+    Claim("C18", "the follower keeps the force change dF small while it follows the leader (section 6.3, Fig. 6.3)",
+          "over the 50 s default run, |dF| RMS and peak within {:g} of the leader's pull, and below {:g} N".format(
+              DF_TO_PULL, DF_PEAK_BOUND), measure=_c18,
+          claims_more="the thesis's goal is dF = 0 at all times (section 6.2, claim C4); a follower that learns the "
+                      "leader's motion only from its wrist must feel a force to move, so dF is bounded, not zero"),
+    Claim("C19", "the object is carried without being dropped (section 6.3)",
+          "the largest grasp force below simulation.drop_force (an assumed gripper limit), the grasp residual below "
+          "{:g} m".format(RESIDUAL_BOUND), measure=_c19),
+    Claim("C20", "the arm moves fastest where mu is high, the base where it is low (section 6.3, Fig. 6.7)",
+          "over the default run, corr(mu, arm speed) > 0 and corr(mu, base speed) < 0", measure=_c20,
+          note="the correlations are weak (about +0.14 and -0.26): mu stays between 0.76 and 0.97, and the posture "
+               "term (a lab addition) moves the base too"),
+    Claim("C21", "the follower's base follows the leader's with small oscillation (section 6.3, Fig. 6.8)",
+          "after 5 s, RMS of the heading difference below {:g} rad and of the yaw-rate difference below {:g} "
+          "rad/s".format(HEADING_BOUND, OMEGA_BOUND), measure=_c21),
+    Claim("C22", "sharing the motion by mu beats giving it to the arm or the base alone (section 6.3)",
+          "against the arm-only and base-only baselines: the split keeps mu above {:g} while both baselines fall "
+          "below 0.2, and its heading difference is the smallest".format(MU_KEPT), measure=_c22,
+          note="the split does not lower dF: the baselines' |dF| RMS is within 20 % of it (the soft follower servo, "
+               "not the split, sets how hard the follower is to drag)"),
 )
 BY_LABEL = dict((c.label, c) for c in CLAIMS)
 

@@ -191,7 +191,9 @@ def preset(name):
 #
 # The planar robot is the tracked base of ``preset("thesis")`` carrying a 2-link arm whose two joints turn about
 # VERTICAL axes, so robot and object move in the horizontal plane: the thesis's spatial arm re-posed in the plane
-# (the thesis's arm pitches its links 2 and 3; here they yaw, and its waist link 1 has no part to play).  Its
+# (the thesis's arm pitches its links 2 and 3; here they yaw).  The thesis's waist link 1 (m1, I1) stays as a mass on
+# joint 1's axis turning with link a (``m_waist``, ``I_waist``), so one parameter set holds the whole robot both
+# engines build (:func:`mmlab.sim.pymunk_world.default_config`).  Its
 # kinematics and grasp constraints are :mod:`mmlab.model.planar_manipulator`.  It is kept apart from
 # :data:`PRESETS`, whose parameter sets are the spatial robot's (every scenario kind that reads ``robot.preset``).
 
@@ -202,6 +204,8 @@ PLANAR_FIELDS = (
     ("arm_offset", "m", 0.0, False, "distance from the axle midpoint forward to the arm base (joint 1's axis)"),
     ("m_base", "kg", 0.0, True, "mass of the tracked base"),
     ("I_base", "kg m^2", 0.0, True, "yaw inertia of the base about its mass centre"),
+    ("m_waist", "kg", 0.0, False, "mass of the waist (the thesis's link 1) on joint 1's axis, turning with link a"),
+    ("I_waist", "kg m^2", 0.0, False, "yaw inertia of the waist about joint 1's axis"),
     ("l_a", "m", 0.0, True, "length of link a (joint 1 to joint 2)"),
     ("l_b", "m", 0.0, True, "length of link b (joint 2 to the end effector)"),
     ("m_a", "kg", 0.0, False, "mass of link a"),
@@ -232,6 +236,9 @@ def _planar_thesis():
     values, tags = OrderedDict(), {}
     for field in ("wheel_radius", "track_width", "arm_offset", "m_base", "I_base"):
         values[field], tags[field] = _from_thesis(field)
+    for planar, spatial in (("m_waist", "m1"), ("I_waist", "I1")):
+        values[planar], tags[planar] = _from_thesis(spatial, "; the thesis's waist link 1, kept as a mass on joint 1's "
+                                                             "axis turning with link a (the lab's mass model)")
     for planar, spatial, link in (("l_a", "l2", 2), ("l_b", "l3", 3), ("m_a", "m2", 2), ("m_b", "m3", 3)):
         values[planar], tags[planar] = _from_thesis(spatial, _REPOSED.format(link))
     for planar, spatial, link in (("I_a", "I2", 2), ("I_b", "I3", 3)):

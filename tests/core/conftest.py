@@ -12,3 +12,16 @@ def default_scenario():
     from mmlab.scenarios import load_file
 
     return load_file(SCENARIOS / "base_circle.yaml")
+
+
+_CLAIM_RUNS = []
+
+
+def claim_runs():
+    """One :class:`mmlab.claims.Runs` for the whole session: each scenario a claim needs runs once, whichever test
+    module asks first (the claims' runs are the suite's longest: the pair's 50 s pymunk runs, the thesis's laps)."""
+    if not _CLAIM_RUNS:
+        from mmlab import claims
+
+        _CLAIM_RUNS.append(claims.Runs(SCENARIOS))
+    return _CLAIM_RUNS[0]

@@ -19,7 +19,7 @@ from mmlab.scenarios import ScenarioError, load_file
 from mmlab.sim import reference
 from mmlab.sim import preflight, run
 
-from conftest import SCENARIOS
+from conftest import SCENARIOS, claim_runs
 
 CIRCLE = SCENARIOS / "base_smc_cmac_circle.yaml"
 OFFSET = {"initial_offset.along": -0.2, "initial_offset.lateral": -0.2, "initial_offset.heading": 0.3}
@@ -127,7 +127,7 @@ def test_robust_term_and_its_boundary_layer():
 
 # --- the thesis's claims: measured by mmlab.claims (the results chapter's verdicts), banded here --------------
 
-RUNS = claims.Runs(SCENARIOS)  # each scenario run once for this module's claims (C7 and C10 share S8-1)
+RUNS = claim_runs()  # shared by the session; each scenario run once for this module's claims (C7 and C10 share S8-1)
 
 
 @pytest.mark.parametrize("radius", [0.5, 1.0, 2.0])

@@ -1,4 +1,4 @@
-"""The results chapter's verdicts on the thesis's claims C1-C17 (mmlab.claims, ``mmlab claims``).
+"""The results chapter's verdicts on the thesis's claims C1-C22 (mmlab.claims, ``mmlab claims``).
 
 Every claim is listed once; each claim in the lab is measured by running its scenarios, and its verdict follows
 the rule of mmlab.claims: a band that fails is "not reproduced", a "reproduced" claim's band holds and says what
@@ -12,20 +12,21 @@ import pytest
 from mmlab import claims
 from mmlab.cli import main
 
-from conftest import ROOT, SCENARIOS
+from conftest import ROOT, SCENARIOS, claim_runs
 
-LABELS = ["C{}".format(n) for n in range(1, 18)]
+LABELS = ["C{}".format(n) for n in range(1, 23)]
 # a change of verdict is a change of the results chapter: it should be made here on purpose
-EXPECTED = {"C1": claims.NOT_YET, "C2": claims.NOT_YET, "C3": claims.REPRODUCED, "C4": claims.NOT_YET,
+EXPECTED = {"C1": claims.PARTLY, "C2": claims.REPRODUCED, "C3": claims.REPRODUCED, "C4": claims.PARTLY,
             "C5": claims.NOT_YET, "C6": claims.PARTLY, "C7": claims.PARTLY, "C8": claims.REPRODUCED,
             "C9": claims.REPRODUCED, "C10": claims.PARTLY, "C11": claims.PARTLY, "C12": claims.REPRODUCED,
             "C13": claims.PARTLY, "C14": claims.REPRODUCED, "C15": claims.PARTLY, "C16": claims.PARTLY,
-            "C17": claims.NOT_TESTABLE}
+            "C17": claims.NOT_TESTABLE, "C18": claims.PARTLY, "C19": claims.REPRODUCED, "C20": claims.REPRODUCED,
+            "C21": claims.REPRODUCED, "C22": claims.REPRODUCED}
 
 
 @pytest.fixture(scope="module")
 def runs():
-    return claims.Runs(SCENARIOS)
+    return claim_runs()
 
 
 @pytest.fixture(scope="module")
@@ -39,8 +40,8 @@ def test_every_claim_is_listed_once_in_order():
     for c in claims.CLAIMS:
         assert c.thesis and c.test and c.scope
         assert claims.claim(c.label) is c
-    with pytest.raises(KeyError, match="no claim 'C18'"):
-        claims.claim("C18")
+    with pytest.raises(KeyError, match="no claim 'C23'"):
+        claims.claim("C23")
 
 
 def test_the_claims_in_the_lab_are_those_of_the_sources_chapter():
@@ -125,5 +126,5 @@ def test_the_cli_writes_every_field_and_a_line_per_claim(tmp_path, capsys, monke
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == len(LABELS)
     for number, (line, r) in enumerate(zip(lines, rows), 1):
-        assert re.match(r"mmlab claims: \[{}/17\] {}: {} \(\d+ ms\)$".format(number, r["label"], r["verdict"]),
+        assert re.match(r"mmlab claims: \[{}/{}\] {}: {} \(\d+ ms\)$".format(number, len(LABELS), r["label"], r["verdict"]),
                         line), line

@@ -18,7 +18,7 @@ from mmlab.scenarios import ScenarioError, load_file
 from mmlab.sim.ee_reference import cornered_path, smooth_curve
 from mmlab.sim import preflight, run
 
-from conftest import SCENARIOS
+from conftest import SCENARIOS, claim_runs
 
 PARAMS = preset("thesis")
 CASE_I = SCENARIOS / "mm_case1_smooth.yaml"
@@ -98,7 +98,7 @@ def test_reference_paths_velocities_are_their_derivatives():
     np.testing.assert_allclose(corners, [[3, 3, 1], [4, 3, 0.9], [4, 4, 1], [3, 4, 0.9], [3, 3, 1]], atol=1e-12)
 
 
-RUNS = claims.Runs(SCENARIOS)  # each scenario run once for this module's claims (C11 and C12 share Case I)
+RUNS = claim_runs()  # shared by the session; each scenario run once for this module's claims (C11 and C12 share Case I)
 
 
 def test_c11_case_i_end_effector_tracks_the_smooth_curve():

@@ -79,7 +79,7 @@ import numpy as np
 
 from ..model import planar_manipulator as planar
 from ..model.planar_dynamics import rod_inertia
-from ..params import preset
+from ..params import planar_preset
 
 PYMUNK_VERSION = "7.4.0"
 ROBOT_KEYS = ("s", "grasp_angle", "theta", "q1", "q", "grasped", "base_held")
@@ -115,7 +115,8 @@ def pymunk_available():
 # ---------------------------------------------------------------------------------------------
 
 def default_config(params=None):
-    """The world as a plain dict: geometry and masses from ``params`` (default ``preset("thesis")``).
+    """The world as a plain dict: geometry and masses from ``params``, a :class:`mmlab.params.PlanarParams`
+    (default ``planar_preset()``, the thesis's robot re-posed in the plane).
 
     Keys (SI units): ``wheel_radius``, ``track_width``, ``arm_offset`` [m]; ``m_base`` [kg],
     ``I_base`` [kg m^2]; ``m_waist``, ``I_waist`` (thesis link 1, on joint 1's axis); ``l_a``, ``m_a``
@@ -127,15 +128,17 @@ def default_config(params=None):
     ``grasped`` (default True) and ``base_held`` (a kinematic base that does not move, default False);
     stepping: ``dt`` [s] (one step = one sensor sample = one torque command), ``substeps`` per step,
     ``iterations`` of pymunk's solver, ``groove_half_length`` [m].  :data:`PROVENANCE` says where each
-    default comes from.
+    default comes from (the robot's values: ``params.provenance``).  The links are uniform rods (their
+    inertia ``m l^2 / 12`` about the middle; the preset's ``I_a``, ``I_b``, ``com_a``, ``com_b`` are the same
+    rods' and are not read here).
     """
-    p = params if params is not None else preset("thesis")
+    p = params if params is not None else planar_preset()
     length, margin = 1.0, 0.1
     s = length / 2.0 - margin
     return {
         "wheel_radius": p.wheel_radius, "track_width": p.track_width, "arm_offset": p.arm_offset,
-        "m_base": p.m_base, "I_base": p.I_base, "m_waist": p.m1, "I_waist": p.I1,
-        "l_a": p.l2, "m_a": p.m2, "l_b": p.l3, "m_b": p.m3,
+        "m_base": p.m_base, "I_base": p.I_base, "m_waist": p.m_waist, "I_waist": p.I_waist,
+        "l_a": p.l_a, "m_a": p.m_a, "l_b": p.l_b, "m_b": p.m_b,
         "beam_length": length, "beam_mass": 2.0, "beam_width": 0.05, "beam_pose": [0.0, 0.0, 0.0],
         "robots": [
             {"s": -s, "grasp_angle": math.pi / 2.0, "theta": math.pi / 2.0, "q1": 0.5},

@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import importlib
 
-KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration")
-SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking")  # the others evaluate one configuration
+KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration",
+         "pair_transport")
+SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking",
+             "pair_transport")  # the others evaluate one configuration
 
 
 def kind_module(kind):
