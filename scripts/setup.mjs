@@ -5,6 +5,8 @@
 //   1. npm packages (npm ci), including the offline Pyodide 0.17.1;
 //   2. a Python virtual environment in .venv with py_core installed (editable, with test tools);
 //   3. the meshcat viewer (main.min.js from the meshcat wheel on PyPI, checked by sha256);
+//   3b. the pymunk wheel for the cdn runtime's Pyodide (PyPI, checked by sha256) in .cache/wheels,
+//       which the build copies into cdn and auto sites;
 //   4. with --sandbox: bubblewrap (the grader's sandbox) and gcc (its tests), Debian packages, when missing;
 //   5. with --browser: Chromium for the end-to-end tests (Debian package, when missing).
 //
@@ -27,6 +29,20 @@ const MESHCAT = {
   sha256: "cba0465d0e29658c48bb65d27f5c8e04ff0a1ac8ce916d65621146c06258a1c7",
   files: { "meshcat/viewer/dist/main.min.js": "main.min.js", "meshcat/viewer/LICENSE": "LICENSE" },
 };
+
+// pymunk for the cdn runtime (Pyodide 0.29.5: Python 3.13, platform pyemscripten_2025_0 in its
+// pyodide-lock.json).  The version is the pin of py_core's test extra and of
+// mmlab.sim.pymunk_world.PYMUNK_VERSION (tests/core/test_worker_engine.py holds the three equal); the
+// digest is PyPI's for this file (its simple index, https://pypi.org/simple/pymunk/ as JSON: 240202 bytes).
+export const PYMUNK = {
+  version: "7.4.0",
+  platform: "pyemscripten_2025_0_wasm32",
+  python: "3.13",
+  wheel: "pymunk-7.4.0-cp313-cp313-pyemscripten_2025_0_wasm32.whl",
+  sha256: "0601e17056f7c1b9ccfdf33a0fec32874b2be5f8b1b5b06539a122f7f71be682",
+};
+export const WHEEL_CACHE = path.join(ROOT, ".cache", "wheels");
+export const PYMUNK_WHEEL = path.join(WHEEL_CACHE, PYMUNK.wheel);
 
 export class SetupError extends Error {}
 
@@ -120,6 +136,29 @@ function meshcatViewer() {
   say(`meshcat viewer ${MESHCAT.version}: extracted to vendor/meshcat`);
 }
 
+/** The pymunk wheel as PyPI serves it, fetched once (pip download, the venv's pip) into .cache/wheels. */
+function pymunkWheel() {
+  if (fs.existsSync(PYMUNK_WHEEL) && sha256(PYMUNK_WHEEL) === PYMUNK.sha256) return say(`pymunk ${PYMUNK.version} wheel for the cdn runtime: up to date`);
+  say(`pymunk wheel: downloading ${PYMUNK.wheel} from PyPI (the cdn runtime's pymunk, about 240 kB)`);
+  fs.mkdirSync(WHEEL_CACHE, { recursive: true });
+  const hint = `download ${PYMUNK.wheel} from https://pypi.org/project/pymunk/${PYMUNK.version}/#files into ` +
+    `${path.relative(ROOT, WHEEL_CACHE)}/ by hand, or build a site for the bundled runtime only (node lab/build/build.mjs --runtime bundled), ` +
+    "which needs no pymunk";
+  try {
+    run(VENV_PYTHON, ["-m", "pip", "download", "--quiet", "--disable-pip-version-check", "--no-deps", "--only-binary", ":all:",
+      "--platform", PYMUNK.platform, "--python-version", PYMUNK.python, "--dest", WHEEL_CACHE, `pymunk==${PYMUNK.version}`],
+    { what: "pymunk wheel", quiet: true });
+  } catch (error) {
+    throw new SetupError(`${error.message}\nCheck that PyPI is reachable and retry, or ${hint}`);
+  }
+  if (!fs.existsSync(PYMUNK_WHEEL)) throw new SetupError(`pymunk wheel: pip download did not write ${PYMUNK.wheel}; ${hint}`);
+  const actual = sha256(PYMUNK_WHEEL);
+  if (actual !== PYMUNK.sha256) {
+    throw new SetupError(`pymunk wheel: ${PYMUNK.wheel} has sha256 ${actual}, expected PyPI's ${PYMUNK.sha256}; delete ${PYMUNK_WHEEL} and retry`);
+  }
+  say(`pymunk ${PYMUNK.version} wheel: ${path.relative(ROOT, PYMUNK_WHEEL)} (${fs.statSync(PYMUNK_WHEEL).size} bytes, sha256 checked)`);
+}
+
 export function chromiumPath() {
   return process.env.CHROMIUM_PATH || "/usr/bin/chromium";
 }
@@ -167,6 +206,7 @@ export function setup({ withBrowser = false, withSandbox = false } = {}) {
   npmPackages();
   pythonEnvironment();
   meshcatViewer();
+  pymunkWheel();
   if (withSandbox) sandbox();
   if (withBrowser) browser();
 }

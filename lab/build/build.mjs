@@ -1,6 +1,9 @@
 // The site builder: chapters (pages/*.md) into static HTML with relative URLs, each
 // widget's default scenario baked under CPython (all widgets in one process, `mmlab bake-batch`),
-// and the runtime assets copied in.
+// and the runtime assets copied in.  A site that can use the cdn runtime (--runtime cdn or auto) also
+// carries the pymunk wheel for that Pyodide (assets/wheels/, from PyPI's file that setup fetches into
+// .cache/wheels and checks); its page config names it, and the worker loads it (lab/runtime/py_worker.js).
+// A bundled-only site has no use for it (Pyodide 0.17.1 has no cffi) and neither copies nor names it.
 //
 //   node lab/build/build.mjs [--out build] [--runtime auto|cdn|bundled] [--python PATH]
 //
@@ -17,6 +20,7 @@ import { escapeHtml } from "../dom.js";
 import { chapterPage, indexPage } from "./templates.mjs";
 import { OptionError, parseOptions } from "./options.mjs";
 import { collectVendorModules, moduleFiles, writeVendorModules } from "./vendor_modules.mjs";
+import { PYMUNK, PYMUNK_WHEEL } from "../../scripts/setup.mjs";
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
 export const RUNTIMES = ["auto", "cdn", "bundled"];
@@ -62,6 +66,29 @@ function hashOf(...buffers) {
   const hash = createHash("sha256");
   for (const b of buffers) hash.update(b);
   return hash.digest("hex").slice(0, 12);
+}
+
+/**
+ * The pymunk wheel into the site (for a runtime that can use it: cdn, auto), checked against the sha256 PyPI lists;
+ * returns the page config's `pymunk` entry, or null for a bundled-only site.
+ */
+function copyPymunkWheel(out, runtime) {
+  if (runtime === "bundled") return null;
+  const wheel = need(PYMUNK_WHEEL, `the ${runtime} runtime loads pymunk from the site: run node scripts/setup.mjs (npm start and ` +
+    "npm run build run it), which downloads the wheel from PyPI; or build for the bundled runtime only (--runtime bundled), which needs no pymunk");
+  const found = createHash("sha256").update(fs.readFileSync(wheel)).digest("hex");
+  if (found !== PYMUNK.sha256) {
+    throw new Error(`${path.relative(ROOT, wheel)} has sha256 ${found}, expected PyPI's ${PYMUNK.sha256}: delete it and run node scripts/setup.mjs`);
+  }
+  const url = `assets/wheels/${PYMUNK.wheel}`;
+  copy(wheel, path.join(out, url));
+  return { version: PYMUNK.version, wheelURL: url, bytes: fs.statSync(wheel).size, prefetch: false };
+}
+
+/** Whether pymunk drew a baked payload, or its comparison (mmlab.worker's `engine` record: the packages its engines import). */
+function drawnByPymunk(file) {
+  const payload = JSON.parse(fs.readFileSync(file, "utf8"));
+  return Boolean(payload.engine && payload.engine.packages.includes("pymunk"));
 }
 
 function copyAssets(out) {
@@ -258,12 +285,15 @@ export function build(argv = []) {
   const { importMap, packages } = copyAssets(options.out);
   log(`assets copied (meshcat viewer, uPlot, KaTeX, Pyodide ${PYODIDE_BUNDLED} subset, ${Object.keys(packages).length} npm modules: ` +
     `${Object.entries(packages).filter(([name]) => name.startsWith("@codemirror/")).map(([n, v]) => `${n}@${v}`).join(" ")} ...)`);
+  const pymunk = copyPymunkWheel(options.out, options.runtime);
+  if (pymunk) log(`pymunk ${pymunk.version} wheel copied to ${pymunk.wheelURL} (${pymunk.bytes} bytes) for the cdn runtime`);
   const coreURL = packCore(options, options.out);
   python(options, ["schema", "--out", path.join(options.out, "data", "scenario.schema.json")], "scenario schema");
   const config = {
     runtime: options.runtime, cdnURL: CDN_URL, bundledURL: `pyodide/${PYODIDE_BUNDLED}/`, coreURL,
     workerURL: "assets/lab/runtime/py_worker.js", runTimeLimitMs: 20000,
     pyodide: { bundled: PYODIDE_BUNDLED, cdn: PYODIDE_CDN },
+    ...(pymunk ? { pymunk } : {}),
   };
   const exercises = readExercises(options, options.out);
   const figureNames = python(options, ["figures", "--list"], "figures").split("\n").filter(Boolean);
@@ -317,6 +347,7 @@ export function build(argv = []) {
         continue;
       }
       widget.payload = bakeRequest(options.out, chapter, widget, bakes);
+      chapter.bakedFiles = [...(chapter.bakedFiles || []), bakes[bakes.length - 1].out];
     }
     for (const step of chapter.htmlSteps) {
       step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
@@ -330,14 +361,20 @@ export function build(argv = []) {
     }
     chapter.hasWidgets = widgets.some((w) => w.type === "scenario" || w.type === "exercise"); // they use the runtime
     chapter.hasMeshcat = widgets.some((w) => w.type === "scenario");
-    const html = chapterPage({ chapter, index, chapters, config, importMap });
-    fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), html);
+    chapter.index = index;
   });
   drawFigures(options, figures);
   log(`drew ${new Set(figures.map((f) => f.figure)).size} figure(s) in one Python process`);
   const bakeStarted = Date.now();
   bakeAll(options, bakes);
   log(`baked ${bakes.length} widgets in one Python process (${Date.now() - bakeStarted} ms)`);
+  // the pages are written once the bakes are: a page whose baked runs pymunk drew loads pymunk with NumPy (prefetch)
+  for (const chapter of chapters) {
+    const prefetch = Boolean(pymunk) && (chapter.bakedFiles || []).some(drawnByPymunk);
+    const pageConfig = prefetch ? { ...config, pymunk: { ...pymunk, prefetch } } : config;
+    if (prefetch) log(`${chapter.file}: its baked runs were drawn by pymunk; the cdn runtime loads pymunk with NumPy`);
+    fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), chapterPage({ chapter, index: chapter.index, chapters, config: pageConfig, importMap }));
+  }
   fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config, importMap }));
   log(`${chapters.length} chapter(s) and the index written in ${((Date.now() - started) / 1000).toFixed(1)} s`);
   return { options, chapters };

@@ -11,7 +11,12 @@
 // a run over it, or a cancel, terminates the worker (Python cannot be interrupted
 // otherwise without cross-origin isolation), and the runtime restarts on the next run.
 //
-// Events (EventTarget): "progress" {detail: {stage}}, "state" {detail: {state, info, error}}.
+// pymunk ({version, wheelURL, prefetch}, from the build's page config: the option, else the page's
+// #mmlab-config) goes to the cdn runtime only; the worker loads it (py_worker.js), and where it cannot,
+// mmlab.worker runs the lab engine instead and says so in the run's notes.  A run that loads it first
+// reports "progress" while it does, then the state returns to "ready".
+//
+// Events (EventTarget): "progress" {detail: {stage, during}}, "state" {detail: {state, info, error}}.
 
 export const RUNTIMES = ["auto", "cdn", "bundled"];
 
@@ -32,10 +37,21 @@ export function chooseRuntime(buildDefault, search) {
   };
 }
 
+function pageConfig() {
+  const element = typeof document !== "undefined" && document.getElementById("mmlab-config");
+  try {
+    return element ? JSON.parse(element.textContent) : {};
+  } catch (error) {
+    return {};
+  }
+}
+
 export class PythonRuntime extends EventTarget {
   constructor({ runtime, cdnURL, bundledURL, coreURL, workerURL, versions = {}, runTimeLimitMs = 20000, probeTimeoutMs = 3000,
-    loadTimeLimitMs = 120000 }) {
+    loadTimeLimitMs = 120000, pymunk = pageConfig().pymunk || null }) {
     super();
+    this.pymunk = pymunk; // {version, wheelURL, prefetch} where the build shipped the wheel (cdn and auto sites)
+    this.loadedDuringRun = false;
     this.versions = versions; // {bundled, cdn}: the distribution versions the build pinned
     this.requested = runtime;
     this.urls = { cdn: cdnURL, bundled: bundledURL, core: coreURL, worker: workerURL };
@@ -57,8 +73,8 @@ export class PythonRuntime extends EventTarget {
     this.dispatchEvent(new CustomEvent("state", { detail: { state, info: this.info, error: this.error } }));
   }
 
-  progress(stage) {
-    this.dispatchEvent(new CustomEvent("progress", { detail: { stage } }));
+  progress(stage, during = "init") {
+    this.dispatchEvent(new CustomEvent("progress", { detail: { stage, during } }));
   }
 
   /** Load the runtime (once); resolves with its info, rejects with a RuntimeError. */
@@ -122,13 +138,20 @@ export class PythonRuntime extends EventTarget {
     };
     const indexURL = new URL(runtime === "cdn" ? this.urls.cdn : this.urls.bundled, document.baseURI).href;
     const coreURL = new URL(this.urls.core, document.baseURI).href;
-    return this.send({ type: "init", runtime, indexURL, coreURL }, this.loadTimeLimitMs, "loading");
+    const pymunk = runtime === "cdn" && this.pymunk && this.pymunk.wheelURL
+      ? { ...this.pymunk, wheelURL: new URL(this.pymunk.wheelURL, document.baseURI).href } : null;
+    return this.send({ type: "init", runtime, indexURL, coreURL, pymunk }, this.loadTimeLimitMs, "loading");
   }
 
   receive(message) {
     if (message.type === "progress") {
-      this.progress(message.stage);
+      if (message.during === "run") this.loadedDuringRun = true;
+      this.progress(message.stage, message.during);
       return;
+    }
+    if (this.loadedDuringRun && (message.type === "result" || message.type === "error") && this.state === "ready") {
+      this.loadedDuringRun = false;
+      this.setState("ready", { info: this.info }); // the status line showed the run's loading; it is ready again
     }
     const waiting = this.pending.get(message.id);
     if (!waiting) return;
