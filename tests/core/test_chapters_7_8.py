@@ -214,16 +214,18 @@ def test_the_correction_limit_never_acts_on_the_feasible_corners():
 
 # --- 4: the two-robot study, and where the split comes from ---------------------------------------
 
-def test_chapter_6_s_two_robot_study_is_said_to_be_missing():
+def test_chapter_6_s_two_robot_study_is_pointed_to_where_the_lab_runs_it():
     assert "## The manipulability split (thesis chapter 6)\n" in CH7  # the split is the thesis's section 6.2
     assert "section 6.2" in step(CH7, "The manipulability split (thesis chapter 6)")
-    find(r"\*\*That two-robot study is not yet in the lab\*\*", CH7)
-    assert "two cooperating robots" in step(CH7, "Limits of the model") or "two robots" in step(CH7, "Limits of the model")
+    find(r"\*\*That two-robot study has its own chapters\*\*", CH7)
+    assert "leader-follower.html" in step(CH7, "Limits of the model")
     claims_step = step(CH8, "Every claim, and the lab's verdict")
     find("Claims C1, C2 and C4 are about the thesis's chapter 6", claims_step)
+    assert "leader-follower.html" in claims_step
     from mmlab import claims
-    for label in ("C1", "C2", "C4", "C5"):
-        assert claims.BY_LABEL[label].scope.startswith(claims.NOT_YET), label
+    for label in ("C1", "C2", "C4"):  # measured on the planar pair (chapter 10)
+        assert claims.BY_LABEL[label].in_the_lab and claims.BY_LABEL[label].measure is not None, label
+    assert claims.BY_LABEL["C5"].scope.startswith(claims.NOT_YET)
 
 
 # --- 7: the figure ------------------------------------------------------------------------------------

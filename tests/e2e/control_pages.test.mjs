@@ -69,18 +69,19 @@ test("the results page shows the measured tables and the thesis runs' widgets", 
   await page.context().close();
 });
 
-test("the results page ends with every claim, C1-C17, its verdict and what the build measured", async () => {
+test("the results page ends with every claim, C1-C22, its verdict and what the build measured", async () => {
   await shared.start();
   const page = await newPage(shared.browser);
   await page.goto(`${shared.site.url}results.html?runtime=bundled#every-claim-and-the-lab-s-verdict`);
   const rows = page.locator("#every-claim-and-the-lab-s-verdict #widget-claims_table tbody tr");
-  assert.equal(await rows.count(), 17);
+  assert.equal(await rows.count(), 22);
   const labels = await rows.locator("th").allTextContents();
-  assert.deepEqual(labels, Array.from({ length: 17 }, (_, i) => `C${i + 1}`));
+  assert.deepEqual(labels, Array.from({ length: 22 }, (_, i) => `C${i + 1}`));
   const verdicts = await rows.locator(".verdict").allTextContents();
-  assert.equal(verdicts.length, 17);
+  assert.equal(verdicts.length, 22);
   for (const v of verdicts) assert.ok(["reproduced", "partly", "not reproduced", "not yet in the lab", "not testable"].includes(v), v);
-  assert.equal(await page.locator('tr[data-claim="C1"] .verdict').textContent(), "not yet in the lab");
+  assert.equal(await page.locator('tr[data-claim="C5"] .verdict').textContent(), "not yet in the lab");
+  assert.equal(await page.locator('tr[data-claim="C1"] .verdict').textContent(), "partly"); // measured on the planar pair
   assert.equal(await page.locator('tr[data-claim="C17"] .verdict').textContent(), "not testable");
   assert.equal(await page.locator('tr[data-claim="C11"] .verdict').textContent(), "partly");
   // a claim in the lab shows the values its test measured, with units; the badge is styled by its verdict
@@ -89,7 +90,7 @@ test("the results page ends with every claim, C1-C17, its verdict and what the b
   const badge = page.locator('tr[data-claim="C8"] .verdict');
   assert.match(await badge.getAttribute("class"), /verdict-reproduced/);
   const colours = await badge.evaluate((el) => getComputedStyle(el).backgroundColor);
-  assert.notEqual(colours, await page.locator('tr[data-claim="C1"] .verdict').evaluate((el) => getComputedStyle(el).backgroundColor));
+  assert.notEqual(colours, await page.locator('tr[data-claim="C5"] .verdict').evaluate((el) => getComputedStyle(el).backgroundColor));
   assert.deepEqual(page.problems, []);
   await page.context().close();
 });
