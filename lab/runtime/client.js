@@ -155,6 +155,10 @@ export class PythonRuntime extends EventTarget {
     }
     const waiting = this.pending.get(message.id);
     if (!waiting) return;
+    if (message.type === "run-progress") {
+      if (waiting.onProgress) waiting.onProgress(message.fraction);
+      return;
+    }
     this.pending.delete(message.id);
     clearTimeout(waiting.timer);
     if (message.type === "error") waiting.reject(new RuntimeError(message.error.kind, message.error.message));
@@ -162,10 +166,10 @@ export class PythonRuntime extends EventTarget {
     else waiting.resolve({ response: JSON.parse(message.response), elapsedMs: message.elapsedMs });
   }
 
-  send(message, timeLimitMs, what = "run") {
+  send(message, timeLimitMs, what = "run", onProgress = null) {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
-      const waiting = { resolve, reject, timer: null };
+      const waiting = { resolve, reject, timer: null, onProgress };
       waiting.timer = setTimeout(() => {
         this.pending.delete(id);
         // the worker is stopped, and with it whatever else waited in its queue
@@ -182,10 +186,11 @@ export class PythonRuntime extends EventTarget {
   /**
    * Run a request (see mmlab.worker.handle_request) within the time limit.
    * Resolves with {response, elapsedMs}; rejects with RuntimeError (kind: load, timeout, cancelled, python...).
+   * `onProgress(fraction)` is called as the run reports how far it is (the kinds whose runs can take seconds).
    */
-  async run(request) {
+  async run(request, { onProgress = null } = {}) {
     await this.start();
-    return this.send({ type: "run", request: JSON.stringify(request) }, this.runTimeLimitMs);
+    return this.send({ type: "run", request: JSON.stringify(request) }, this.runTimeLimitMs, "run", onProgress);
   }
 
   /**

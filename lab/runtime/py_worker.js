@@ -14,7 +14,8 @@
 //   main -> worker  {type: "run", id, request}           request: JSON text for mmlab.worker.handle_request
 //                   {type: "check", id, request}         request: JSON text for mmlab.grading.page.check_request
 //                                                        (an exercise's public checks on the editor's code)
-//   worker -> main  {type: "result", id, response, elapsedMs}   response: JSON text (to either request)
+//   worker -> main  {type: "run-progress", id, fraction}  while a run computes (fraction in [0, 1])
+//                   {type: "result", id, response, elapsedMs}   response: JSON text (to either request)
 //   worker -> main  {type: "error", id, error: {kind, message}}  anything that went wrong, as data
 // Time limits and cancelling are the main thread's: it terminates the worker.
 //
@@ -216,12 +217,16 @@ async function call({ id, type, request }) {
       if (missing.includes("pymunk")) await ensurePymunk("run");
     }
     self.mmlabRequest = request; // again: another request may have used it while this one waited
-    const response = pyodide.runPython(`from js import mmlabRequest\nimport ${module}\n${module}.${entry}(mmlabRequest)`);
+    // a run reports how far it is (mmlab.sim's kinds that report progress call it, about a hundred times)
+    self.mmlabProgress = (fraction) => post({ type: "run-progress", id, fraction: Number(fraction) });
+    const args = type === "run" ? "mmlabRequest, mmlabProgress" : "mmlabRequest";
+    const response = pyodide.runPython(`from js import mmlabRequest, mmlabProgress\nimport ${module}\n${module}.${entry}(${args})`);
     post({ type: "result", id, response, elapsedMs: performance.now() - started });
   } catch (error) {
     post({ type: "error", id, error: { kind: "python", message: describe(error) } });
   } finally {
     self.mmlabRequest = undefined;
+    self.mmlabProgress = undefined;
   }
 }
 

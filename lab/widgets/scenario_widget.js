@@ -14,6 +14,8 @@ import { MatrixView, ValuesView } from "../views/tables.js";
 import { frameAt, TopdownView } from "../views/topdown_view.js";
 import { ControlPanel } from "./control_panel.js";
 
+const PROGRESS_AFTER_MS = 500; // a re-run shows its progress bar once it has taken this long
+
 function nearestIndex(values, target) {
   let lo = 0, hi = values.length - 1;
   while (lo < hi) {
@@ -56,6 +58,7 @@ export class ScenarioWidget {
         <p class="widget-source">scenario <code>${escapeHtml(baked.request.source)}</code></p>
       </header>
       <p class="widget-status" role="status" aria-live="polite"></p>
+      <progress class="run-progress" max="1" value="0" aria-label="How far the re-run is" hidden></progress>
       <p class="widget-notice" role="alert" hidden></p>
       <div class="widget-grid${has3d ? "" : " no-3d"}">
         <div class="widget-main"></div>
@@ -63,6 +66,7 @@ export class ScenarioWidget {
       </div>
       <div class="widget-actions"><button type="button" class="stop-run" hidden>Stop the run</button></div>`;
     this.status = this.root.querySelector(".widget-status");
+    this.progressBar = this.root.querySelector(".run-progress");
     this.notice = this.root.querySelector(".widget-notice");
     const main = this.root.querySelector(".widget-main");
     const side = this.root.querySelector(".widget-side");
@@ -200,11 +204,19 @@ export class ScenarioWidget {
     this.root.dataset.state = "running";
     this.stopButton.hidden = false;
     this.setStatus(this.runtime.state === "ready" ? "Re-running in Python…" : "Waiting for the Python runtime to load…");
+    // a run that reports how far it is shows it once it has taken half a second (a short run just finishes)
+    const started = performance.now();
+    const onProgress = (fraction) => {
+      if (performance.now() - started < PROGRESS_AFTER_MS) return;
+      this.progressBar.hidden = false;
+      this.progressBar.value = fraction;
+      this.setStatus(`Re-running in Python… ${Math.round(100 * fraction)} %`);
+    };
     try {
       const { response, elapsedMs } = await this.runtime.run({
         scenario: this.request.scenario, source: this.request.source, controls: this.request.controls,
         views: this.request.views, overrides,
-      });
+      }, { onProgress });
       this.receive(response, elapsedMs);
     } catch (error) {
       const text = error.kind === "cancelled" ? "The run was stopped."
@@ -214,6 +226,7 @@ export class ScenarioWidget {
       this.setStatus(this.shownStatus);
     } finally {
       this.inFlight = false;
+      this.progressBar.hidden = true;
       this.stopButton.hidden = true;
       this.root.dataset.state = "idle";
       if (this.pending) this.runPending();

@@ -66,14 +66,15 @@ def runtime_info():
             "implementation": "pyodide" if sys.platform == "emscripten" else platform.python_implementation()}
 
 
-def widget_payload(scenario, controls=(), views=None):
+def widget_payload(scenario, controls=(), views=None, progress=None):
     """Run or evaluate ``scenario`` and return everything its widget shows (a JSON-ready dict).
 
     ``views`` names the views to show, in order (default: the kind's own choice); an unknown
-    name is a ValueError that lists the kind's views.
+    name is a ValueError that lists the kind's views.  ``progress(fraction)`` is handed to the run
+    (:func:`mmlab.sim.run`: the kinds that report progress call it).
     """
     started = time.perf_counter()
-    trace = run(scenario)
+    trace = run(scenario, progress)
     payload = payload_builder(scenario.kind)(scenario, trace)
     computed = time.perf_counter()
     chosen = list(views) if views else payload["default_views"]
@@ -254,8 +255,11 @@ def choose_live(scenario):
     return swapped, note
 
 
-def handle_request(request_json):
+def handle_request(request_json, progress=None):
     """The worker's entry: ``{"scenario": {...}, "overrides": {...}, "controls": [...], "source": "..."}``.
+
+    ``progress(fraction)`` (optional; the page's worker passes a JavaScript function) is called as a long run
+    goes, fraction in [0, 1].
 
     ``views`` (optional) selects the views.  Returns JSON: ``{"ok": true, "payload": ...}``, or ``{"ok": false, "error":
     {"kind": "invalid", "problems": [...]}}`` for a refused scenario, or
@@ -268,7 +272,7 @@ def handle_request(request_json):
         baked = from_dict(request["scenario"], source) if request.get("overrides") else scenario
         scenario, engine, note = choose_engine(scenario, baked)
         scenario, live_note = choose_live(scenario)
-        payload = widget_payload(scenario, request.get("controls", ()), request.get("views"))
+        payload = widget_payload(scenario, request.get("controls", ()), request.get("views"), progress)
         if engine is not None:
             payload["engine"] = engine
         notes = [n for n in (note, live_note) if n]

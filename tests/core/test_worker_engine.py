@@ -190,3 +190,15 @@ def test_the_live_settings_are_the_lab_engines_only():
     lab = from_dict(raw, SCENARIO, {"simulation.engine": "lab", "simulation.compare_engine": "none"})
     live, note = worker.choose_live(lab)
     assert live.get("simulation.dt") == 0.01 and note.startswith("this live re-run used")
+
+
+def test_a_long_run_reports_its_progress_through_the_worker():
+    """handle_request hands its progress callback to the run: the page's bar moves forward to the end."""
+    scenario = read_yaml(os.path.join(ROOT, "scenarios", SCENARIO))
+    seen = []
+    response = json.loads(worker.handle_request(json.dumps({
+        "scenario": scenario, "source": "pair_transport.yaml",
+        "overrides": {"simulation.engine": "lab", "simulation.compare_engine": "none", "simulation.duration": 1.0}}),
+        seen.append))
+    assert response["ok"], response
+    assert len(seen) >= 50 and seen == sorted(seen) and 0.0 <= seen[0] and 0.95 <= seen[-1] <= 1.0

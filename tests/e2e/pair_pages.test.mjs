@@ -124,3 +124,28 @@ test("chapter 10: a far too large admittance gain drops the beam, live in the bu
   assert.deepEqual(page.problems, []);
   await page.context().close();
 });
+
+test("chapter 10: a re-run longer than half a second shows its progress, then the result", async () => {
+  await shared.start();
+  const page = await newPage(shared.browser);
+  await page.goto(`${shared.site.url}leader-follower.html?runtime=bundled#try-it-the-pair-carries-the-beam`);
+  const widget = page.locator("#widget-pair");
+  await widget.locator('[data-metric="wrench_peak"]').waitFor();
+  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+  // record every value the progress bar shows while it is visible (the live run: 20 s at 10 ms, about 1.5 s)
+  await page.evaluate(() => {
+    const bar = document.querySelector("#widget-pair .run-progress");
+    window.seenProgress = [];
+    new MutationObserver(() => { if (!bar.hidden) window.seenProgress.push(Number(bar.value)); })
+      .observe(bar, { attributes: true, attributeFilter: ["hidden", "value"] });
+  });
+  await setControl(widget, "leader.amplitude", 0.08);
+  await page.waitForFunction(() => document.querySelector("#widget-pair").dataset.origin === "live", null, { timeout: 90000 });
+  const seen = await page.evaluate(() => window.seenProgress);
+  assert.ok(seen.length >= 2, `progress shown ${seen.length} times`);
+  assert.ok(seen.every((v, i) => i === 0 || v >= seen[i - 1]), `progress goes forward: ${seen}`);
+  assert.ok(seen[seen.length - 1] > 0.5 && seen[seen.length - 1] <= 1, `progress reached ${seen[seen.length - 1]}`);
+  assert.equal(await widget.locator(".run-progress").isHidden(), true); // gone with the result
+  assert.deepEqual(page.problems, []);
+  await page.context().close();
+});

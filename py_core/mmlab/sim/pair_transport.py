@@ -51,6 +51,7 @@ from .trace import Trace
 HEADING_SETTLE = 5.0  # s: C21's measure starts after this (the follower takes up the load first)
 ENGINE_NAMES = {"pymunk": "pymunk", "lab": "the lab's planar model"}
 PROGRESS_CALLS = 100
+REPORTS_PROGRESS = True  # mmlab.sim.registry.run passes its progress callback on (the page shows it)
 # measured on the default scenario (10 s pymunk runs, the other gain at its default; tests/core/test_pair_transport.py
 # holds the pair): the sampled loop went unstable (the beam dropped within 0.1 s) between these gains; the derived
 # quasi-static bound rho(K D_ee) = 1 lies near K_F = 0.0033 m/(N s) and K_M = 0.11 rad/(N m s), 5 to 10 times lower

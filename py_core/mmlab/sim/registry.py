@@ -25,9 +25,16 @@ def kind_module(kind):
     return importlib.import_module("." + kind, __package__)
 
 
-def run(scenario):
-    """Run (or evaluate) a validated scenario; a Trace with its warnings."""
-    return kind_module(scenario.kind).run(scenario)
+def run(scenario, progress=None):
+    """Run (or evaluate) a validated scenario; a Trace with its warnings.
+
+    ``progress(fraction)`` (optional) is called during the run by a kind whose module says it reports progress
+    (``REPORTS_PROGRESS = True``: the kinds whose runs can take seconds); the others ignore it.
+    """
+    module = kind_module(scenario.kind)
+    if progress is not None and getattr(module, "REPORTS_PROGRESS", False):
+        return module.run(scenario, progress=progress)
+    return module.run(scenario)
 
 
 def preflight(scenario):
