@@ -21,7 +21,7 @@
   results SPEC.json --out table.json
       measure a results chapter's table of runs.
   claims --out claims.json
-      measure the thesis's claims C1-C17 against the lab's tests, with a verdict each (the results chapter).
+      measure the thesis's claims C1-C22 against the lab's tests, with a verdict each (the results chapter).
 
 Exit codes: 0 success (for grade and grade-all: grading completed, whatever the scores),
 2 a scenario, an exercise (or the command line) is invalid,
@@ -83,7 +83,7 @@ def _parser():
     results.add_argument("--scenarios", default="scenarios", help="where the scenario files are")
     results.add_argument("--out", required=True)
 
-    claims = commands.add_parser("claims", help="measure the thesis's claims C1-C17 and give each a verdict")
+    claims = commands.add_parser("claims", help="measure the thesis's claims (C1-C22) and give each a verdict")
     claims.add_argument("--scenarios", default="scenarios", help="where the scenario files are")
     claims.add_argument("--out", required=True, help='write {"claims": [{label, thesis, test, scope, measured, '
                                                      'verdict, note}]} here')
