@@ -95,8 +95,21 @@ def live(settings):
     from mmlab import worker
     from mmlab.sim import pair_transport as sim
     from mmlab.viz import pair_transport as viz
+    blocked = not IN_PYODIDE and "pymunk" not in sys.modules
     if not IN_PYODIDE:
+        saved = sys.modules.get("pymunk")
         sys.modules["pymunk"] = None  # as the bundled runtime: no pymunk
+    try:
+        _live(settings, worker, sim, viz)
+    finally:  # the engines' part that follows needs pymunk back
+        if not IN_PYODIDE:
+            if blocked or saved is None:
+                del sys.modules["pymunk"]
+            else:
+                sys.modules["pymunk"] = saved
+
+
+def _live(settings, worker, sim, viz):
     for label, overrides in settings:
         request = json.dumps({"scenario": scenario_raw(), "source": NAME, "overrides": overrides,
                               "controls": ["follower.force_gain"]})
