@@ -80,6 +80,26 @@ for (const [file, overrides, relative] of [
   ["base_smc_cmac_circle.yaml", { "simulation.duration": 8, "initial_offset.along": -0.2 }, 1e-6],
   ["mm_case1_smooth.yaml", { "simulation.duration": 4, "controller.cmac.pretraining": "none" }, 1e-4],
 ]) {
+  cmacCase(file, overrides, relative);
+}
+
+// The two robots and the beam in the lab's planar engine (its float twin, Python 3.8 and NumPy 1.17 here): the
+// step and horizon given, so the page's live settings leave them alone; the loop is well damped, as the base's.
+test("the pair's closed chain in the bundled Pyodide gives CPython's metrics to 1e-6 (pair_transport.yaml)", async () => {
+  const file = "pair_transport.yaml";
+  const overrides = { "simulation.engine": "lab", "simulation.compare_engine": "none", "simulation.dt": 0.005,
+    "simulation.duration": 3 };
+  const response = await page.evaluate(async ({ scenario, source, overrides }) => {
+    window.mmlabRuntime.runTimeLimitMs = 60000;
+    return (await window.mmlabRuntime.run({ scenario, source, controls: [], overrides })).response;
+  }, { scenario: rawScenario(file), source: file, overrides });
+  assert.ok(response.ok, JSON.stringify(response.error));
+  const reference = cpythonMetrics(file, overrides);
+  assert.ok(reference.dF_rms > 0.1, "the follower felt the leader");
+  assertMetricsClose(response.payload.metrics, reference, 1e-6);
+});
+
+function cmacCase(file, overrides, relative) {
   test(`a CMAC run in the bundled Pyodide gives CPython's metrics to ${relative} (${file})`, async () => {
     const scenario = rawScenario(file);
     const response = await page.evaluate(async ({ scenario, source, overrides }) => {
