@@ -25,3 +25,18 @@ def claim_runs():
 
         _CLAIM_RUNS.append(claims.Runs(SCENARIOS))
     return _CLAIM_RUNS[0]
+
+
+def pymunk_world_class():
+    """pymunk_world's world class.  pymunk is a test dependency: under CI a missing pymunk fails, elsewhere the
+    test that needs it is skipped."""
+    import importlib
+    import os
+
+    if os.environ.get("CI"):
+        importlib.import_module("pymunk")
+    else:
+        pytest.importorskip("pymunk")
+    from mmlab.sim.pymunk_world import PymunkPairWorld
+
+    return PymunkPairWorld

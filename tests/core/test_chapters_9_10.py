@@ -2,9 +2,7 @@
 each computed here with the lab's code and read out of the page text where the page prints it, so that neither
 the prose nor the lab can change alone.
 """
-import importlib
 import math
-import os
 import re
 
 import numpy as np
@@ -17,7 +15,7 @@ from mmlab.scenarios import load_file
 from mmlab.sim.pair_lab_engine import LabPairWorld
 from mmlab.sim.pymunk_world import default_config
 
-from conftest import ROOT, SCENARIOS
+from conftest import ROOT, SCENARIOS, pymunk_world_class
 
 CH9 = (ROOT / "pages" / "09-closed-chain.md").read_text(encoding="utf-8")
 SOURCES = (ROOT / "pages" / "90-sources.md").read_text(encoding="utf-8")
@@ -59,17 +57,6 @@ def sources_item(anchor):
     start = SOURCES.index("{#" + anchor + "}")
     end = re.search(r"\n##", SOURCES[start:])
     return SOURCES[start:] if end is None else SOURCES[start:start + end.start()]
-
-
-def _pymunk_world():
-    """pymunk_world's world class (pymunk is a test dependency: under CI a missing pymunk fails, else it skips)."""
-    if os.environ.get("CI"):
-        importlib.import_module("pymunk")
-    else:
-        pytest.importorskip("pymunk")
-    from mmlab.sim.pymunk_world import PymunkPairWorld
-
-    return PymunkPairWorld
 
 
 @pytest.fixture(scope="module")
@@ -294,7 +281,7 @@ def test_a_squeeze_moves_nothing_and_the_wrists_read_it(start):
 
 @pytest.fixture(scope="module")
 def engines():
-    world = _pymunk_world()
+    world = pymunk_world_class()
     lab = LabPairWorld().run(ASYMMETRIC, DURATION)
     pm = world(default_config()).run(ASYMMETRIC, DURATION)
     finer = default_config()
@@ -371,7 +358,7 @@ _RUNS = {}
 
 @pytest.fixture(scope="module")
 def claim_runs():
-    _pymunk_world()
+    pymunk_world_class()
     from mmlab.claims import Runs
 
     return Runs(SCENARIOS)
@@ -682,7 +669,7 @@ def test_the_turning_widgets_things_to_try():
 # --- chapter 9's widget -------------------------------------------------------------------------------------------
 
 def test_the_chain_widgets_things_to_try():
-    _pymunk_world()
+    pymunk_world_class()
     from mmlab.sim import run
 
     trace = run(load_file(SCENARIOS / PAIR))                            # pymunk, with the lab's engine beside it

@@ -24,7 +24,7 @@ from mmlab.scenarios import ScenarioError, from_dict, load_file
 from mmlab.sim import pair_transport as sim
 from mmlab.sim.pymunk_world import default_config
 
-from conftest import SCENARIOS, claim_runs
+from conftest import SCENARIOS, claim_runs, pymunk_world_class
 
 P = planar_preset()
 DEFAULT = "pair_transport.yaml"
@@ -376,7 +376,7 @@ def test_the_fast_path_reproduces_the_numpy_path():
     for name in ("pair_transport_turn.yaml", "pair_transport_arm_only.yaml", "pair_transport_base_only.yaml"):
         values = load_file(SCENARIOS / name, dict(claims.NO_COMPARE, **{"simulation.duration": 5.0})).values
         assert _recorded_difference(sim.simulate(values, "lab")[0], sim.simulate(values, "lab", fast=False)[0]) < 1e-9
-    pytest.importorskip("pymunk")
+    pymunk_world_class()  # pymunk needed (under CI: must be there)
     values = load_file(SCENARIOS / DEFAULT, dict(claims.NO_COMPARE, **{"simulation.duration": 5.0})).values
     fast, slow = sim.simulate(values, "pymunk"), sim.simulate(values, "pymunk", fast=False)
     assert np.max(np.abs(fast[0]["slip"])) > 0.0  # pymunk's measured slip, recorded the same way
@@ -443,7 +443,7 @@ def test_the_next_step_up_is_unstable_which_is_why_the_live_step_is_10_ms():
                   if w.path.startswith("servo.leader")]
         gain = float(re.search(r"dt W D = ([0-9.]+)", warned[0].message).group(1))
         assert "at {:g} ms".format(dt * 1e3) in why and "{:.2f}".format(gain) in why
-    pytest.importorskip("pymunk")
+    pymunk_world_class()  # pymunk needed (under CI: must be there)
     trace = sim.run(load_file(SCENARIOS / DEFAULT, dict(claims.NO_COMPARE, **{"simulation.dt": 0.01,
                                                                              "simulation.duration": 1.0})))
     assert trace.metrics["dropped"]

@@ -3,9 +3,7 @@ multipliers, and the same world run in the lab engine and in pymunk.
 
 Bounds are measured (the figure next to each) and stated with a margin of about 3x.
 """
-import importlib
 import math
-import os
 
 import numpy as np
 import pytest
@@ -18,23 +16,14 @@ from mmlab.params import preset
 from mmlab.sim.pair_lab_engine import LabPairWorld
 from mmlab.sim.pymunk_world import default_config
 
+from conftest import pymunk_world_class
+
 # the moderate asymmetric run of tests/core/test_pymunk_world.py
 ASYMMETRIC = np.array([[0.6, 0.4, 0.05, -0.03], [0.5, 0.55, -0.02, 0.04]])
 DURATION = 3.0  # s, the cross-engine run
 CONFIG = default_config()
 MODEL = dyn.mass_model(CONFIG)
 RNG_QS = np.random.RandomState(12).uniform(-2.0, 2.0, (5, 5))
-
-
-def _pymunk_world():
-    """pymunk_world's world class; pymunk is a test dependency (under CI a missing pymunk fails, else it skips)."""
-    if os.environ.get("CI"):
-        importlib.import_module("pymunk")
-    else:
-        pytest.importorskip("pymunk")
-    from mmlab.sim.pymunk_world import PymunkPairWorld
-
-    return PymunkPairWorld
 
 
 @pytest.fixture(scope="module")
@@ -166,7 +155,7 @@ def test_the_lab_engine_and_pymunk_agree_on_the_beams_path_and_the_grasp_wrenche
     halves them (3.6e-4 -> 1.8e-4 m, 1.6e-3 -> 8e-4 N); the first steps' wrench gap is its solver starting
     cold from rest (30 iterations remove it).
     """
-    PymunkPairWorld = _pymunk_world()
+    PymunkPairWorld = pymunk_world_class()
 
     lab, pm = lab_run, PymunkPairWorld(CONFIG).run(ASYMMETRIC, DURATION)
     assert np.allclose(lab["t"], pm["t"]) and np.abs(lab["q"][0] - pm["q"][0]).max() < 1e-12   # the same start
@@ -190,7 +179,7 @@ def test_the_lab_engine_and_pymunk_agree_on_the_beams_path_and_the_grasp_wrenche
 
 def test_both_engines_build_the_same_bodies_from_the_config():
     """pymunk_world's bodies (link a carries the waist) against the lab model's, each about a point they share."""
-    PymunkPairWorld = _pymunk_world()
+    PymunkPairWorld = pymunk_world_class()
 
     world = PymunkPairWorld(CONFIG)
     rob = world.robots[0]
