@@ -323,3 +323,109 @@ def test_the_fast_path_follows_replaced_gains_and_refuses_non_finite_torques():
         worlds[0].step(np.full((2, 4), np.nan))
     with pytest.raises(ValueError, match="tau"):
         worlds[0].run(np.full((2, 4), np.inf), 0.01)
+
+
+# --- pin grasps (lab issue 13, the team wing): N robots pinned to points of one plate ----------------------------
+
+def _pin_chain_states(n, model, seed, count=6, mixed=False):
+    """Random closed chains of n robots pinned to random points of a square plate of side 1 m (planar_manipulator
+    .place_robots_on_points: each arm base at a random distance and direction from its pin, a random heading and
+    elbow) or, ``mixed``, every other robot's grasp rigid at its point's projection on the plate's x axis (its angle
+    read off the placed end effector); then the same coordinates nudged off the grasps, random velocities and
+    torques."""
+    from mmlab.model import planar_manipulator as planar
+
+    rng = np.random.RandomState(seed)
+    out = []
+    reach = model.l_a + model.l_b
+    for _ in range(count):
+        q_o = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-np.pi, np.pi)])
+        points = rng.uniform(-0.5, 0.5, (n, 2))
+        if mixed:
+            points[::2, 1] = 0.0
+        poses = []
+        for point in points:
+            world = planar.object_point(q_o, point)
+            r, alpha, theta = rng.uniform(0.3, 0.9) * reach, rng.uniform(-np.pi, np.pi), rng.uniform(-np.pi, np.pi)
+            arm_base = world - r * np.array([np.cos(alpha), np.sin(alpha)])
+            poses.append([arm_base[0] - model.arm_offset * np.cos(theta),
+                          arm_base[1] - model.arm_offset * np.sin(theta), theta])
+        placed = planar.place_robots_on_points(q_o, points, poses, model, elbows=rng.choice([-1, 1], n))
+        grasps = list(placed.grasps)
+        if mixed:
+            robots, _ = planar.split_chain_coordinates(placed.coordinates, n)
+            for k in range(0, n, 2):
+                angle = float(planar.wrap_angle(planar.ee_pose(robots[k], model)[2] - q_o[2]))
+                grasps[k] = planar.Grasp(float(points[k, 0]), angle)
+        assert np.abs(planar.closed_chain_residual(placed.coordinates, grasps, model)).max() < 1e-12
+        w = rng.uniform(-1.0, 1.0, 4 * n + 3)
+        tau = rng.uniform(-3.0, 3.0, (n, 4))
+        out.append((placed.coordinates, w, tau, grasps))
+        out.append((placed.coordinates + rng.uniform(-1e-3, 1e-3, 5 * n + 3), w, tau, grasps))
+    return out
+
+
+def _pin_models():
+    """_chain_models() with the links' yaw inertias set apart from the rods' m l^2 / 12 (so a twin that still
+    assumed a uniform rod would be seen), and paper 2's links (3 kg, 1.5 m, 1 kg m^2)."""
+    from team_worlds import paper_robot_config
+
+    default, distinct = _chain_models()
+    models = [default, (distinct[0]._replace(I_a=0.07, I_b=0.03), distinct[1])]
+    paper = paper_robot_config()
+    return models + [(dyn.mass_model(paper), dyn.beam_mass(dict(paper, beam_length=2.0, beam_width=2.0)))]
+
+
+@pytest.mark.parametrize("n, mixed", [(3, False), (6, False), (3, True), (4, True)])
+def test_the_chain_twin_holds_pin_grasps(n, mixed):
+    """Pin grasps (2 rows each, a force and no moment) in the float twin equal chain_accelerations (its rows laid
+    out 3 per robot, a pin's angle entries 0), alone and mixed with rigid grasps (measured: 2.7e-13 of the largest
+    entry at most, for accelerations and multipliers)."""
+    from mmlab.model import planar_manipulator as planar
+
+    for index, (model, beam) in enumerate(_pin_models()):
+        for gains in (dyn.DEFAULT_GAINS, dyn.BaumgarteGains(3.0, 0.7)):
+            for z, w, tau, grasps in _pin_chain_states(n, model, seed=100 + 10 * n + index, mixed=mixed):
+                c = _kernel.chain_constants(model, beam, grasps, gains)
+                ref = dyn.chain_accelerations(z, w, tau, grasps, model, beam, gains)
+                s = z.tolist() + w.tolist()
+                sdot, wrenches, residual, velocity = _kernel.chain_derivatives_floats(s, tau.ravel().tolist(), c)
+                _close(sdot[:5 * n + 3], dyn.chain_rate(z, w, n))
+                _close(sdot[5 * n + 3:], ref.w_dot)
+                _close(wrenches, ref.wrenches)
+                _close(residual, planar.rows_per_robot(ref.residual, grasps))
+                _close(velocity, planar.rows_per_robot(ref.constraint_velocity, grasps))
+                _close(_kernel.chain_residual_floats(s, c),
+                       planar.rows_per_robot(planar.closed_chain_residual(z, grasps, model), grasps))
+                _close([_kernel.chain_energy_floats(s, c)], [dyn.chain_energy(z, w, n, model, beam)])
+                pins = [k for k, g in enumerate(grasps) if planar.is_pin(g)]
+                assert all(wrenches[3 * k + 2] == 0.0 for k in pins) and not ref.wrenches[pins, 2].any()
+
+
+@pytest.mark.parametrize("n", [3, 6])
+def test_the_lab_engines_fast_path_runs_as_its_reference_with_pin_grasps(n):
+    """A 2 s run of a pin-grasp team (tests/core/team_worlds.ring_config, a random start velocity, torques whose
+    sign flips) on both paths: equal to 1e-9."""
+    from mmlab.sim.pair_lab_engine import LabPairWorld
+    from team_worlds import ring_config
+
+    config, duration = ring_config(n), 2.0
+    rng = np.random.RandomState(40 + n)
+    start = rng.uniform(-0.05, 0.05, 4 * n + 3)
+    steps = int(round(duration / config["dt"]))
+    torques = rng.uniform(-0.1, 0.1, (n, 4)) * np.sign(np.sin(np.arange(steps) * 0.02))[:, None, None]
+    runs = []
+    for fast in (True, False):
+        world = LabPairWorld(config, fast=fast)
+        world.set_velocity(start)
+        runs.append(world.run(torques, duration))
+    fast_run, reference = runs
+    assert sorted(fast_run) == sorted(reference)
+    for key in reference:
+        assert fast_run[key].shape == reference[key].shape, key
+        np.testing.assert_allclose(fast_run[key][1:], reference[key][1:], rtol=RUN_TOLERANCE, atol=RUN_TOLERANCE,
+                                   err_msg=key)
+    # measured: the paths differ by 1.1e-14 (n = 3) and 3.5e-14 (n = 6) at most; the plate moves 0.036 m and the
+    # largest pin force is 1.2 N (n = 3) and 5.0 N (n = 6: an elbow passes through stretched)
+    assert np.abs(fast_run["beam"][-1] - fast_run["beam"][0]).max() > 0.01
+    assert np.abs(fast_run["wrench_world"][1:, :, :2]).max() > 0.5

@@ -13,8 +13,12 @@ here they yaw); its kinematics, null space and grasp Jacobians are that module's
 * the base: ``m_base``, ``I_base``, its mass centre at the arm base, d = ``arm_offset`` ahead of the
   axle midpoint, turning with theta;
 * the waist (the thesis's link 1): ``m_waist``, ``I_waist`` on joint 1's axis, turning with theta + q1;
-* link a: a uniform rod ``m_a``, ``l_a`` (``m_a l_a^2 / 12`` about its middle), turning with theta + q1;
-* link b: a uniform rod ``m_b``, ``l_b`` (``m_b l_b^2 / 12``), turning with phi_e = theta + q1 + q2.
+* link a: ``m_a`` at its middle (l_a / 2 out from joint 1) with the yaw inertia ``I_a`` about it, turning with
+  theta + q1;
+* link b: ``m_b`` at its middle with ``I_b`` about it, turning with phi_e = theta + q1 + q2.
+
+(``I_a``, ``I_b`` are read from the config or the parameters: for preset planar-thesis they are the uniform rods'
+``m l^2 / 12``, sources.html#inertias; paper 2's links, 3 kg and 1.5 m with 1 kg m^2, are not uniform rods.)
 
 Each body's mass centre is a point ``axle + d u(theta) + rho_a u(theta + q1) + rho_b u(phi_e)``
 (``rho_a, rho_b`` = (0, 0), (0, 0), (l_a/2, 0), (l_a, l_b/2)), so its Jacobian is
@@ -33,7 +37,8 @@ joints.  With ``qdot = S nu``, nu = [v, omega, dq1, dq2], the no-slip multiplier
 
     Mbar = S^T M S,   hbar = S^T (M Sdot nu + h(q, S nu)),   Mbar nu_dot + hbar = Ebar tau.
 
-**The closed chain** of n robots and one beam (``mass`` m_o, yaw ``inertia`` I_o about its centre):
+**The closed chain** of n robots and one object, a beam or the team's plate (``mass`` m_o, yaw ``inertia`` I_o
+about its centre):
 z = [q_1, ..., q_n, q_o] (5 n + 3), w = [nu_1, ..., nu_n, qdot_o] (4 n + 3), ``zdot = B(z) w`` with
 B = blockdiag(S_1, ..., S_n, I3) (:func:`chain_velocity_map`).  With c(z) the grasp residual and
 C = dc/dz (:func:`mmlab.model.planar_manipulator.closed_chain_jacobian`), G = C B:
@@ -43,7 +48,10 @@ C = dc/dz (:func:`mmlab.model.planar_manipulator.closed_chain_jacobian`), G = C 
 (the last the acceleration-level constraint with Baumgarte's terms), solved together as one KKT
 system (:func:`chain_accelerations`).  ``lambda = [lambda_1, ..., lambda_n]``, ``lambda_k = [f_x,
 f_y, m]``: the wrench THE BEAM EXERTS ON ROBOT k's END EFFECTOR in world axes, the moment about the
-end effector, counter-clockwise positive (planar_manipulator's sign convention).
+end effector, counter-clockwise positive (planar_manipulator's sign convention).  Each robot's grasp is
+rigid (:class:`mmlab.model.planar_manipulator.Grasp`, 3 constraint rows) or a pin
+(:class:`mmlab.model.planar_manipulator.PinGrasp`, 2 rows: x, y); a pin's multiplier is ``[f_x, f_y]``, the
+object's force on the end effector, and its row of the (n, 3) ``wrenches`` carries the moment exactly 0.
 
 Units SI.  Functions of one robot accept leading batch dimensions; the chain's take one configuration.
 """
@@ -59,20 +67,24 @@ from .actuation import reduced_input_matrix as _base_and_joints_input_matrix
 from . import planar_manipulator as planar
 
 MASS_FIELDS = ("wheel_radius", "track_width", "arm_offset", "m_base", "I_base", "m_waist", "I_waist",
-               "l_a", "m_a", "l_b", "m_b")
+               "l_a", "m_a", "l_b", "m_b", "I_a", "I_b")
 _POSITIVE = ("wheel_radius", "track_width", "m_base", "I_base", "l_a", "l_b")
 BODIES = ("base", "waist", "link a", "link b")
 N_Q, N_NU, N_TAU = 5, 4, 4
 
 PlanarMassModel = namedtuple("PlanarMassModel", MASS_FIELDS)
 PlanarMassModel.__doc__ = """One planar robot's geometry and masses [m, kg, kg m^2], the fields of
-:func:`mmlab.sim.pymunk_world.default_config` of the same names (see :func:`mass_model`)."""
+:func:`mmlab.sim.pymunk_world.default_config` of the same names (see :func:`mass_model`); ``I_a``, ``I_b`` the
+links' yaw inertias about their middles."""
 BeamMass = namedtuple("BeamMass", "mass inertia")
 BeamMass.__doc__ = """The beam's mass [kg] and yaw inertia about its centre [kg m^2]."""
 ChainAccelerations = namedtuple("ChainAccelerations", "w_dot wrenches residual constraint_velocity")
 ChainAccelerations.__doc__ = """The closed chain's accelerations ``w_dot`` (4 n + 3), the grasp
-``wrenches`` (n, 3) [N, N, N m] (world axes, the beam's wrench on each end effector), and the grasp
-``residual`` c(z) (3 n) [m, m, rad] and its rate ``constraint_velocity`` G w at that state."""
+``wrenches`` (n, 3) [N, N, N m] (world axes, the object's wrench on each end effector; a pin grasp's moment is
+exactly 0), and the grasp ``residual`` c(z) (m,) [m, m, rad] and its rate ``constraint_velocity`` G w at that
+state, in :func:`mmlab.model.planar_manipulator.closed_chain_residual`'s row layout (3 rows per rigid grasp, 2
+per pin: m = 3 n for rigid grasps; :func:`mmlab.model.planar_manipulator.rows_per_robot` lays them out 3 per
+robot)."""
 BaumgarteGains = namedtuple("BaumgarteGains", "omega zeta")
 BaumgarteGains.__doc__ = """Baumgarte's stabilisation of the grasp constraint: its error obeys
 ``c'' + 2 zeta omega c' + omega^2 c = 0`` (``omega`` [rad/s], ``zeta`` the damping ratio)."""
@@ -134,8 +146,8 @@ def body_masses(model):
 
 
 def body_inertias(model):
-    """The bodies' yaw inertias about their mass centres [kg m^2]: I_base, I_waist and the rods'."""
-    return np.array([model.I_base, model.I_waist, rod_inertia(model.m_a, model.l_a), rod_inertia(model.m_b, model.l_b)])
+    """The bodies' yaw inertias about their mass centres [kg m^2]: I_base, I_waist, I_a, I_b."""
+    return np.array([model.I_base, model.I_waist, model.I_a, model.I_b])
 
 
 # which angles each body turns with (its angular Jacobian, constant): theta; theta + q1 (twice); theta + q1 + q2
@@ -335,7 +347,7 @@ def chain_energy(z, w, n, model, beam):
 
 
 def chain_constraint_jacobian(z, grasps, model):
-    """G = C(z) B(z) (3 n, 4 n + 3): the grasps' rates from w, G w = dc/dt."""
+    """G = C(z) B(z) (m, 4 n + 3): the grasps' rates from w, G w = dc/dt (rows 3 per rigid grasp, 2 per pin)."""
     n = len(grasps)
     return planar.closed_chain_jacobian(z, grasps, model) @ chain_velocity_map(z, n)
 
@@ -344,11 +356,16 @@ def chain_accelerations(z, w, tau, grasps, model, beam, gains=DEFAULT_GAINS):
     """The closed chain's accelerations and grasp wrenches at one state: :class:`ChainAccelerations`.
 
     z (5 n + 3) and w (4 n + 3) the state, ``tau`` (n, 4) [N m] each robot's [tau_R, tau_L, tau_1, tau_2],
-    ``grasps`` (a :class:`mmlab.model.planar_manipulator.Grasp` per robot), ``model`` a
-    :class:`PlanarMassModel` (all robots alike), ``beam`` a :class:`BeamMass`, ``gains`` Baumgarte's
-    (:data:`DEFAULT_GAINS`; ``BaumgarteGains(0, 0)`` for none).  Solves the KKT system
+    ``grasps`` (a :class:`mmlab.model.planar_manipulator.Grasp` or ``PinGrasp`` per robot, mixed as wanted),
+    ``model`` a :class:`PlanarMassModel` (all robots alike), ``beam`` a :class:`BeamMass` (the object's mass and
+    inertia), ``gains`` Baumgarte's (:data:`DEFAULT_GAINS`; ``BaumgarteGains(0, 0)`` for none).  Solves the KKT
+    system (m constraint rows: 3 per rigid grasp, 2 per pin)
 
         [[Mbar, -G^T], [G, 0]] [w_dot, lambda] = [Ebar tau - hbar, -Gdot w - 2 zeta omega G w - omega^2 c].
+
+    The grasp point's own velocity-product acceleration, ``-dphi_o^2 r_k`` with r_k the object centre to the
+    grasp point (:func:`mmlab.model.planar_manipulator.grasp_offset`), enters Gdot w negated: ``+dphi_o^2 r_k``
+    in the x, y rows (the residual is the end effector minus the grasp point).
     """
     n = len(grasps)
     robots, q_o = _robots(z, n)
@@ -363,46 +380,59 @@ def chain_accelerations(z, w, tau, grasps, model, beam, gains=DEFAULT_GAINS):
     hbar = np.einsum("kij,kj->ki", st, np.einsum("kij,kj->ki", m, sdot_nu) + h)
     force = np.einsum("ij,kj->ki", reduced_input_matrix(model), tau) - hbar
     size = 4 * n + 3
-    kkt = np.zeros((size + 3 * n, size + 3 * n))
-    rhs = np.zeros(size + 3 * n)
+    offsets, n_rows = planar.constraint_row_offsets(grasps)
+    kkt = np.zeros((size + n_rows, size + n_rows))
+    rhs = np.zeros(size + n_rows)
     mbar = st @ m @ s
-    c_jac = planar.closed_chain_jacobian(z, grasps, model)                # (3 n, 5 n + 3)
-    g = np.zeros((3 * n, size))
-    gdot_w = np.zeros(3 * n)
+    c_jac = planar.closed_chain_jacobian(z, grasps, model)                # (m, 5 n + 3)
+    g = np.zeros((n_rows, size))
+    gdot_w = np.zeros(n_rows)
     residual = planar.closed_chain_residual(z, grasps, model)
     je_bias = ee_bias(robots, qdot, model)                                # (n, 3)
     phi_o, dphi_o = q_o[2], v_o[2]
     for k in range(n):
-        rows, cols = slice(3 * k, 3 * k + 3), slice(4 * k, 4 * k + 4)
+        count = planar.grasp_rows(grasps[k])
+        rows, cols = slice(offsets[k], offsets[k] + count), slice(4 * k, 4 * k + 4)
         kkt[cols, cols] = mbar[k]
         rhs[cols] = force[k]
         j_e = c_jac[rows, 5 * k:5 * k + 5]
         g[rows, cols] = j_e @ s[k]
         g[rows, 4 * n:] = c_jac[rows, 5 * n:]
-        s_k = float(grasps[k][0])
         # d/dt(C B) w: the end effector's J_e (Sdot nu) + dJ_e/dt qdot, minus the grasp point's dJ_g/dt qdot_o
-        gdot_w[rows] = j_e @ sdot_nu[k] + je_bias[k]
-        gdot_w[3 * k] += s_k * dphi_o * dphi_o * math.cos(phi_o)
-        gdot_w[3 * k + 1] += s_k * dphi_o * dphi_o * math.sin(phi_o)
+        gdot_w[rows] = j_e @ sdot_nu[k] + je_bias[k, :count]
+        if planar.is_pin(grasps[k]):
+            a, b = float(grasps[k][0]), float(grasps[k][1])
+            rx, ry = a * math.cos(phi_o) - b * math.sin(phi_o), a * math.sin(phi_o) + b * math.cos(phi_o)
+            gdot_w[offsets[k]] += dphi_o * dphi_o * rx
+            gdot_w[offsets[k] + 1] += dphi_o * dphi_o * ry
+        else:
+            s_k = float(grasps[k][0])
+            gdot_w[offsets[k]] += s_k * dphi_o * dphi_o * math.cos(phi_o)
+            gdot_w[offsets[k] + 1] += s_k * dphi_o * dphi_o * math.sin(phi_o)
     kkt[4 * n:size, 4 * n:size] = np.diag([beam.mass, beam.mass, beam.inertia])
     kkt[:size, size:] = -g.T
     kkt[size:, :size] = g
     g_w = g @ w
     rhs[size:] = -gdot_w - 2.0 * gains.zeta * gains.omega * g_w - gains.omega ** 2 * residual
     sol = np.linalg.solve(kkt, rhs)
-    return ChainAccelerations(sol[:size], sol[size:].reshape(n, 3), residual, g_w)
+    return ChainAccelerations(sol[:size], planar.rows_per_robot(sol[size:], grasps), residual, g_w)
 
 
 def beam_wrench_from_grasps(q_o, wrenches, grasps):
-    """The total wrench on the beam [F_x, F_y, M] [N, N, N m] (world axes, the moment about its centre) from the
-    grasp wrenches on the end effectors (n, 3): Newton's third law, each grasp's opposite wrench at its point
-    ``s_k`` along the axis, ``-f_k`` and ``-m_k - (p_k - p_o) x f_k``."""
+    """The total wrench on the beam (or plate) [F_x, F_y, M] [N, N, N m] (world axes, the moment about its centre)
+    from the grasp wrenches on the end effectors (n, 3): Newton's third law, each grasp's opposite wrench at its
+    point (``s_k`` along the axis for a rigid grasp, ``(a_k, b_k)`` in the object's frame for a pin, whose
+    moment m_k is 0), ``-f_k`` and ``-m_k - (p_k - p_o) x f_k``."""
     q_o = as_float_array(q_o, "q_o", (3,))
     wrenches = np.asarray(wrenches, dtype=float)
     total = np.zeros(wrenches.shape[:-2] + (3,))
     for k, grasp in enumerate(grasps):
-        s = float(grasp[0])
-        rx, ry = s * np.cos(q_o[..., 2]), s * np.sin(q_o[..., 2])
+        if planar.is_pin(grasp):
+            offset = planar.grasp_offset(q_o, grasp)
+            rx, ry = offset[..., 0], offset[..., 1]
+        else:
+            s = float(grasp[0])
+            rx, ry = s * np.cos(q_o[..., 2]), s * np.sin(q_o[..., 2])
         fx, fy, mz = wrenches[..., k, 0], wrenches[..., k, 1], wrenches[..., k, 2]
         total[..., 0] -= fx
         total[..., 1] -= fy

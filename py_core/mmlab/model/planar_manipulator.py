@@ -14,6 +14,17 @@ is d ahead of the axle midpoint on the heading line.  End-effector pose ``p_e = 
 (centre, axis direction).  The closed chain of n robots and one beam has coordinates
 ``z = [q_1, ..., q_n, q_o]`` (5 n + 3 of them; 13 for a pair).
 
+Two kinds of grasp hold the object (the beam, or the team's payload plate, whose pose is the same q_o):
+
+* a rigid grasp :class:`Grasp` ``(s, angle)``: the end effector's whole pose is locked to the point s on the
+  object's axis at a fixed angle: 3 constraint rows (x, y, angle), a force and a moment;
+* a pin grasp :class:`PinGrasp` ``(a, b)``: the end effector (the tip of link b) is pinned to the point (a, b)
+  of the object's frame and link b turns freely about it: 2 constraint rows (x, y), a force only
+  (a departure from paper 2, whose object is a translating point: sources.html#teleoperation-paper).
+
+A chain may mix them; its constraint rows follow the robots' order, 3 per rigid grasp and 2 per pin grasp
+(:func:`grasp_rows`, :func:`constraint_row_offsets`).
+
 Public functions (arrays accept leading batch dimensions unless a function says "one configuration"):
 
     wrap_angle(angle) -> same shape, in (-pi, pi]
@@ -33,16 +44,22 @@ Public functions (arrays accept leading batch dimensions unless a function says 
     arm_base_jacobian(q, params) -> (..., 2, 2)                arm base velocity from [v, omega]
     base_velocity_for_arm_base(q, velocity, params) -> (..., 2)   [v, omega] moving the arm base at velocity
     Grasp(s, angle)                                            where along the beam [m], at what angle [rad]
+    PinGrasp(a, b)                                             a pin at the point (a, b) of the object's frame [m]
+    grasp_rows(grasp) -> 3 | 2;  constraint_row_offsets(grasps) -> (offsets, total)
+    object_point(q_o, point) -> (..., 2)                       a point of the object's frame in the world
     grasp_points(length, margin) -> (s_1, s_2)
     beam_grasp_pose(q_o, s, grasp_angle) -> (..., 3)
-    grasp_residual(q, q_o, grasp, params) -> (..., 3)          c_k, the angle wrapped
-    grasp_jacobians(q, q_o, grasp, params) -> (J_q (..., 3, 5), J_o (..., 3, 3))
+    grasp_residual(q, q_o, grasp, params) -> (..., 3) | (..., 2)      c_k (rigid: the angle wrapped; pin: x, y)
+    grasp_jacobians(q, q_o, grasp, params) -> (J_q (..., r, 5), J_o (..., r, 3))   r = grasp_rows(grasp)
+    grasp_offset(q_o, grasp) -> (..., 2)                       object centre to the grasp point, world axes [m]
     chain_coordinates(robots, q_o) -> (..., 5 n + 3);  split_chain_coordinates(z, n) -> ([q_1, ...], q_o)
-    closed_chain_residual(z, grasps, params) -> (..., 3 n)
-    closed_chain_jacobian(z, grasps, params) -> (..., 3 n, 5 n + 3)
+    closed_chain_residual(z, grasps, params) -> (..., m)       m = sum of grasp_rows (3 n for rigid grasps)
+    closed_chain_jacobian(z, grasps, params) -> (..., m, 5 n + 3)
+    rows_per_robot(values, grasps) -> (..., n, 3)              constraint rows laid out 3 per robot, 0 for a pin's angle
     wrench_in_wrist_frame(wrench_world, phi_e) -> (..., 3)
     place_for_grasp(base_pose, grasp_point, params, elbow=1) -> (5,)          (one configuration)
     place_robots_on_beam(q_o, s, base_poses, params, elbows=None) -> ChainPlacement(coordinates, grasps)
+    place_robots_on_points(q_o, points, base_poses, params, elbows=None) -> ChainPlacement (pin grasps)
     robot_for_grasp_pose(grasp_pose, heading, q2, params) -> (5,)            (one configuration)
 
 ``params`` is anything with ``arm_offset``, ``l_a`` and ``l_b`` [m] (a :class:`mmlab.params.PlanarParams`).
@@ -67,10 +84,15 @@ PlanarManipulabilityPeak.__doc__ = """The planar arm's largest manipulability ``
 ``q2`` [rad] where it is reached (also at -q2; any q1)."""
 Grasp = namedtuple("Grasp", "s angle")
 Grasp.__doc__ = """A rigid grasp of the beam: at ``s`` [m] along its axis from its centre, with the end effector's
-direction ``angle`` [rad] counter-clockwise from the beam's axis."""
+direction ``angle`` [rad] counter-clockwise from the beam's axis.  Three constraint rows (x, y, angle)."""
+PinGrasp = namedtuple("PinGrasp", "a b")
+PinGrasp.__doc__ = """A pin grasp: the end effector (the tip of link b) pinned to the point ``(a, b)`` [m] of the
+object's frame (from its centre, a along its x axis, b to its left); link b turns freely about it, so the grasp
+carries a force and no moment.  Two constraint rows (x, y)."""
 ChainPlacement = namedtuple("ChainPlacement", "coordinates grasps")
 ChainPlacement.__doc__ = """Robots placed on a beam: ``coordinates`` z = [q_1, ..., q_n, q_o] (5 n + 3,) and the
-``grasps`` (a :class:`Grasp` per robot) that hold there, so :func:`closed_chain_residual` is zero."""
+``grasps`` (a :class:`Grasp` or :class:`PinGrasp` per robot) that hold there, so :func:`closed_chain_residual` is
+zero."""
 
 ELBOWS = (1, -1)
 _REACH_SLACK = 1e-12  # m: a grasp point exactly at full stretch (or exactly folded) counts as reachable
@@ -356,12 +378,79 @@ def beam_grasp_pose(q_o, s, grasp_angle):
     return stack_last(q_o[..., 0] + s * np.cos(phi), q_o[..., 1] + s * np.sin(phi), phi + grasp_angle)
 
 
-def grasp_residual(q, q_o, grasp, params):
-    """The grasp constraint of one robot ``c_k(q_k, q_o) = p_e(q_k) - beam_grasp_pose(q_o, s_k, angle_k)``,
-    the angle difference wrapped into (-pi, pi]: (..., 3) [m, m, rad].  Zero while the grasp holds.
+def is_pin(grasp):
+    """Whether ``grasp`` is a :class:`PinGrasp` (any other pair is read as a rigid :class:`Grasp` (s, angle))."""
+    return isinstance(grasp, PinGrasp)
 
-    ``grasp`` is a :class:`Grasp` (s [m], angle [rad]) or any pair.
+
+def grasp_rows(grasp):
+    """The number of constraint rows of a grasp: 3 for a rigid :class:`Grasp` (x, y, angle), 2 for a
+    :class:`PinGrasp` (x, y).
+
+        >>> grasp_rows(Grasp(0.4, 1.0)), grasp_rows(PinGrasp(0.5, -0.5))
+        (3, 2)
     """
+    return 2 if is_pin(grasp) else 3
+
+
+def constraint_row_offsets(grasps):
+    """Where each robot's constraint rows start in the chain's residual, and how many rows there are in all:
+    ``(offsets, total)``, rows following the robots' order, :func:`grasp_rows` of each.
+
+        >>> constraint_row_offsets([Grasp(-0.4, 1.0), PinGrasp(0.5, 0.0), PinGrasp(0.0, 0.5)])
+        ([0, 3, 5], 7)
+    """
+    offsets, total = [], 0
+    for grasp in grasps:
+        offsets.append(total)
+        total += grasp_rows(grasp)
+    return offsets, total
+
+
+def object_point(q_o, point):
+    """A point ``(a, b)`` [m] of the object's frame in the world: ``p_o + R(phi_o) (a, b)`` (..., 2) [m], for an
+    object (beam or plate) at pose ``q_o = [x_o, y_o, phi_o]``; both broadcast over leading dimensions.
+
+        >>> np.round(object_point([1.0, 2.0, math.pi / 2], [0.5, 0.5]), 12)     # a corner of a 1 m plate, turned left
+        array([0.5, 2.5])
+        >>> object_point([[0.0, 0.0, 0.0], [0.0, 0.0, math.pi]], [0.5, 0.0]).round(12)   # batch: two poses
+        array([[ 0.5,  0. ],
+               [-0.5,  0. ]])
+    """
+    q_o = check_q_o(q_o)
+    point = as_float_array(point, "point", (2,))
+    c, s = np.cos(q_o[..., 2]), np.sin(q_o[..., 2])
+    rx, ry = _rotate(c, s, point[..., 0], point[..., 1])
+    return stack_last(q_o[..., 0] + rx, q_o[..., 1] + ry)
+
+
+def grasp_offset(q_o, grasp):
+    """The vector from the object's centre to the grasp point in world axes, ``R(phi_o) (s, 0)`` for a rigid
+    :class:`Grasp`, ``R(phi_o) (a, b)`` for a :class:`PinGrasp`: (..., 2) [m] (the lever arm of the grasp force
+    about the object's centre)."""
+    q_o = check_q_o(q_o)
+    a, b = (float(grasp[0]), float(grasp[1])) if is_pin(grasp) else (float(grasp[0]), 0.0)
+    c, s = np.cos(q_o[..., 2]), np.sin(q_o[..., 2])
+    return stack_last(*_rotate(c, s, a, b))
+
+
+def grasp_residual(q, q_o, grasp, params):
+    """The grasp constraint of one robot: zero while the grasp holds.
+
+    * rigid :class:`Grasp` (s [m], angle [rad]; any pair is read so): ``c_k(q_k, q_o) = p_e(q_k) -
+      beam_grasp_pose(q_o, s_k, angle_k)``, the angle difference wrapped into (-pi, pi]: (..., 3) [m, m, rad];
+    * :class:`PinGrasp` (a, b) [m]: the end effector's position minus the pinned point,
+      ``[x_e, y_e] - object_point(q_o, (a, b))``: (..., 2) [m].
+
+        >>> from mmlab.params import planar_preset
+        >>> q = [0.0, 0.0, 0.0, 0.0, math.pi / 2]              # end effector at (0.4, 0.2), pointing along +y
+        >>> grasp_residual(q, [0.9, 0.2, 0.0], PinGrasp(-0.5, 0.0), planar_preset()).round(12)
+        array([0., 0.])
+    """
+    if is_pin(grasp):
+        pose = ee_pose(q, params)
+        point = object_point(q_o, [float(grasp[0]), float(grasp[1])])
+        return pose[..., :2] - point
     s, angle = grasp
     error = ee_pose(q, params) - beam_grasp_pose(q_o, s, angle)
     return stack_last(error[..., 0], error[..., 1], wrap_angle(error[..., 2]))
@@ -376,15 +465,27 @@ def _beam_grasp_jacobian(q_o, s):
                      stack_last(zero, zero, one)), axis=-2)
 
 
-def grasp_jacobians(q, q_o, grasp, params):
-    """The grasp residual's Jacobians ``(d c_k / d q_k, d c_k / d q_o)``: (..., 3, 5) and (..., 3, 3).
+def _pin_point_jacobian(q_o, a, b):
+    """d object_point(q_o, (a, b)) / d q_o: ``[[1, 0, -r_y], [0, 1, r_x]]`` with r = R(phi_o) (a, b) (..., 2, 3)."""
+    c, s = np.cos(q_o[..., 2]), np.sin(q_o[..., 2])
+    rx, ry = _rotate(c, s, a, b)
+    zero, one = np.zeros_like(c), np.ones_like(c)
+    return np.stack((stack_last(one, zero, -ry), stack_last(zero, one, rx)), axis=-2)
 
-    d c_k / d q_k is :func:`ee_pose_jacobian`; d c_k / d q_o is minus the grasp point's pose Jacobian,
+
+def grasp_jacobians(q, q_o, grasp, params):
+    """The grasp residual's Jacobians ``(d c_k / d q_k, d c_k / d q_o)``: (..., r, 5) and (..., r, 3), r =
+    :func:`grasp_rows` (3 rigid, 2 pin).
+
+    Rigid: d c_k / d q_k is :func:`ee_pose_jacobian`; d c_k / d q_o is minus the grasp point's pose Jacobian,
     ``-[[1, 0, -s sin phi_o], [0, 1, s cos phi_o], [0, 0, 1]]`` (the wrap has slope 1 away from its cut
-    at pi, which a holding grasp never nears).
+    at pi, which a holding grasp never nears).  Pin: the position rows of :func:`ee_pose_jacobian`, and
+    ``-[[1, 0, -r_y], [0, 1, r_x]]`` with r = R(phi_o) (a, b) (the pinned point swings about the centre).
     """
-    s, _ = grasp
     q_o = check_q_o(q_o)
+    if is_pin(grasp):
+        return ee_pose_jacobian(q, params)[..., :2, :], -_pin_point_jacobian(q_o, float(grasp[0]), float(grasp[1]))
+    s, _ = grasp
     return ee_pose_jacobian(q, params), -_beam_grasp_jacobian(q_o, s)
 
 
@@ -402,8 +503,10 @@ def split_chain_coordinates(z, n):
 
 
 def closed_chain_residual(z, grasps, params):
-    """The closed chain's constraint ``c(z) = [c_1, ..., c_n]`` (..., 3 n) for n = len(grasps) robots holding one
-    beam; z = [q_1, ..., q_n, q_o] (..., 5 n + 3).  ``params`` is one parameter set for all, or one per robot."""
+    """The closed chain's constraint ``c(z) = [c_1, ..., c_n]`` (..., m) for n = len(grasps) robots holding one
+    object; z = [q_1, ..., q_n, q_o] (..., 5 n + 3).  Row layout: robot k's :func:`grasp_residual` in turn, 3 rows
+    (x, y, angle) for a rigid :class:`Grasp`, 2 (x, y) for a :class:`PinGrasp`, so m = 3 n for rigid grasps only
+    (:func:`constraint_row_offsets`).  ``params`` is one parameter set for all, or one per robot."""
     n = len(grasps)
     robots, q_o = split_chain_coordinates(z, n)
     each = _per_robot(params, n)
@@ -419,7 +522,8 @@ def _per_robot(params, n):
 
 
 def closed_chain_jacobian(z, grasps, params):
-    """``C(z) = d c / d z`` (..., 3 n, 5 n + 3): robot k's rows hold ``J_e(q_k)`` in its own five columns and
+    """``C(z) = d c / d z`` (..., m, 5 n + 3), rows as :func:`closed_chain_residual`'s (3 per rigid grasp, 2 per
+    pin grasp): robot k's rows hold ``J_e(q_k)`` (a pin: its position rows) in its own five columns and
     ``d c_k / d q_o`` in the beam's last three; zero elsewhere (the robots touch only through the beam).
 
     For a constrained model ``M(z) zdd + h(z, zd) = Q + C(z)^T lambda`` with ``c(z) = 0`` (and each base's
@@ -429,16 +533,39 @@ def closed_chain_jacobian(z, grasps, params):
     is because robot k's share of ``C^T lambda`` is ``J_e(q_k)^T lambda_k``, the generalized force of that
     wrench (virtual work ``lambda_k . delta p_e``), and the beam's is ``-(d p_grasp / d q_o)^T lambda_k``:
     the opposite wrench at the grasp point, Newton's third law.  A wrist sensor reads lambda_k in its own
-    frame: :func:`wrench_in_wrist_frame`.  Rigid motions of the whole chain lie in C's null space.
+    frame: :func:`wrench_in_wrist_frame`.  A pin grasp's multiplier is ``lambda_k = [f_x, f_y]``, the force
+    alone (the pin carries no moment).  Rigid motions of the whole chain lie in C's null space.
     """
     n = len(grasps)
     robots, q_o = split_chain_coordinates(z, n)
     each = _per_robot(params, n)
-    out = np.zeros(q_o.shape[:-1] + (3 * n, 5 * n + 3))
+    offsets, total = constraint_row_offsets(grasps)
+    out = np.zeros(q_o.shape[:-1] + (total, 5 * n + 3))
     for k in range(n):
         j_q, j_o = grasp_jacobians(robots[k], q_o, grasps[k], each[k])
-        out[..., 3 * k:3 * k + 3, 5 * k:5 * k + 5] = j_q
-        out[..., 3 * k:3 * k + 3, 5 * n:] = j_o
+        rows = slice(offsets[k], offsets[k] + grasp_rows(grasps[k]))
+        out[..., rows, 5 * k:5 * k + 5] = j_q
+        out[..., rows, 5 * n:] = j_o
+    return out
+
+
+def rows_per_robot(values, grasps):
+    """Constraint-row values (..., m) in :func:`closed_chain_residual`'s layout (a residual, its rate, the
+    multipliers) laid out 3 per robot: (..., n, 3), a pin grasp's third entry 0 (it has no angle row).  For
+    rigid grasps only it is a reshape.
+
+        >>> rows_per_robot([1.0, 2.0, 3.0, 4.0, 5.0], [Grasp(0.4, 1.0), PinGrasp(0.5, 0.0)])
+        array([[1., 2., 3.],
+               [4., 5., 0.]])
+    """
+    values = np.asarray(values, dtype=float)
+    offsets, total = constraint_row_offsets(grasps)
+    if values.shape[-1:] != (total,):
+        raise ValueError("values: expected shape (..., {}) for these grasps, got {}".format(total, values.shape))
+    out = np.zeros(values.shape[:-1] + (len(grasps), 3))
+    for k, grasp in enumerate(grasps):
+        rows = grasp_rows(grasp)
+        out[..., k, :rows] = values[..., offsets[k]:offsets[k] + rows]
     return out
 
 
@@ -516,6 +643,42 @@ def place_robots_on_beam(q_o, s, base_poses, params, elbows=None):
             raise ValueError("robot {} (grasp at s = {:g} m): {}".format(k + 1, float(s[k]), error))
         robots.append(q)
         grasps.append(Grasp(float(s[k]), float(wrap_angle(ee_pose(q, each[k])[2] - q_o[2]))))
+    return ChainPlacement(chain_coordinates(robots, q_o), tuple(grasps))
+
+
+def place_robots_on_points(q_o, points, base_poses, params, elbows=None):
+    """Place n robots, base k at ``base_poses[k]`` (x, y, theta), each pinning its end effector to the point
+    ``points[k]`` = (a_k, b_k) [m] of the object's frame (:class:`PinGrasp`), the object at pose ``q_o``;
+    ``elbows[k]`` +1 or -1 (all +1 by default).  Returns a :class:`ChainPlacement` whose grasps are
+    :class:`PinGrasp` s, so :func:`closed_chain_residual` is zero there.  ValueError naming the robot and what is
+    out of reach.
+
+        >>> from mmlab.params import planar_preset
+        >>> p = planar_preset()                   # a 1 m plate; robot 1 behind its -x edge, robot 2 below it
+        >>> placed = place_robots_on_points([0.0, 0.0, 0.0], [(-0.5, 0.0), (0.0, -0.5)],
+        ...                                 [[-1.1, 0.0, 0.0], [0.0, -1.1, math.pi / 2]], p)
+        >>> placed.grasps
+        (PinGrasp(a=-0.5, b=0.0), PinGrasp(a=0.0, b=-0.5))
+        >>> float(np.abs(closed_chain_residual(placed.coordinates, placed.grasps, p)).max()) < 1e-15
+        True
+    """
+    q_o = check_q_o(q_o).reshape(3)
+    n = len(points)
+    if len(base_poses) != n:
+        raise ValueError("base_poses: one per grasp point ({}), got {}".format(n, len(base_poses)))
+    elbows = [1] * n if elbows is None else list(elbows)
+    if len(elbows) != n:
+        raise ValueError("elbows: one per grasp point ({}), got {}".format(n, len(elbows)))
+    each = _per_robot(params, n)
+    robots, grasps = [], []
+    for k in range(n):
+        a, b = (float(v) for v in as_float_array(points[k], "points[{}]".format(k), (2,)).reshape(2))
+        try:
+            q = place_for_grasp(base_poses[k], object_point(q_o, [a, b]), each[k], elbows[k])
+        except ValueError as error:
+            raise ValueError("robot {} (pin at ({:g}, {:g}) m): {}".format(k + 1, a, b, error))
+        robots.append(q)
+        grasps.append(PinGrasp(a, b))
     return ChainPlacement(chain_coordinates(robots, q_o), tuple(grasps))
 
 

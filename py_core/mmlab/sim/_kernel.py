@@ -36,6 +36,8 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 
+from ..model.planar_manipulator import PinGrasp
+
 # --- the reduced model (eq. 5.53) at one state: twin of mmlab.model.dynamics.reduced / forward
 
 def reduced_floats(q, nu, params):
@@ -464,11 +466,13 @@ def rk4_step_floats(rate, t, state, dt, control):
     return [a + sixth * (b + 2.0 * c + 2.0 * d + e) for a, b, c, d, e in zip(state, k1, k2, k3, k4)]
 
 
-# --- the closed chain of planar robots holding a beam: twin of mmlab.model.planar_dynamics.chain_accelerations,
-# chain_rate, closed_chain_residual and chain_energy, and of mmlab.sim.pair_lab_engine.LabPairWorld's RK4 step
+# --- the closed chain of planar robots holding a beam or plate: twin of
+# mmlab.model.planar_dynamics.chain_accelerations, chain_rate, closed_chain_residual and chain_energy, and of
+# mmlab.sim.pair_lab_engine.LabPairWorld's RK4 step
 #
 # The same equations rearranged, exactly in exact arithmetic (tests/core/test_kernel.py holds them equal to the
-# NumPy model to 1e-10, for 1, 2 and 3 robots, and a 2 s run of both paths to 1e-9):
+# NumPy model to 1e-10, for 1, 2 and 3 robots with rigid grasps and 3 and 6 with pin grasps, and a 2 s run of
+# both paths to 1e-9):
 #
 # * One robot's Mbar and hbar from dot products.  Every body's mass centre is ``axle + d u0 + rho_a u1 + rho_b u2``
 #   (u_i = (cos a_i, sin a_i) for a_0 = theta, a_1 = theta + q1, a_2 = theta + q1 + q2; n_i = u_i turned a quarter
@@ -480,37 +484,45 @@ def rk4_step_floats(rate, t, state, dt, control):
 #   cosine or sine of q1, q2 or q1 + q2: summed over the bodies first, only the mass moments Mt = sum m,
 #   Sa = sum m rho_a, Sb = sum m rho_b, Saa = sum m rho_a^2, Sbb = sum m rho_b^2, Sab = sum m rho_a rho_b remain.
 # * The KKT system by block elimination (the Schur complement G Mbar^-1 G^T, solved block by block).  Robot k:
-#   ``Mbar_k wd_k - G_k^T lam_k = f_k`` (f_k = Ebar tau_k - hbar_k); the beam: ``Mo a_o + sum_k P_k^T lam_k = 0``
-#   (its columns of G are -P_k, P_k = [[1, 0, -s_k sin phi_o], [0, 1, s_k cos phi_o], [0, 0, 1]]); the grasps:
-#   ``G_k wd_k - P_k a_o = r_k``.  With Mbar_k = L L^T (Cholesky), U = L^-1 G_k^T, u = L^-1 f_k:
-#   D_k = U^T U = G_k Mbar_k^-1 G_k^T (3 x 3, positive definite: J_e S has rank 3 when d > 0) and
+#   ``Mbar_k wd_k - G_k^T lam_k = f_k`` (f_k = Ebar tau_k - hbar_k); the object: ``Mo a_o + sum_k P_k^T lam_k = 0``
+#   (its columns of G are -P_k, P_k = [[1, 0, -r_y], [0, 1, r_x], [0, 0, 1]] for a rigid grasp, r = R(phi_o) (s_k, 0)
+#   the object's centre to the grasp point; a pin grasp's P_k is the first two rows, r = R(phi_o) (a_k, b_k)); the
+#   grasps: ``G_k wd_k - P_k a_o = r_k``.  With Mbar_k = L L^T (Cholesky), U = L^-1 G_k^T, u = L^-1 f_k:
+#   D_k = U^T U = G_k Mbar_k^-1 G_k^T (3 x 3 rigid, 2 x 2 pin; positive definite: J_e S has rank 3 when d > 0) and
 #   e_k = r_k - U^T u; then  ``lam_k = D_k^-1 (e_k + P_k a_o)``,  ``(Mo + sum P_k^T D_k^-1 P_k) a_o =
-#   -sum P_k^T D_k^-1 e_k``  and  ``wd_k = L^-T (u + U lam_k)``: 4 x 4 and 3 x 3 solves only, linear in n.
+#   -sum P_k^T D_k^-1 e_k``  and  ``wd_k = L^-T (u + U lam_k)``: 4 x 4, 3 x 3 and 2 x 2 solves only, linear in n.
+#   A pin's multiplier has no moment row: its third entry is carried as exactly 0, so every per-robot output keeps
+#   3 entries per robot (the wrenches, the residual and its rate, whose angle entry is 0 for a pin).
 
 ChainConstants = namedtuple("ChainConstants", [
     "n", "arm_offset", "l_a", "l_b", "mass", "sa", "sb", "saa", "sbb", "sab", "i_base", "i_arm", "i_b",
-    "inv_r", "half_w_r", "beam_mass", "beam_inertia", "s", "angle", "damping", "stiffness"])
+    "inv_r", "half_w_r", "beam_mass", "beam_inertia", "s", "angle", "damping", "stiffness", "pin", "point_b"])
 ChainConstants.__doc__ = """What :func:`chain_derivatives_floats` needs, bound once (:func:`chain_constants`): the
 number of robots, d, l_a, l_b [m], the mass moments Mt [kg], Sa, Sb [kg m], Saa, Sbb, Sab [kg m^2] (the section's
-comment), the yaw inertias [kg m^2] turning with theta alone (I_base), with theta + q1 (I_waist and link a's
-m l^2 / 12) and with phi_e (link b's), Ebar's 1/r and W/(2 r) [1/m], the beam's mass [kg] and inertia [kg m^2],
-the grasps' s [m] and angle [rad] per robot, and Baumgarte's 2 zeta omega_b [1/s] and omega_b^2 [1/s^2]."""
+comment), the yaw inertias [kg m^2] turning with theta alone (I_base), with theta + q1 (I_waist + I_a) and with
+phi_e (I_b), Ebar's 1/r and W/(2 r) [1/m], the object's mass [kg] and inertia [kg m^2], per robot the grasp point's
+first coordinate in the object's frame ``s`` [m] (a rigid grasp's s, a pin's a) and the rigid grasp's ``angle``
+[rad] (0 for a pin), Baumgarte's 2 zeta omega_b [1/s] and omega_b^2 [1/s^2], and per robot whether its grasp is a
+pin (``pin``) and the point's second coordinate ``point_b`` [m] (a pin's b, 0 for a rigid grasp)."""
 
 
 def chain_constants(model, beam, grasps, gains):
     """:class:`ChainConstants` of a :class:`mmlab.model.planar_dynamics.PlanarMassModel` (all robots alike), a
-    ``BeamMass``, the grasps (a ``Grasp`` (s, angle) per robot) and ``BaumgarteGains``."""
+    ``BeamMass``, the grasps (a ``Grasp`` (s, angle) or a ``PinGrasp`` (a, b) per robot) and ``BaumgarteGains``."""
     m_a, m_b, l_a, l_b = model.m_a, model.m_b, model.l_a, model.l_b
     # (mass, rho_a, rho_b) of the bodies: base and waist at the arm base, link a's middle, link b's middle
     bodies = ((model.m_base + model.m_waist, 0.0, 0.0), (m_a, 0.5 * l_a, 0.0), (m_b, l_a, 0.5 * l_b))
     r = model.wheel_radius
+    pin = tuple(isinstance(g, PinGrasp) for g in grasps)
     return ChainConstants(
         len(grasps), model.arm_offset, l_a, l_b, sum(m for m, _, _ in bodies), sum(m * ra for m, ra, _ in bodies),
         sum(m * rb for m, _, rb in bodies), sum(m * ra * ra for m, ra, _ in bodies),
         sum(m * rb * rb for m, _, rb in bodies), sum(m * ra * rb for m, ra, rb in bodies), model.I_base,
-        model.I_waist + m_a * l_a * l_a / 12.0, m_b * l_b * l_b / 12.0, 1.0 / r, 0.5 * model.track_width / r,
-        beam.mass, beam.inertia, tuple(float(g[0]) for g in grasps), tuple(float(g[1]) for g in grasps),
-        2.0 * gains.zeta * gains.omega, gains.omega * gains.omega)
+        model.I_waist + model.I_a, model.I_b, 1.0 / r, 0.5 * model.track_width / r,
+        beam.mass, beam.inertia, tuple(float(g[0]) for g in grasps),
+        tuple(0.0 if p else float(g[1]) for g, p in zip(grasps, pin)),
+        2.0 * gains.zeta * gains.omega, gains.omega * gains.omega, pin,
+        tuple(float(g[1]) if p else 0.0 for g, p in zip(grasps, pin)))
 
 
 def _robot_mass_floats(cq1, sq1, cq2, c12, s12, c):
@@ -533,11 +545,13 @@ def chain_derivatives_floats(s, tau, c):
     nu_n, qdot_o] (4 n + 3), a flat list of floats; ``tau`` the torques [tau_R, tau_L, tau_1, tau_2] [N m] of every
     robot in turn (4 n floats); ``c`` a :class:`ChainConstants`.  ``sdot`` = zdot + w_dot (zdot = B(z) w,
     :func:`mmlab.model.planar_dynamics.chain_rate`), then as :func:`mmlab.model.planar_dynamics.chain_accelerations`'
-    fields, flat: ``wrenches`` (3 n; [f_x, f_y, m] of each robot, the beam's wrench on its end effector in world
-    axes [N, N, N m]), ``residual`` c(z) (3 n) [m, m, rad] and ``constraint_velocity`` G w (3 n).
+    fields, flat and 3 per robot: ``wrenches`` (3 n; [f_x, f_y, m] of each robot, the object's wrench on its end
+    effector in world axes [N, N, N m], m = 0 for a pin), ``residual`` c(z) (3 n) [m, m, rad] and
+    ``constraint_velocity`` G w (3 n), a pin's angle entries 0 (chain_accelerations' rows laid out by
+    :func:`mmlab.model.planar_manipulator.rows_per_robot`).
     """
     (n, d, l_a, l_b, mt, sa, sb, saa, sbb, sab, i_base, i_arm, i_b, inv_r, half_w_r, beam_mass, beam_inertia,
-     grasp_s, grasp_angle, damping, stiffness) = c
+     grasp_s, grasp_angle, damping, stiffness, grasp_pin, grasp_b) = c
     cos, sin, sqrt = math.cos, math.sin, math.sqrt
     pi, two_pi = math.pi, 2.0 * math.pi
     sbb_b = sbb + i_b
@@ -582,20 +596,42 @@ def chain_derivatives_floats(s, tau, c):
         j2x, j2y = -l_b * s2, l_b * c2
         j1x, j1y = j2x - l_a * s1, j2y + l_a * c1
         jwx, jwy = j1x - d * s0, j1y + d * c0
+        # the end effector's position, velocity and velocity-product acceleration (minus it: -J Sdot nu - dJ/dt qdot)
+        ee_x = s[i5] + d * c0 + l_a * c1 + l_b * c2
+        ee_y = s[i5 + 1] + d * s0 + l_a * s1 + l_b * s2
+        ev_x = c0 * v + jwx * om + j1x * dq1 + j2x * dq2
+        ev_y = s0 * v + jwy * om + j1y * dq1 + j2y * dq2
+        kd, ka, kb = dw0s, l_a * w1s, l_b * w2s
+        ea_x = vom * s0 + kd * c0 + ka * c1 + kb * c2
+        ea_y = -vom * c0 + kd * s0 + ka * s1 + kb * s2
+        pin = grasp_pin[k]
         s_k = grasp_s[k]
-        px, py = -s_k * spo, s_k * cpo
-        c_x = s[i5] + d * c0 + l_a * c1 + l_b * c2 - xo - s_k * cpo
-        c_y = s[i5 + 1] + d * s0 + l_a * s1 + l_b * s2 - yo - s_k * spo
-        c_p = pi - (pi - (a2 - phio - grasp_angle[k])) % two_pi
-        gw_x = c0 * v + jwx * om + j1x * dq1 + j2x * dq2 - vxo - px * dphio
-        gw_y = s0 * v + jwy * om + j1y * dq1 + j2y * dq2 - vyo - py * dphio
-        gw_p = om + dq1 + dq2 - dphio
-        kd, ka, kb, ks = dw0s, l_a * w1s, l_b * w2s, s_k * dphio2
-        r_x = vom * s0 + kd * c0 + ka * c1 + kb * c2 - ks * cpo - damping * gw_x - stiffness * c_x
-        r_y = -vom * c0 + kd * s0 + ka * s1 + kb * s2 - ks * spo - damping * gw_y - stiffness * c_y
-        r_p = -damping * gw_p - stiffness * c_p
-        residual += (c_x, c_y, c_p)
-        velocity += (gw_x, gw_y, gw_p)
+        if pin:  # the pinned point r = R(phi_o) (a, b) from the object's centre
+            b_k = grasp_b[k]
+            rxw, ryw = s_k * cpo - b_k * spo, s_k * spo + b_k * cpo
+            px, py = -ryw, rxw
+            c_x = ee_x - xo - rxw
+            c_y = ee_y - yo - ryw
+            gw_x = ev_x - vxo - px * dphio
+            gw_y = ev_y - vyo - py * dphio
+            r_x = ea_x - dphio2 * rxw - damping * gw_x - stiffness * c_x
+            r_y = ea_y - dphio2 * ryw - damping * gw_y - stiffness * c_y
+            residual += (c_x, c_y, 0.0)
+            velocity += (gw_x, gw_y, 0.0)
+        else:
+            px, py = -s_k * spo, s_k * cpo
+            c_x = ee_x - xo - s_k * cpo
+            c_y = ee_y - yo - s_k * spo
+            c_p = pi - (pi - (a2 - phio - grasp_angle[k])) % two_pi
+            gw_x = ev_x - vxo - px * dphio
+            gw_y = ev_y - vyo - py * dphio
+            gw_p = om + dq1 + dq2 - dphio
+            ks = s_k * dphio2
+            r_x = ea_x - ks * cpo - damping * gw_x - stiffness * c_x
+            r_y = ea_y - ks * spo - damping * gw_y - stiffness * c_y
+            r_p = -damping * gw_p - stiffness * c_p
+            residual += (c_x, c_y, c_p)
+            velocity += (gw_x, gw_y, gw_p)
         # Mbar = L L^T; forward substitution on f and G's rows: u = L^-1 f, U = L^-1 G^T
         l00 = sqrt(mt)
         i0 = 1.0 / l00
@@ -621,46 +657,65 @@ def chain_derivatives_floats(s, tau, c):
         y1 = (jwy - l10 * y0) * i1
         y2 = (j1y - l10 * y0 - l21 * y1) * i2
         y3 = (j2y - l30 * y0 - l31 * y1 - l32 * y2) * i3
-        p1 = i1
-        p2 = (1.0 - l21 * p1) * i2
-        p3 = (1.0 - l31 * p1 - l32 * p2) * i3
         # D = U^T U = G Mbar^-1 G^T and e = r - U^T u = r - G Mbar^-1 f
         dxx = x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3
         dxy = x0 * y0 + x1 * y1 + x2 * y2 + x3 * y3
-        dxp = x1 * p1 + x2 * p2 + x3 * p3
         dyy = y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3
-        dyp = y1 * p1 + y2 * p2 + y3 * p3
-        dpp = p1 * p1 + p2 * p2 + p3 * p3
         e_x = r_x - (x0 * u0 + x1 * u1 + x2 * u2 + x3 * u3)
         e_y = r_y - (y0 * u0 + y1 * u1 + y2 * u2 + y3 * u3)
-        e_p = r_p - (p1 * u1 + p2 * u2 + p3 * u3)
-        # Q = D^-1 by cofactors; t = Q e; the beam's system gathers P^T Q P and -P^T t
-        a00 = dyy * dpp - dyp * dyp
-        a01 = dxp * dyp - dxy * dpp
-        a02 = dxy * dyp - dxp * dyy
-        inv = 1.0 / (dxx * a00 + dxy * a01 + dxp * a02)
-        q00, q01, q02 = a00 * inv, a01 * inv, a02 * inv
-        q11 = (dxx * dpp - dxp * dxp) * inv
-        q12 = (dxp * dxy - dxx * dyp) * inv
-        q22 = (dxx * dyy - dxy * dxy) * inv
-        t0 = q00 * e_x + q01 * e_y + q02 * e_p
-        t1 = q01 * e_x + q11 * e_y + q12 * e_p
-        t2 = q02 * e_x + q12 * e_y + q22 * e_p
-        qp0 = q02 + px * q00 + py * q01
-        qp1 = q12 + px * q01 + py * q11
-        qp2 = q22 + px * q02 + py * q12
-        b00 += q00
-        b01 += q01
-        b02 += qp0
-        b11 += q11
-        b12 += qp1
-        b22 += qp2 + px * qp0 + py * qp1
-        g0 -= t0
-        g1 -= t1
-        g2 -= t2 + px * t0 + py * t1
-        robots.append((l10, l21, l30, l31, l32, i0, i1, i2, i3, u0, u1, u2, u3, x0, x1, x2, x3, y0, y1, y2, y3,
+        if pin:
+            # Q = D^-1 (2 x 2); t = Q e; the object's system gathers P^T Q P and -P^T t (P: the first two rows)
+            inv = 1.0 / (dxx * dyy - dxy * dxy)
+            q00, q01, q11 = dyy * inv, -dxy * inv, dxx * inv
+            t0 = q00 * e_x + q01 * e_y
+            t1 = q01 * e_x + q11 * e_y
+            qp0 = px * q00 + py * q01
+            qp1 = px * q01 + py * q11
+            b00 += q00
+            b01 += q01
+            b02 += qp0
+            b11 += q11
+            b12 += qp1
+            b22 += px * qp0 + py * qp1
+            g0 -= t0
+            g1 -= t1
+            g2 -= px * t0 + py * t1
+            p1 = p2 = p3 = q02 = q12 = q22 = t2 = 0.0
+        else:
+            p1 = i1
+            p2 = (1.0 - l21 * p1) * i2
+            p3 = (1.0 - l31 * p1 - l32 * p2) * i3
+            dxp = x1 * p1 + x2 * p2 + x3 * p3
+            dyp = y1 * p1 + y2 * p2 + y3 * p3
+            dpp = p1 * p1 + p2 * p2 + p3 * p3
+            e_p = r_p - (p1 * u1 + p2 * u2 + p3 * u3)
+            # Q = D^-1 by cofactors; t = Q e; the object's system gathers P^T Q P and -P^T t
+            a00 = dyy * dpp - dyp * dyp
+            a01 = dxp * dyp - dxy * dpp
+            a02 = dxy * dyp - dxp * dyy
+            inv = 1.0 / (dxx * a00 + dxy * a01 + dxp * a02)
+            q00, q01, q02 = a00 * inv, a01 * inv, a02 * inv
+            q11 = (dxx * dpp - dxp * dxp) * inv
+            q12 = (dxp * dxy - dxx * dyp) * inv
+            q22 = (dxx * dyy - dxy * dxy) * inv
+            t0 = q00 * e_x + q01 * e_y + q02 * e_p
+            t1 = q01 * e_x + q11 * e_y + q12 * e_p
+            t2 = q02 * e_x + q12 * e_y + q22 * e_p
+            qp0 = q02 + px * q00 + py * q01
+            qp1 = q12 + px * q01 + py * q11
+            qp2 = q22 + px * q02 + py * q12
+            b00 += q00
+            b01 += q01
+            b02 += qp0
+            b11 += q11
+            b12 += qp1
+            b22 += qp2 + px * qp0 + py * qp1
+            g0 -= t0
+            g1 -= t1
+            g2 -= t2 + px * t0 + py * t1
+        robots.append((pin, l10, l21, l30, l31, l32, i0, i1, i2, i3, u0, u1, u2, u3, x0, x1, x2, x3, y0, y1, y2, y3,
                        p1, p2, p3, q00, q01, q02, q11, q12, q22, t0, t1, t2, px, py))
-    # the beam's acceleration a_o: (Mo + sum P^T Q P) a_o = -sum P^T t, by Cholesky
+    # the object's acceleration a_o: (Mo + sum P^T Q P) a_o = -sum P^T t, by Cholesky
     l00 = sqrt(b00)
     l10, l20 = b01 / l00, b02 / l00
     l11 = sqrt(b11 - l10 * l10)
@@ -672,17 +727,25 @@ def chain_derivatives_floats(s, tau, c):
     ao1 = (u1 - l21 * ao2) / l11
     ao0 = (u0 - l10 * ao1 - l20 * ao2) / l00
     w_dot, wrenches = [], []
-    for (l10, l21, l30, l31, l32, i0, i1, i2, i3, u0, u1, u2, u3, x0, x1, x2, x3, y0, y1, y2, y3,
+    for (pin, l10, l21, l30, l31, l32, i0, i1, i2, i3, u0, u1, u2, u3, x0, x1, x2, x3, y0, y1, y2, y3,
          p1, p2, p3, q00, q01, q02, q11, q12, q22, t0, t1, t2, px, py) in robots:
         # lambda = t + Q P a_o, then wd = L^-T (u + U lambda)
         pa0, pa1 = ao0 + px * ao2, ao1 + py * ao2
-        lx = t0 + q00 * pa0 + q01 * pa1 + q02 * ao2
-        ly = t1 + q01 * pa0 + q11 * pa1 + q12 * ao2
-        lp = t2 + q02 * pa0 + q12 * pa1 + q22 * ao2
-        wrenches += (lx, ly, lp)
-        b3 = (u3 + x3 * lx + y3 * ly + p3 * lp) * i3
-        b2 = (u2 + x2 * lx + y2 * ly + p2 * lp - l32 * b3) * i2
-        b1 = (u1 + x1 * lx + y1 * ly + p1 * lp - l21 * b2 - l31 * b3) * i1
+        if pin:
+            lx = t0 + q00 * pa0 + q01 * pa1
+            ly = t1 + q01 * pa0 + q11 * pa1
+            wrenches += (lx, ly, 0.0)
+            b3 = (u3 + x3 * lx + y3 * ly) * i3
+            b2 = (u2 + x2 * lx + y2 * ly - l32 * b3) * i2
+            b1 = (u1 + x1 * lx + y1 * ly - l21 * b2 - l31 * b3) * i1
+        else:
+            lx = t0 + q00 * pa0 + q01 * pa1 + q02 * ao2
+            ly = t1 + q01 * pa0 + q11 * pa1 + q12 * ao2
+            lp = t2 + q02 * pa0 + q12 * pa1 + q22 * ao2
+            wrenches += (lx, ly, lp)
+            b3 = (u3 + x3 * lx + y3 * ly + p3 * lp) * i3
+            b2 = (u2 + x2 * lx + y2 * ly + p2 * lp - l32 * b3) * i2
+            b1 = (u1 + x1 * lx + y1 * ly + p1 * lp - l21 * b2 - l31 * b3) * i1
         b0 = (u0 + x0 * lx + y0 * ly - l10 * b1 - l10 * b2 - l30 * b3) * i0
         w_dot += (b0, b1, b2, b3)
     zdot += (vxo, vyo, dphio)
@@ -708,8 +771,9 @@ def chain_rk4_step_floats(s, tau, dt, c):
 
 
 def chain_residual_floats(s, c):
-    """The grasp residual c(z) (3 n) [m, m, rad] of s = z + ... (the angle wrapped into (-pi, pi]), as
-    :func:`mmlab.model.planar_manipulator.closed_chain_residual`."""
+    """The grasp residual c(z) (3 n) [m, m, rad] of s = z + ... (the angle wrapped into (-pi, pi]; a pin's angle
+    entry 0), as :func:`mmlab.model.planar_manipulator.closed_chain_residual` laid out by
+    :func:`mmlab.model.planar_manipulator.rows_per_robot`."""
     cos, sin, pi, two_pi = math.cos, math.sin, math.pi, 2.0 * math.pi
     n, d, l_a, l_b = c.n, c.arm_offset, c.l_a, c.l_b
     xo, yo, phio = s[5 * n], s[5 * n + 1], s[5 * n + 2]
@@ -720,6 +784,11 @@ def chain_residual_floats(s, c):
         a1 = th + q1
         a2 = a1 + q2
         s_k = c.s[k]
+        if c.pin[k]:
+            b_k = c.point_b[k]
+            out += (x + d * cos(th) + l_a * cos(a1) + l_b * cos(a2) - xo - (s_k * cpo - b_k * spo),
+                    y + d * sin(th) + l_a * sin(a1) + l_b * sin(a2) - yo - (s_k * spo + b_k * cpo), 0.0)
+            continue
         out += (x + d * cos(th) + l_a * cos(a1) + l_b * cos(a2) - xo - s_k * cpo,
                 y + d * sin(th) + l_a * sin(a1) + l_b * sin(a2) - yo - s_k * spo,
                 pi - (pi - (a2 - phio - c.angle[k])) % two_pi)

@@ -9,7 +9,11 @@ browser's bundled runtime (Python 3.8, NumPy 1.17), where pymunk does not.
 The world is described by the same dict (:func:`mmlab.sim.pymunk_world.default_config`): the mass
 model is read from its fields (:func:`mmlab.model.planar_dynamics.mass_model`), the beam's inertia is
 the same uniform bar's, the start is placed by the same functions.  Every robot must hold the beam
-(``grasped``) and drive its base (no ``base_held``): the closed chain is this engine's world.
+(``grasped``) and drive its base (no ``base_held``): the closed chain is this engine's world.  A robot holds
+it rigidly (``s``, ``grasp_angle``: :class:`mmlab.model.planar_manipulator.Grasp`, 3 constraint rows) or by a
+pin (``"pin": true``, ``"point": [a, b]``, a full ``q``: :class:`mmlab.model.planar_manipulator.PinGrasp`, 2
+rows, the team wing's payload plate); the readings keep their (n, 3) shapes, a pin's moment exactly 0 and its
+grasp residual's angle entry 0.
 
 Stepping: classical RK4 on the state (z, w), the torques held over each step ``dt`` (one command, one
 sensor sample, as in pymunk_world), the multipliers solved afresh at each of the four stages (the KKT
@@ -42,14 +46,14 @@ import numpy as np
 from ..model import planar_dynamics as dyn
 from ..model import planar_manipulator as planar
 from . import _kernel
-from .pymunk_world import check_config, default_config, place_for_grasp, step_torques
+from .pymunk_world import check_config, default_config, robot_grasp, start_coordinates, step_torques
 
 N_TAU = dyn.N_TAU
 _RK4_WEIGHTS = (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)
 
 
 class LabPairWorld(object):
-    """Robots rigidly grasping one beam in the lab's planar model, stepped with given torques.
+    """Robots grasping one beam or plate (rigid or pin grasps) in the lab's planar model, stepped with given torques.
 
     ``world = LabPairWorld(config)`` (a pymunk_world config dict, default :func:`default_config`);
     ``world.state()``, ``world.step(tau)`` and ``world.run(torques, duration)`` as pymunk_world's.
@@ -72,16 +76,8 @@ class LabPairWorld(object):
             if not spec.get("grasped", True) or spec.get("base_held", False):
                 raise ValueError("robots[{}]: the lab engine simulates the closed chain only (every robot grasped, "
                                  "no base held)".format(k))
-            grasp = planar.Grasp(float(spec["s"]), float(spec["grasp_angle"]))
-            if "q" in spec:
-                q = np.array(spec["q"], dtype=float)
-                if np.abs(planar.grasp_residual(q, beam_pose, grasp, self.model)).max() > 1e-9:
-                    raise ValueError("robots[{}].q: the grasp does not hold at the start".format(k))
-            else:
-                q = place_for_grasp(planar.beam_grasp_pose(beam_pose, grasp.s, grasp.angle), float(spec["theta"]),
-                                    float(spec["q1"]), cfg)
-            robots.append(q)
-            grasps.append(grasp)
+            robots.append(start_coordinates(k, spec, beam_pose, cfg))
+            grasps.append(robot_grasp(spec))
         self.n = len(robots)
         self.grasps = tuple(grasps)
         self.z = planar.chain_coordinates(robots, beam_pose)
@@ -110,7 +106,8 @@ class LabPairWorld(object):
 
     def state(self):
         """``q`` (n, 5), ``nu`` (n, 4), ``beam`` [x_o, y_o, phi_o], ``beam_velocity`` [vx, vy, omega], ``slip``
-        (n,) (zero by construction: qdot = S nu), ``grasp_residual`` (n, 3), ``energy`` [J]."""
+        (n,) (zero by construction: qdot = S nu), ``grasp_residual`` (n, 3) (a pin's angle entry 0), ``energy``
+        [J]."""
         n = self.n
         if self.fast:
             s = self.z.tolist() + self.w.tolist()
@@ -118,7 +115,8 @@ class LabPairWorld(object):
             residual = np.array(_kernel.chain_residual_floats(s, c)).reshape(n, 3)
             energy = _kernel.chain_energy_floats(s, c)
         else:
-            residual = planar.closed_chain_residual(self.z, self.grasps, self.model).reshape(n, 3)
+            residual = planar.rows_per_robot(planar.closed_chain_residual(self.z, self.grasps, self.model),
+                                             self.grasps)
             energy = dyn.chain_energy(self.z, self.w, n, self.model, self.beam)
         return {"q": self.z[:5 * n].reshape(n, 5).copy(), "nu": self.w[:4 * n].reshape(n, 4).copy(),
                 "beam": self.z[5 * n:].copy(), "beam_velocity": self.w[4 * n:].copy(), "slip": np.zeros(n),
@@ -131,7 +129,7 @@ class LabPairWorld(object):
     def step(self, tau):
         """Advance one step dt with torques ``tau`` (n, 4) held; returns the state after it with ``wrench_world``
         and ``wrench_wrist`` (n, 3) [N, N, N m], the average over the step of the beam's wrench on each end
-        effector (world axes; the wrist frame: x along link b, y to its left)."""
+        effector (world axes; the wrist frame: x along link b, y to its left; a pin's moment 0)."""
         tau = np.asarray(tau, dtype=float).reshape(self.n, N_TAU)
         if self.fast:
             return self._fast_step(tau)

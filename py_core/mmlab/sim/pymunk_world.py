@@ -1,4 +1,4 @@
-"""The ``pymunk`` engine's world: planar mobile manipulators rigidly grasping one beam, seen from above.
+"""The ``pymunk`` engine's world: planar mobile manipulators grasping one beam or plate, seen from above.
 
 Lab issue 12 ("Two engines").  This module builds a pymunk 7.4.0 space, steps it with given
 actuator torques and returns states, the grasp wrenches and the tracks' lateral slip; it holds
@@ -23,13 +23,15 @@ Bodies (all without shapes: nothing collides; gravity is out of the plane, so py
   base, d ahead of the axle on the heading line (the lab's mass model, sources.html#mass-model;
   :mod:`mmlab.model.dynamics` puts ``m_base`` at the arm base).  The body's origin is the axle
   midpoint, its local x axis the heading.
-* **link a**: a uniform rod (``m_a``, ``l_a``; inertia ``m_a l_a^2 / 12`` about its middle) plus
+* **link a**: ``m_a`` at its middle with the yaw inertia ``I_a`` about it (``l_a`` long) plus
   the thesis's waist link (``m_waist`` = m1 on joint 1's axis, with its inertia ``I_waist`` = I1),
   which turns with theta + q1 as in the lab's mass model.  Origin at joint 1.
-* **link b**: a uniform rod (``m_b``, ``l_b``; ``m_b l_b^2 / 12`` about its middle).  Origin at
-  the elbow; its far end is the end effector.
-* **beam**: a uniform bar (``beam_mass``, ``beam_length``, ``beam_width``; inertia
-  ``m (L^2 + w^2) / 12`` about its centre).  Origin at its centre, local x its axis.
+* **link b**: ``m_b`` at its middle with ``I_b`` about it (``l_b`` long).  Origin at the elbow; its
+  far end is the end effector.  (For preset planar-thesis ``I_a``, ``I_b`` are the uniform rods'
+  ``m l^2 / 12``.)
+* **beam** (or plate): a uniform bar (``beam_mass``, ``beam_length``, ``beam_width``; inertia
+  ``m (L^2 + w^2) / 12`` about its centre; a square plate of side L has ``beam_width = beam_length``,
+  ``m L^2 / 6``).  Origin at its centre, local x its axis.
 
 Constraints:
 
@@ -39,6 +41,9 @@ Constraints:
   relative angle directly, without a lever arm whose length would set the conditioning, and its
   impulse *is* the grasp moment, while the pivot's impulse is the grasp force at the grasp point:
   the two map one to one onto the sensor's reading;
+* pin grasps (a robot with ``"pin": true``): the ``PivotJoint`` alone, at the point ``"point"`` =
+  (a, b) of the beam's (plate's) frame, link b at its tip; link b turns freely about it (the team
+  wing's grasp, :class:`mmlab.model.planar_manipulator.PinGrasp`);
 * no slip: pymunk has no nonholonomic joint.  Each base's axle midpoint is held on a
   ``GrooveJoint`` of a kinematic "ground" body that is placed before every substep at the axle
   midpoint and heading the base will have after pymunk's position update (pymunk moves the bodies
@@ -60,7 +65,9 @@ applied forces times the substep.  On the base, taking moments about joint 1 iso
 lateral impulse; the robot's total momentum change minus that gives the grasp force; link b's
 angular balance gives the grasp moment.  Link a's angular balance is left over as a check
 (``reading_residual``), and the tests hold the magnitudes equal to pymunk's own impulses divided by
-the substep.  Sign and frame: **the wrench the beam exerts on the end effector** (link b),
+the substep.  A pin carries no moment: a pin robot's reported moment is 0, and link b's angular
+balance about the pin (which a pin leaves at rounding) joins ``reading_residual`` as a second check.
+Sign and frame: **the wrench the beam exerts on the end effector** (link b),
 ``[F_x, F_y, M_z]`` in N, N, N m, the moment about the grasp point, counter-clockwise positive,
 averaged over the step (the impulses of its substeps divided by ``dt``):
 
@@ -82,7 +89,9 @@ from ..model.planar_dynamics import rod_inertia
 from ..params import planar_preset
 
 PYMUNK_VERSION = "7.4.0"
-ROBOT_KEYS = ("s", "grasp_angle", "theta", "q1", "q", "grasped", "base_held")
+ROBOT_KEYS = ("s", "grasp_angle", "theta", "q1", "q", "grasped", "base_held", "point", "pin")
+PIN_KEYS = ("point", "pin", "q", "grasped")  # what a pin robot's dict may hold
+START_TOLERANCE = 1e-9  # m, rad: the largest grasp residual a given start "q" may have
 N_TAU, N_Q, N_NU = 4, 5, 4
 
 
@@ -126,11 +135,13 @@ def default_config(params=None):
     (phi_e - phi_o [rad]), ``theta`` and ``q1`` (the start's heading and first joint; the base is
     placed so that the grasp holds), optionally ``q`` (a full start; then it must match the grasp),
     ``grasped`` (default True) and ``base_held`` (a kinematic base that does not move, default False);
-    stepping: ``dt`` [s] (one step = one sensor sample = one torque command), ``substeps`` per step,
-    ``iterations`` of pymunk's solver, ``groove_half_length`` [m].  :data:`PROVENANCE` says where each
-    default comes from (the robot's values: ``params.provenance``).  The links are uniform rods (their
-    inertia ``m l^2 / 12`` about the middle; the preset's ``I_a``, ``I_b``, ``com_a``, ``com_b`` are the same
-    rods' and are not read here).
+    or, for a pin grasp, ``{"pin": True, "point": [a, b], "q": [x, y, theta, q1, q2]}``: the grasp point in
+    the beam's (plate's) frame [m] and a full start whose end effector is on it (``grasped`` allowed, nothing
+    else); stepping: ``dt`` [s] (one step = one sensor sample = one torque command), ``substeps`` per step,
+    ``iterations`` of pymunk's solver, ``groove_half_length`` [m].  ``I_a``, ``I_b`` [kg m^2] are the links'
+    yaw inertias about their middles (the links' mass centres; the preset's ``com_a``, ``com_b`` are the
+    middles and are not read).  :data:`PROVENANCE` says where each default comes from (the robot's values:
+    ``params.provenance``).
     """
     p = params if params is not None else planar_preset()
     length, margin = 1.0, 0.1
@@ -138,7 +149,7 @@ def default_config(params=None):
     return {
         "wheel_radius": p.wheel_radius, "track_width": p.track_width, "arm_offset": p.arm_offset,
         "m_base": p.m_base, "I_base": p.I_base, "m_waist": p.m_waist, "I_waist": p.I_waist,
-        "l_a": p.l_a, "m_a": p.m_a, "l_b": p.l_b, "m_b": p.m_b,
+        "l_a": p.l_a, "m_a": p.m_a, "l_b": p.l_b, "m_b": p.m_b, "I_a": p.I_a, "I_b": p.I_b,
         "beam_length": length, "beam_mass": 2.0, "beam_width": 0.05, "beam_pose": [0.0, 0.0, 0.0],
         "robots": [
             {"s": -s, "grasp_angle": math.pi / 2.0, "theta": math.pi / 2.0, "q1": 0.5},
@@ -159,7 +170,10 @@ PROVENANCE = {
     "m_a": "thesis Table 8.1 (m2), assumed: the thesis's arm re-posed in the plane",
     "l_b": "thesis Table 8.1 (l3), assumed: the thesis's arm re-posed in the plane",
     "m_b": "thesis Table 8.1 (m3), assumed: the thesis's arm re-posed in the plane",
-    "link inertia": "assumed: uniform rods, m l^2 / 12 about the middle (the preset's I2, I3 for 0.2 m)",
+    "I_a": "the preset's I_a (planar-thesis: preset('thesis') I2, assumed there: a slender rod, m l^2 / 12), "
+           "about link a's middle",
+    "I_b": "the preset's I_b (planar-thesis: preset('thesis') I3, assumed there: a slender rod, m l^2 / 12), "
+           "about link b's middle",
     "beam_length": "assumed: the thesis gives no object for section 6.2's runs; 1 m",
     "beam_mass": "assumed: 2 kg", "beam_width": "assumed: 0.05 m (enters the inertia only)",
     "beam_pose": _ASSUMED_START, "robots": _ASSUMED_START + "; grasps 0.1 m in from the beam's ends",
@@ -173,7 +187,9 @@ PROVENANCE = {
 def check_config(config):
     """ValueError naming the first bad field of a world description (both engines read the same one)."""
     for key in ("wheel_radius", "track_width", "arm_offset", "m_base", "I_base", "l_a", "m_a", "l_b", "m_b",
-                "beam_length", "beam_mass", "dt", "groove_half_length"):
+                "I_a", "I_b", "beam_length", "beam_mass", "dt", "groove_half_length"):
+        if key not in config:
+            raise ValueError("{}: missing (a world needs it; default_config gives every key)".format(key))
         value = float(config[key])
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError("{}: {!r} must be a positive number".format(key, config[key]))
@@ -188,12 +204,78 @@ def check_config(config):
     if not robots:
         raise ValueError("robots: at least one robot is needed")
     half = float(config["beam_length"]) / 2.0
+    half_diagonal = 0.5 * math.hypot(float(config["beam_length"]), float(config["beam_width"]))
     for k, robot in enumerate(robots):
         unknown = sorted(set(robot) - set(ROBOT_KEYS))
         if unknown:
             raise ValueError("robots[{}]: unknown key(s) {}; known: {}".format(k, ", ".join(unknown), ", ".join(ROBOT_KEYS)))
+        if "pin" in robot and robot["pin"] not in (True, False):
+            raise ValueError("robots[{}].pin: {!r} must be true or false".format(k, robot["pin"]))
+        if robot.get("pin", False):
+            _check_pin_robot(k, robot, half_diagonal)
+            continue
+        if "point" in robot:
+            raise ValueError("robots[{}].point: a grasp point (a, b) is a pin grasp's; add \"pin\": true (a rigid "
+                             "grasp is placed by s along the beam's axis)".format(k))
         if robot.get("grasped", True) and abs(float(robot["s"])) > half:
             raise ValueError("robots[{}].s: {!r} is off the beam (|s| <= {:g} m)".format(k, robot["s"], half))
+
+
+def _check_pin_robot(k, robot, half_diagonal):
+    """ValueError naming the bad key of a pin robot's dict (its point, its start q, or a rigid grasp's key)."""
+    extra = sorted(set(robot) - set(PIN_KEYS))
+    if extra:
+        raise ValueError("robots[{}]: {}: not for a pin robot (those keys place a rigid grasp or hold a base); a pin "
+                         "robot has {}".format(k, ", ".join(extra), ", ".join(PIN_KEYS)))
+    if "point" not in robot:
+        raise ValueError("robots[{}].point: missing; a pin robot needs its grasp point [a, b] in the payload's "
+                         "frame [m]".format(k))
+    try:
+        point = [float(v) for v in robot["point"]]
+    except (TypeError, ValueError):
+        point = []
+    if len(point) != 2 or not all(math.isfinite(v) for v in point):
+        raise ValueError("robots[{}].point: {!r} must be two finite numbers [a, b] [m]".format(k, robot["point"]))
+    if math.hypot(point[0], point[1]) > half_diagonal:
+        raise ValueError("robots[{}].point: {!r} is off the payload ({:.4g} m from its centre; at most its "
+                         "half-diagonal, {:.4g} m)".format(k, robot["point"], math.hypot(*point), half_diagonal))
+    if "q" not in robot:
+        raise ValueError("robots[{}].q: missing; a pin robot needs a full start [x, y, theta, q1, q2] with its "
+                         "end effector on the point".format(k))
+    try:
+        q = [float(v) for v in robot["q"]]
+    except (TypeError, ValueError):
+        q = []
+    if len(q) != 5 or not all(math.isfinite(v) for v in q):
+        raise ValueError("robots[{}].q: {!r} must be five finite numbers [x, y, theta, q1, q2]".format(k, robot["q"]))
+
+
+def robot_grasp(spec):
+    """The grasp a robot's dict describes: :class:`mmlab.model.planar_manipulator.PinGrasp` (a, b) for a pin
+    robot, else :class:`mmlab.model.planar_manipulator.Grasp` (s, grasp_angle)."""
+    if spec.get("pin", False):
+        a, b = (float(v) for v in spec["point"])
+        return planar.PinGrasp(a, b)
+    return planar.Grasp(float(spec.get("s", 0.0)), float(spec.get("grasp_angle", 0.0)))
+
+
+def start_coordinates(k, spec, beam_pose, config):
+    """Robot k's start q = [x, y, theta, q1, q2] from its dict: the given ``q`` (checked against its grasp when
+    grasped: ValueError naming robots[k].q) or, for a rigid grasp, placed from ``theta`` and ``q1``."""
+    grasp = robot_grasp(spec)
+    if "q" in spec:
+        q = np.array(spec["q"], dtype=float)
+        if spec.get("grasped", True):
+            err = planar.grasp_residual(q, beam_pose, grasp, _Geometry(config))
+            if np.max(np.abs(err)) > START_TOLERANCE:
+                what = ("its end effector is not on the point {} of the payload".format(list(grasp))
+                        if planar.is_pin(grasp) else "the grasp does not hold at the start")
+                raise ValueError("robots[{}].q: {} (residual {})".format(k, what, err.tolist()))
+        return q
+    if planar.is_pin(grasp):
+        raise ValueError("robots[{}].q: missing; a pin robot needs a full start".format(k))
+    return place_for_grasp(grasp_pose(beam_pose, grasp.s, grasp.angle), float(spec["theta"]), float(spec["q1"]),
+                           config)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -246,7 +328,7 @@ class _Robot(object):
     """One robot's bodies and constraints, and its per-substep bookkeeping."""
 
     __slots__ = ("base", "link_a", "link_b", "ground", "joint1", "elbow", "grasp_pivot", "grasp_gear",
-                 "groove", "spec", "held", "grasped", "cg_a", "inertias")
+                 "groove", "spec", "held", "grasped", "cg_a", "inertias", "grasp", "pin")
 
 
 class PymunkPairWorld(object):
@@ -268,6 +350,7 @@ class PymunkPairWorld(object):
         self.h = self.dt / self.substeps
         self.r, self.w = float(cfg["wheel_radius"]), float(cfg["track_width"])
         self.d, self.la, self.lb = float(cfg["arm_offset"]), float(cfg["l_a"]), float(cfg["l_b"])
+        self.geometry = _Geometry(cfg)
         self.space = space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.damping = 1.0
@@ -284,9 +367,9 @@ class PymunkPairWorld(object):
         m_a, m_w = float(cfg["m_a"]), float(cfg["m_waist"])
         total_a = m_a + m_w
         cg_a = m_a * self.la / 2.0 / total_a
-        inertia_a = (rod_inertia(m_a, self.la) + m_a * (self.la / 2.0 - cg_a) ** 2
+        inertia_a = (float(cfg["I_a"]) + m_a * (self.la / 2.0 - cg_a) ** 2
                      + float(cfg["I_waist"]) + m_w * cg_a ** 2)
-        m_b = float(cfg["m_b"])
+        m_b, inertia_b = float(cfg["m_b"]), float(cfg["I_b"])
         half_groove = float(cfg["groove_half_length"])
 
         self.robots = []
@@ -295,16 +378,9 @@ class PymunkPairWorld(object):
             rob.spec = spec
             rob.held = bool(spec.get("base_held", False))
             rob.grasped = bool(spec.get("grasped", True))
-            target = grasp_pose(beam_pose, float(spec.get("s", 0.0)), float(spec.get("grasp_angle", 0.0)))
-            if "q" in spec:
-                q = np.array(spec["q"], dtype=float)
-                if rob.grasped:
-                    err = grasp_residual(q, beam_pose, spec["s"], spec["grasp_angle"], cfg)
-                    if np.max(np.abs(err)) > 1e-9:
-                        raise ValueError("robots[{}].q: the grasp does not hold at the start (residual {})".format(
-                            k, err.tolist()))
-            else:
-                q = place_for_grasp(target, float(spec["theta"]), float(spec["q1"]), cfg)
+            rob.grasp = robot_grasp(spec)
+            rob.pin = planar.is_pin(rob.grasp)
+            q = start_coordinates(k, spec, beam_pose, cfg)
             x, y, theta, q1, q2 = q
             if rob.held:
                 rob.base = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
@@ -318,7 +394,7 @@ class PymunkPairWorld(object):
             rob.link_a.angle = theta + q1
             rob.link_a.position = (x + self.d * math.cos(theta), y + self.d * math.sin(theta))
             rob.cg_a = cg_a
-            rob.link_b = pymunk.Body(m_b, rod_inertia(m_b, self.lb))
+            rob.link_b = pymunk.Body(m_b, inertia_b)
             rob.link_b.center_of_gravity = (self.lb / 2.0, 0.0)
             ax, ay = rob.link_a.position
             rob.link_b.angle = theta + q1 + q2
@@ -329,9 +405,12 @@ class PymunkPairWorld(object):
             rob.elbow = pymunk.PivotJoint(rob.link_a, rob.link_b, (self.la, 0.0), (0.0, 0.0))
             space.add(rob.joint1, rob.elbow)
             rob.grasp_pivot = rob.grasp_gear = rob.ground = rob.groove = None
-            if rob.grasped:
-                rob.grasp_pivot = pymunk.PivotJoint(self.beam, rob.link_b, (float(spec["s"]), 0.0), (self.lb, 0.0))
-                rob.grasp_gear = pymunk.GearJoint(self.beam, rob.link_b, float(spec["grasp_angle"]), 1.0)
+            if rob.grasped and rob.pin:
+                rob.grasp_pivot = pymunk.PivotJoint(self.beam, rob.link_b, (rob.grasp.a, rob.grasp.b), (self.lb, 0.0))
+                space.add(rob.grasp_pivot)
+            elif rob.grasped:
+                rob.grasp_pivot = pymunk.PivotJoint(self.beam, rob.link_b, (rob.grasp.s, 0.0), (self.lb, 0.0))
+                rob.grasp_gear = pymunk.GearJoint(self.beam, rob.link_b, rob.grasp.angle, 1.0)
                 space.add(rob.grasp_pivot, rob.grasp_gear)
             if not rob.held:
                 rob.ground = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
@@ -348,7 +427,8 @@ class PymunkPairWorld(object):
     def state(self):
         """The current state: ``q`` (n, 5), ``nu`` (n, 4), ``beam`` [x_o, y_o, phi_o], ``beam_velocity``
         [vx, vy, omega] (at its centre), ``slip`` (n,) the lateral velocity of each axle midpoint
-        along n(theta) [m/s], ``grasp_residual`` (n, 3) [m, m, rad] (zeros where not grasped)."""
+        along n(theta) [m/s], ``grasp_residual`` (n, 3) [m, m, rad] (zeros where not grasped; a pin's angle
+        entry 0: it has no angle row)."""
         q = np.zeros((self.n, N_Q))
         nu = np.zeros((self.n, N_NU))
         slip = np.zeros(self.n)
@@ -368,7 +448,7 @@ class PymunkPairWorld(object):
             nu[k] = (vax * c + vay * s, w0, la.angular_velocity - w0, lb.angular_velocity - la.angular_velocity)
             slip[k] = -vax * s + vay * c
             if rob.grasped:
-                res[k] = grasp_residual(q[k], beam, float(rob.spec["s"]), float(rob.spec["grasp_angle"]), self.config)
+                res[k, :planar.grasp_rows(rob.grasp)] = planar.grasp_residual(q[k], beam, rob.grasp, self.geometry)
         bv = self.beam.velocity
         return {"q": q, "nu": nu, "beam": beam, "beam_velocity": np.array([bv[0], bv[1], self.beam.angular_velocity]),
                 "slip": slip, "grasp_residual": res}
@@ -435,8 +515,9 @@ class PymunkPairWorld(object):
         """The constraint impulses one robot received in the last substep, from its bodies' momentum balance.
 
         Returns (F_x, F_y, M, s, residual): the beam's impulse on link b at the grasp point (world) and its
-        angular impulse about that point; the ground's lateral impulse on the base along the ground body's
-        left normal; the left-over angular balance of link a (a check) [N s, N s, N m s, N s, N m s].
+        angular impulse about that point (0 for a pin); the ground's lateral impulse on the base along the ground
+        body's left normal; the left-over angular balance of link a, and for a pin the larger of it and link b's
+        (the moment the pin does not carry): checks [N s, N s, N m s, N s, N m s].
         """
         h = self.h
         p = []
@@ -463,6 +544,9 @@ class PymunkPairWorld(object):
         residual = la1 - _cross(x1 - g1x, y1 - g1y, jx, jy) + _cross(e1x - g1x, e1y - g1y, jex, jey)
         if not rob.grasped:
             fx = fy = m = 0.0
+        elif rob.pin:
+            residual = max(abs(residual), abs(m))
+            m = 0.0
         return fx, fy, m, s, residual
 
     def step(self, tau):
@@ -473,8 +557,9 @@ class PymunkPairWorld(object):
         ``external_impulse`` [J_x, J_y, H_z] of the tracks and the ground on the system over the step
         [N s, N s, N m s about the world origin], ``pymunk_force`` (n, 3) pymunk's own impulse magnitudes of the
         grasp pivot, the grasp gear and the groove over the last substep divided by the substep [N, N m, N],
-        ``reading_residual`` (n,) the unused angular balance of link a over the step [N m], and the
-        :meth:`state` after the step.
+        ``reading_residual`` (n,) the unused angular balance of link a over the step (a pin robot's: the larger
+        of it and link b's about the pin) [N m], and the :meth:`state` after the step.  A pin robot's moment in
+        ``wrench_world`` and ``wrench_wrist`` is 0 and its gear impulse in ``pymunk_force`` 0.
         """
         tau = np.asarray(tau, dtype=float).reshape(self.n, N_TAU)
         impulse = [[0.0, 0.0, 0.0, 0.0] for _ in range(self.n)]
