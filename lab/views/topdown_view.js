@@ -1,8 +1,10 @@
-// The 2D top-down view of a two-robot transport run: a canvas that draws, for the current frame, what
-// the spec (mmlab.viz.topdown.topdown_view) holds: the beam, each tracked base with its tracks and heading,
-// each arm (points computed in Python), the grasp wrenches as arrows to scale, trails up to the current
-// time, ghosts and snapshot marks, over a metre grid.  It computes no physics: every position it draws
-// is in the spec, or a rectangle placed at a pose the spec gives.
+// The 2D top-down view of a transport run (two robots and a beam, or a team of up to six robots and a plate): a
+// canvas that draws, for the current frame, what the spec (mmlab.viz.topdown.topdown_view) holds: the payload, each
+// tracked base with its tracks and heading, each arm (points computed in Python), the grasp forces as arrows to
+// scale (solid or dashed, grouped in the legend), trails up to the current time, ghosts and snapshot marks, and the
+// communication graph (curved arrows from sender to receiver under the robots and the payload, their delays written
+// beside them over everything), over a metre grid.  It computes no physics: every position it draws is in the spec, or a rectangle placed at a pose
+// the spec gives, or a curve between two points the spec gives.
 //
 // It follows the widget's playback clock (setFrame), pans (drag, arrow keys), zooms (wheel, pinch, + and -
 // keys and buttons), fits the whole run, and keeps a text readout of the frame for screen readers.
@@ -20,6 +22,13 @@ const GRID_AXIS_COLOR = "#c3cbcf";
 const LABEL_COLOR = "#5b6b73";
 const TRACK_DARKEN = 0.45;
 const TIMING_SAMPLES = 8192;
+const INK = "#1d2a30"; // the page's text colour (static/lab.css --ink), 14.7:1 on white
+// The communication graph: a neutral grey (6.4:1 on white), apart from the robots' colours, for every edge; its
+// delay labels in the page's ink on a white halo, so they read over anything drawn under them.
+export const GRAPH_COLOR = "#56606b";
+export const GRAPH_LABEL_COLOR = INK;
+const GRAPH_NODE_RADIUS = 3.5; // px
+const GRAPH_HEAD = 7; // px: the length of an edge's arrowhead
 
 /** The largest index k with times[k] <= t (0 when t is before the first time). */
 export function frameAt(times, t) {
@@ -91,6 +100,7 @@ export function specBounds(spec) {
     for (const a of r.arm) for (const point of a) add(point[0], point[1]);
   }
   for (const trail of spec.trails || []) for (const p of trail.points) add(p[0], p[1]);
+  if (spec.graph) for (const frame of spec.graph.points) for (const p of frame) add(p[0], p[1]);
   if (!Number.isFinite(box[0])) return [-1, -1, 1, 1];
   return box;
 }
@@ -107,22 +117,108 @@ function angleText(rad) {
   return `${formatValue(rad, 3)} rad (${(rad * 180 / Math.PI).toFixed(1)}°)`;
 }
 
-/** The text readout of frame `k`: time, the beam's pose, each robot's pose, each arrow's magnitude and moment. */
+/**
+ * The arrows' legend lines: one for each group (where the group's first arrow is), one for each arrow without a
+ * group.  {label, group, dash, colors (distinct, in order), moment (any arrow with one), arrows}.
+ */
+export function arrowLegend(arrows) {
+  const lines = [], groups = new Map();
+  for (const a of arrows || []) {
+    let line = a.group ? groups.get(a.group) : null;
+    if (!line) {
+      line = { label: a.group ? `${a.group} (${a.dash ? "dashed" : "solid"})` : a.name, group: a.group || null,
+        dash: a.dash || null, colors: [], moment: false, arrows: [] };
+      lines.push(line);
+      if (a.group) groups.set(a.group, line);
+    }
+    if (!line.colors.includes(a.color)) line.colors.push(a.color);
+    line.moment = line.moment || Boolean(a.moment);
+    line.arrows.push(a);
+  }
+  return lines;
+}
+
+/** An edge's delay label: "0.2 s", "0 s", "0.125 s". */
+export function delayLabel(delay) {
+  return `${timeLabel(delay)} s`;
+}
+
+/** The communication graph in words: each edge from sender to receiver with its delay (and weights unless all 1). */
+export function graphText(spec) {
+  const graph = spec.graph;
+  if (!graph) return "";
+  if (!graph.edges.length) return "no communication links";
+  const names = spec.robots.map((r) => r.name);
+  const weighted = graph.edges.some((e) => e.weight !== 1);
+  const edges = graph.edges.map((e) => `${names[e.from]} → ${names[e.to]}: ${delayLabel(e.delay)}` +
+    `${weighted ? `, weight ${formatValue(e.weight)}` : ""}`);
+  const anchor = graph.anchor ? `; nodes at the ${graph.anchor.replace(/_/g, "-")} points` : "";
+  return `communication links (sender → receiver: delay${weighted ? ", weight" : ""}): ${edges.join("; ")}${anchor}`;
+}
+
+function forceText(a, k) {
+  const v = a.vector[k];
+  let text = `force ${formatValue(Math.hypot(v[0], v[1]))} ${a.unit}`;
+  if (a.moment) text += `, moment ${formatValue(a.moment[k])} ${a.moment_unit || "N m"}`;
+  return text;
+}
+
+/**
+ * The text readout of frame `k`: time, the payload's pose, each robot's pose, each arrow's magnitude and moment
+ * (the arrows of a group in one sentence, each by its name: "Internal part (dashed): robot 1 2.00 N; robot 2 ...").
+ */
 export function readoutText(spec, k) {
   const parts = [`t = ${spec.t[k].toFixed(2)} s.`];
   const b = spec.beam.pose[k];
-  parts.push(`Beam: centre (${b[0].toFixed(3)}, ${b[1].toFixed(3)}) m, axis ${angleText(b[2])}.`);
+  parts.push(`${capitalise(spec.beam.name || "beam")}: centre (${b[0].toFixed(3)}, ${b[1].toFixed(3)}) m, axis ${angleText(b[2])}.`);
   for (const r of spec.robots) {
     const p = r.pose[k];
     parts.push(`${capitalise(r.name)}: axle midpoint (${p[0].toFixed(3)}, ${p[1].toFixed(3)}) m, heading ${angleText(p[2])}.`);
   }
-  for (const a of spec.arrows || []) {
-    const v = a.vector[k];
-    let text = `${capitalise(a.name)}: force ${formatValue(Math.hypot(v[0], v[1]))} ${a.unit}`;
-    if (a.moment) text += `, moment ${formatValue(a.moment[k])} ${a.moment_unit || "N m"}`;
-    parts.push(`${text}.`);
+  for (const line of arrowLegend(spec.arrows)) {
+    if (!line.group) parts.push(`${capitalise(line.label)}: ${forceText(line.arrows[0], k)}.`);
+    else {
+      const each = line.arrows.map((a) => `${a.name} ${forceText(a, k).replace(/^force /, "")}`);
+      parts.push(`${capitalise(line.label)}: ${each.join("; ")}.`);
+    }
   }
   return parts.join(" ");
+}
+
+/** The point at `t` of the quadratic Bézier curve p0, c, p1; with `u`, the blossom (de Casteljau) b(t, u). */
+function bezier(p0, c, p1, t, u = t) {
+  const a = (1 - t) * (1 - u), m = (1 - t) * u + t * (1 - u), z = t * u;
+  return [a * p0[0] + m * c[0] + z * p1[0], a * p0[1] + m * c[1] + z * p1[1]];
+}
+
+/**
+ * The curved arrow of a directed edge between two nodes, in screen px: a quadratic Bézier curve from `from` to `to`
+ * bent to the left of its direction as seen on the screen, so that the edge back, which travels the other way,
+ * bends to the other side and the two never overlap.  Its middle stands `bend` of the distance off the straight
+ * line (between `minBend` and `maxBend` px); it is cut `trim` px short at both ends (clear of the nodes' marks).
+ * {start, control, end (the cut curve: start, its control point, where the arrowhead's tip is), mid (the middle
+ * of the curve), side (the unit normal it bends to), label (where its delay label goes)}, or null when the nodes
+ * are too close to draw an edge between them.
+ */
+export function edgeCurve(from, to, { bend = 0.16, minBend = 8, maxBend = 30, trim = 7, labelGap = 9 } = {}) {
+  const dx = to[0] - from[0], dy = to[1] - from[1];
+  const distance = Math.hypot(dx, dy);
+  if (!(distance > 2 * trim + GRAPH_HEAD)) return null;
+  const side = [dy / distance, -dx / distance]; // screen y points down: this is to the left of the direction
+  const offset = Math.min(maxBend, Math.max(minBend, bend * distance));
+  const c = [0.5 * (from[0] + to[0]) + 2 * offset * side[0], 0.5 * (from[1] + to[1]) + 2 * offset * side[1]];
+  // where the curve is `trim` px from each node (bisection: the distance grows along each half of the curve)
+  const cut = (node, lo, hi, away) => { // away: the distance grows with t (the sender's half)
+    for (let i = 0; i < 16; i++) {
+      const t = 0.5 * (lo + hi), p = bezier(from, c, to, t);
+      if ((Math.hypot(p[0] - node[0], p[1] - node[1]) < trim) === away) lo = t; else hi = t;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const t0 = cut(from, 0, 0.5, true), t1 = cut(to, 0.5, 1, false);
+  const mid = bezier(from, c, to, 0.5);
+  return { start: bezier(from, c, to, t0), control: bezier(from, c, to, t0, t1), end: bezier(from, c, to, t1), mid,
+    side, label: [mid[0] + labelGap * side[0], mid[1] + labelGap * side[1]] };
 }
 
 function capitalise(text) {
@@ -223,8 +319,10 @@ export class TopdownView {
     this.titleEl.textContent = spec.title || "";
     this.titleEl.hidden = !spec.title;
     this.captionEl.textContent = spec.caption || "";
-    this.canvas.setAttribute("aria-label", `${spec.title || "Top-down view"}: the beam and the robots seen from above. ` +
-      "The text below the view reads out the current frame. Arrow keys pan, + and − zoom, 0 fits the whole run.");
+    this.canvas.setAttribute("aria-label", `${spec.title || "Top-down view"}: the ${spec.beam.name || "beam"} and the robots seen from above. ` +
+      "The text below the view reads out the current frame" +
+      `${spec.graph ? "; the legend lists the communication links and their delays" : ""}. ` +
+      "Arrow keys pan, + and − zoom, 0 fits the whole run.");
     this.prepare();
     this.index = frameAt(spec.t, previousTime);
     this.resize(true);
@@ -242,6 +340,7 @@ export class TopdownView {
   prepare() {
     const spec = this.spec;
     this.bounds = specBounds(spec);
+    this.graphDrawn = null;
     this.trails = (spec.trails || []).map((trail) => {
       const pts = trail.points;
       const prefixes = [];
@@ -430,7 +529,7 @@ export class TopdownView {
     for (const r of spec.robots) {
       items.push(`<li><span class="swatch swatch-fill" style="background:${r.color}"></span>${escapeText(r.name)}</li>`);
     }
-    items.push(`<li><span class="swatch swatch-fill" style="background:${spec.beam.color || "#7a6a55"}"></span>beam</li>`);
+    items.push(`<li><span class="swatch swatch-fill" style="background:${spec.beam.color || "#7a6a55"}"></span>${escapeText(spec.beam.name || "beam")}</li>`);
     for (const g of spec.ghosts || []) {
       items.push(`<li><span class="swatch swatch-outline" style="border-color:${g.color}"></span>${escapeText(g.name)}</li>`);
     }
@@ -443,10 +542,20 @@ export class TopdownView {
       items.push(`<li><span class="swatch swatch-outline swatch-snapshot"></span>snapshots at ` +
         `${this.snapshotFrames.map((s) => `${timeLabel(s.t)} s`).join(", ")}</li>`);
     }
-    for (const a of spec.arrows || []) {
-      items.push(`<li><svg class="swatch-line" width="28" height="10" aria-hidden="true"><line x1="1" y1="5" x2="21" y2="5" ` +
-        `stroke="${a.color}" stroke-width="2"/><path d="M27 5 L19 1.5 L19 8.5 Z" fill="${a.color}"/></svg>${escapeText(a.name)}` +
-        `${a.moment ? " (arc: moment, counter-clockwise positive)" : ""}</li>`);
+    for (const line of arrowLegend(spec.arrows)) {
+      // a group's arrows in several colours: the swatch in ink, the arrows' names in its tooltip
+      const color = line.colors.length === 1 ? line.colors[0] : INK;
+      const dash = line.dash ? ` stroke-dasharray="${line.dash.map((d) => Math.min(d, 6)).join(" ")}"` : "";
+      const title = line.group ? ` title="${escapeText(line.arrows.map((a) => a.name).join(", "))}"` : "";
+      items.push(`<li${title}><svg class="swatch-line" width="28" height="10" aria-hidden="true"><line x1="1" y1="5" x2="21" y2="5" ` +
+        `stroke="${color}" stroke-width="2"${dash}/><path d="M27 5 L19 1.5 L19 8.5 Z" fill="${color}"/></svg>${escapeText(line.label)}` +
+        `${line.moment ? " (arc: moment, counter-clockwise positive)" : ""}</li>`);
+    }
+    if (spec.graph) {
+      items.push(`<li class="graph-key"><svg class="swatch-line" width="28" height="12" aria-hidden="true"><path d="M2 10 Q14 0 23 8" ` +
+        `fill="none" stroke="${GRAPH_COLOR}" stroke-width="1.5"/><path d="M27 10.5 L20.5 9.5 L24 4.5 Z" fill="${GRAPH_COLOR}"/></svg>` +
+        `communication (delay)</li>`);
+      items.push(`<li class="graph-edges" style="flex-basis: 100%">${escapeText(graphText(spec))}</li>`);
     }
     // one scale bar per distinct arrow scale
     const scales = [];
@@ -539,6 +648,13 @@ export class TopdownView {
       ctx.stroke();
       ctx.setLineDash([]);
     }
+    // the communication graph's edges, under the robots and the payload (in screen px: thin lines, fixed-size
+    // heads); its nodes and delay labels come over everything, after the arms
+    if (spec.graph) {
+      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      this.drawGraphEdges(ctx, k);
+      ctx.setTransform(dpr * s, 0, 0, -dpr * s, dpr * v.ox, dpr * v.oy);
+    }
     // the bases: tracks, body, heading tick
     spec.robots.forEach((r, i) => this.drawBase(ctx, r, this.robotStyles[i], r.pose[k], px));
     // the beam: a rectangle and its axis
@@ -590,6 +706,7 @@ export class TopdownView {
       ctx.fill();
       ctx.stroke();
     }
+    if (spec.graph) this.drawGraphMarks(ctx);
     (spec.arrows || []).forEach((a, i) => this.drawArrow(ctx, a, this.momentMax[i], k));
     this.drawLabels(ctx);
     const elapsed = performance.now() - start;
@@ -641,10 +758,18 @@ export class TopdownView {
     ctx.lineWidth = 2.5;
     if (length >= 1) {
       const ux = dx / length, uy = dy / length, head = Math.min(10, 0.6 * length + 3);
+      if (a.dash) {
+        ctx.setLineDash(a.dash);
+        ctx.lineCap = "butt"; // dashes as long as the pattern says (round caps would close the gaps)
+      }
       ctx.beginPath();
       ctx.moveTo(x0, y0);
       ctx.lineTo(x0 + dx - ux * head * 0.7, y0 + dy - uy * head * 0.7);
       ctx.stroke();
+      if (a.dash) {
+        ctx.setLineDash([]);
+        ctx.lineCap = "round";
+      }
       ctx.beginPath();
       ctx.moveTo(x0 + dx, y0 + dy);
       ctx.lineTo(x0 + dx - ux * head - uy * head * 0.45, y0 + dy - uy * head + ux * head * 0.45);
@@ -674,6 +799,69 @@ export class TopdownView {
         ctx.closePath();
         ctx.fill();
       }
+    }
+  }
+
+  /** The graph's edges at frame `k` (screen px); what was drawn is kept in `graphDrawn` (for the tests). */
+  drawGraphEdges(ctx, k) {
+    const v = this.view, s = v.scale, graph = this.spec.graph;
+    const nodes = graph.points[k].map((p) => [v.ox + s * p[0], v.oy - s * p[1]]);
+    const drawn = [];
+    ctx.strokeStyle = GRAPH_COLOR;
+    ctx.fillStyle = GRAPH_COLOR;
+    ctx.lineWidth = 1.5;
+    for (const edge of graph.edges) {
+      const curve = edgeCurve(nodes[edge.from], nodes[edge.to]);
+      if (!curve) continue;
+      const { start, control, end } = curve;
+      const tx = end[0] - control[0], ty = end[1] - control[1], tn = Math.hypot(tx, ty) || 1;
+      const ux = tx / tn, uy = ty / tn;
+      ctx.beginPath();
+      ctx.moveTo(start[0], start[1]);
+      // the shaft stops inside the head, whose tip is the curve's end
+      ctx.quadraticCurveTo(control[0], control[1], end[0] - 0.6 * GRAPH_HEAD * ux, end[1] - 0.6 * GRAPH_HEAD * uy);
+      ctx.stroke();
+      ctx.beginPath();
+      ctx.moveTo(end[0], end[1]);
+      ctx.lineTo(end[0] - GRAPH_HEAD * ux - 0.45 * GRAPH_HEAD * uy, end[1] - GRAPH_HEAD * uy + 0.45 * GRAPH_HEAD * ux);
+      ctx.lineTo(end[0] - GRAPH_HEAD * ux + 0.45 * GRAPH_HEAD * uy, end[1] - GRAPH_HEAD * uy - 0.45 * GRAPH_HEAD * ux);
+      ctx.closePath();
+      ctx.fill();
+      drawn.push({ from: edge.from, to: edge.to, ...curve, text: delayLabel(edge.delay) });
+    }
+    this.graphDrawn = { nodes, edges: drawn };
+  }
+
+  /** The graph's nodes (a dot in each robot's colour) and the delay labels, over the robots (`labelShown` says which). */
+  drawGraphMarks(ctx) {
+    const drawn = this.graphDrawn;
+    if (!drawn) return;
+    drawn.nodes.forEach((p, i) => {
+      ctx.fillStyle = this.spec.robots[i].color;
+      ctx.strokeStyle = "#ffffff";
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      ctx.arc(p[0], p[1], GRAPH_NODE_RADIUS, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.stroke();
+    });
+    ctx.font = "10px system-ui, sans-serif";
+    ctx.textAlign = "center";
+    ctx.textBaseline = "middle";
+    ctx.lineJoin = "round";
+    ctx.lineWidth = 3;
+    ctx.strokeStyle = "#ffffff";
+    ctx.fillStyle = GRAPH_LABEL_COLOR;
+    // a label that would overlap one already written is left out (a dense graph): the legend lists every delay
+    const boxes = [];
+    for (const edge of drawn.edges) {
+      const w = ctx.measureText(edge.text).width + 4, h = 12;
+      const box = [edge.label[0] - 0.5 * w, edge.label[1] - 0.5 * h, edge.label[0] + 0.5 * w, edge.label[1] + 0.5 * h];
+      edge.labelShown = !boxes.some((o) => box[0] < o[2] && o[0] < box[2] && box[1] < o[3] && o[1] < box[3]);
+      if (!edge.labelShown) continue;
+      boxes.push(box);
+      ctx.strokeText(edge.text, edge.label[0], edge.label[1]);
+      ctx.fillText(edge.text, edge.label[0], edge.label[1]);
     }
   }
 

@@ -1,12 +1,14 @@
 // Unit tests of the top-down view's pure helpers (lab/views/topdown_view.js), which need no DOM: the
 // frame a playback time selects, the grid step and its labels, fitting the run into the canvas, the arrow
-// scale bar, and the text readout.
+// scale bar, and the text readout; and the team wing's (lab issue 13): the communication graph's curved edges,
+// its text, the grouped arrows' legend lines and readout, the graph's colours against the canvas.
 
 import assert from "node:assert/strict";
 import { test } from "node:test";
 
 import {
-  fitTransform, formatValue, frameAt, gridStep, metreLabel, readoutText, scaleBar, specBounds, timeLabel,
+  arrowLegend, delayLabel, edgeCurve, fitTransform, formatValue, frameAt, GRAPH_COLOR, GRAPH_LABEL_COLOR, graphText,
+  gridStep, metreLabel, readoutText, scaleBar, specBounds, timeLabel,
 } from "../../lab/views/topdown_view.js";
 
 const SPEC = {
@@ -86,4 +88,98 @@ test("the readout gives the frame's time, poses and grasp forces with units", ()
   assert.match(text, /Leader: axle midpoint \(-0\.300, -0\.500\) m, heading 1\.57 rad \(90\.0°\)\./);
   assert.match(text, /Beam on the leader's wrist: force 5\.00 N, moment 0\.500 N m\./);
   assert.match(readoutText(SPEC, 2), /force 1\.00 N, moment -0\.250 N m/);
+});
+
+// --- the team wing (lab issue 13) ---
+
+const cross = (o, a, b) => (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+const distance = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1]);
+
+test("an edge is a curve from the sender to the receiver, and the edge back bends to the other side", () => {
+  const a = [100, 200], b = [300, 120];
+  const there = edgeCurve(a, b), back = edgeCurve(b, a);
+  // cut 7 px short of both nodes, the tip at the receiver's end
+  assert.ok(Math.abs(distance(there.start, a) - 7) < 0.5 && Math.abs(distance(there.end, b) - 7) < 0.5,
+    JSON.stringify(there));
+  assert.ok(distance(back.end, a) < distance(back.end, b), "the edge back ends at its own receiver");
+  // the two bend to opposite sides of the line between the nodes, their middles apart by twice the bend
+  assert.ok(Math.sign(cross(a, b, there.mid)) === -Math.sign(cross(a, b, back.mid)), "opposite sides");
+  const chord = distance(a, b), bend = Math.min(30, Math.max(8, 0.16 * chord));
+  assert.ok(Math.abs(distance(there.mid, back.mid) - 2 * bend) < 1e-9, `${distance(there.mid, back.mid)} vs ${2 * bend}`);
+  // each label beyond its own curve, on its side
+  assert.ok(Math.sign(cross(a, b, there.label)) === Math.sign(cross(a, b, there.mid)));
+  assert.ok(Math.abs(cross(a, b, there.label)) / chord > Math.abs(cross(a, b, there.mid)) / chord + 8);
+  // the curve's points stay between the nodes (along the line joining them) and within the bend off it
+  for (const p of [there.start, there.control, there.end]) {
+    const along = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / chord;
+    assert.ok(along > 0 && along < chord, `${along}`);
+  }
+  // nodes closer than the two cuts and a head: no edge
+  assert.equal(edgeCurve([0, 0], [15, 0]), null);
+  assert.equal(edgeCurve([0, 0], [0, 0]), null);
+});
+
+const TEAM = {
+  ...SPEC,
+  beam: { ...SPEC.beam, name: "plate" },
+  robots: ["robot 1", "robot 2", "robot 3"].map((name, i) => ({ ...SPEC.robots[0], name, color: ["#1f6fb4", "#c8641a", "#009e73"][i] })),
+  arrows: [0, 1, 2].flatMap((i) => [
+    { ...SPEC.arrows[0], name: `robot ${i + 1}`, color: ["#1f6fb4", "#c8641a", "#009e73"][i], moment: null, dash: null,
+      group: "moving part", vector: SPEC.arrows[0].vector.map(([x, y]) => [x * (i + 1), y * (i + 1)]) },
+    { ...SPEC.arrows[0], name: `robot ${i + 1}`, color: ["#1f6fb4", "#c8641a", "#009e73"][i], moment: null, dash: [6, 4],
+      group: "internal part", vector: [[0, 2], [0, 2], [0, 2], [0, 2]] },
+  ]).concat([{ ...SPEC.arrows[0], name: "payload's net force", color: "#000", dash: null, group: null }]),
+  graph: {
+    edges: [[0, 1], [1, 2], [2, 0], [1, 0]].map(([from, to]) => ({ from, to, weight: 1, delay: 0.2 })),
+    anchor: "look_ahead",
+    points: [0, 1, 2, 3].map((k) => [[-2, 0.1 * k], [0, 7], [1, 0]]),
+  },
+};
+
+test("the legend has one line per group of arrows (2 for 6 split arrows) and one for each arrow of its own", () => {
+  const lines = arrowLegend(TEAM.arrows);
+  assert.deepEqual(lines.map((l) => l.label), ["moving part (solid)", "internal part (dashed)", "payload's net force"]);
+  assert.deepEqual(lines.map((l) => l.arrows.length), [3, 3, 1]);
+  assert.deepEqual(lines[1].dash, [6, 4]);
+  assert.deepEqual(lines[0].colors, ["#1f6fb4", "#c8641a", "#009e73"]);
+  assert.equal(lines[2].moment, true);
+  // the pair's arrows, without groups: one line each, by name (as before)
+  assert.deepEqual(arrowLegend(SPEC.arrows).map((l) => l.label), ["beam on the leader's wrist"]);
+});
+
+test("the readout says each group's forces in one sentence, and names the payload", () => {
+  const text = readoutText(TEAM, 1);
+  assert.match(text, /Plate: centre \(0\.000, 0\.100\) m/);
+  assert.match(text, /Moving part \(solid\): robot 1 5\.00 N; robot 2 10\.0 N; robot 3 15\.0 N\./);
+  assert.match(text, /Internal part \(dashed\): robot 1 2\.00 N; robot 2 2\.00 N; robot 3 2\.00 N\./);
+  assert.match(text, /Payload's net force: force 5\.00 N, moment 0\.500 N m\.$/);
+  assert.equal((text.match(/robot \d \d/g) || []).length, 6, "each split arrow once");
+});
+
+test("the graph in words: each edge from sender to receiver with its delay", () => {
+  assert.equal(delayLabel(0.2), "0.2 s");
+  assert.equal(delayLabel(0), "0 s");
+  assert.equal(delayLabel(0.125), "0.125 s");
+  assert.equal(graphText(TEAM), "communication links (sender → receiver: delay): robot 1 → robot 2: 0.2 s; " +
+    "robot 2 → robot 3: 0.2 s; robot 3 → robot 1: 0.2 s; robot 2 → robot 1: 0.2 s; nodes at the look-ahead points");
+  const weighted = { ...TEAM, graph: { ...TEAM.graph, anchor: null, edges: [{ from: 2, to: 1, weight: 0.5, delay: 0.05 }] } };
+  assert.equal(graphText(weighted), "communication links (sender → receiver: delay, weight): robot 3 → robot 2: 0.05 s, weight 0.500");
+  assert.equal(graphText({ ...TEAM, graph: { ...TEAM.graph, edges: [] } }), "no communication links");
+  assert.equal(graphText(SPEC), "");
+  // the nodes are inside the fitted box
+  const box = specBounds(TEAM);
+  assert.ok(box[3] >= 7 && box[0] <= -2, `${box}`);
+});
+
+function luminance(hex) {
+  const c = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255)
+    .map((v) => (v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4));
+  return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+}
+
+test("the graph's lines and labels stand out on the white canvas (WCAG 2.1: 3:1 for graphics, 4.5:1 for text)", () => {
+  const contrast = (hex) => 1.05 / (luminance(hex) + 0.05);
+  // measured: the edges 6.4:1, the labels (the page's ink) 14.7:1
+  assert.ok(contrast(GRAPH_COLOR) >= 3, `${contrast(GRAPH_COLOR)}`);
+  assert.ok(contrast(GRAPH_LABEL_COLOR) >= 4.5, `${contrast(GRAPH_LABEL_COLOR)}`);
 });

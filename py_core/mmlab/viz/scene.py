@@ -276,7 +276,9 @@ def mobile_manipulator_scene(params, times, q, extra_objects=(), max_frames=MAX_
 # that plane at PLANAR_ARM_HEIGHT above the ground: a drawing choice (the planar model has no heights), high
 # enough to clear the base's body, and the beam, held by the end effectors, at the same height.
 
-PAIR_ROBOT_COLORS = (0x1f6fb4, 0xc8641a)  # leader blue, follower orange: the top-down view's (mmlab.viz.topdown)
+# robots 0 to 5: leader blue, follower orange, then four more for a team; the top-down view's too, which says why
+# these (mmlab.viz.topdown.ROBOT_COLORS)
+PAIR_ROBOT_COLORS = (0x1f6fb4, 0xc8641a, 0x009e73, 0xca77a5, 0xaa1100, 0x882255)
 PAIR_BEAM_COLOR = 0x7a6a55
 PLANAR_ARM_HEIGHT = 0.25  # m, drawing only (see above)
 PLANAR_LINK_WIDTH = 0.03  # m, drawing only: the links' square cross-section
