@@ -28,6 +28,43 @@ function provenanceText(p) {
   return `${p.source}${detail ? ": " + detail : ""}${p.note ? " (" + p.note + ")" : ""}`;
 }
 
+/** A list field's value as the text its box shows: "1, 1, 3", or "0, 0, 1; 1, 0, 0; 0, 1, 0" for a matrix. */
+export function listText(value) {
+  if (!Array.isArray(value)) return String(value);
+  return value.map((entry) => (Array.isArray(entry) ? entry.map(short).join(", ") : short(entry))).join(Array.isArray(value[0]) ? "; " : ", ");
+}
+
+/** Parse a list field's text: {value} or {complaint} saying what is wrong and what is allowed. */
+export function parseList(spec, text) {
+  const numbers = (part) => part.split(/[\s,]+/).filter((x) => x !== "").map(Number);
+  const check = (entries, where) => {
+    for (const [k, x] of entries.entries()) {
+      const complaint = checkValue(spec, x);
+      if (complaint) return `${where}entry ${k + 1}: ${complaint}`;
+    }
+    return null;
+  };
+  if (spec.type === "vector") {
+    const value = numbers(text);
+    if (value.length < spec.min_length || value.length > spec.max_length) {
+      const want = spec.min_length === spec.max_length ? `${spec.min_length}` : `${spec.min_length} to ${spec.max_length}`;
+      return { complaint: `${value.length} numbers; ${want} are needed, separated by commas` };
+    }
+    const complaint = check(value, "");
+    return complaint ? { complaint } : { value };
+  }
+  const rows = text.split(/[;\n]+/).map((r) => r.trim()).filter((r) => r !== "").map(numbers);
+  if (rows.length < spec.min_size || rows.length > spec.max_size) {
+    return { complaint: `${rows.length} rows; ${spec.min_size} to ${spec.max_size} are needed, separated by ";"` };
+  }
+  for (const [i, row] of rows.entries()) {
+    if (row.length !== rows.length) return { complaint: `row ${i + 1} has ${row.length} entries; the matrix is square, so ${rows.length}` };
+    const complaint = check(row, `row ${i + 1}, `);
+    if (complaint) return { complaint };
+  }
+  return { value: rows };
+}
+
 export class ControlPanel {
   /** specs: control specs from the payload; onChange(overrides) gets {path: value} of every changed control. */
   constructor(container, specs, { onChange }) {
@@ -48,6 +85,7 @@ export class ControlPanel {
 
   addRow(spec) {
     if (spec.type === "choice" || spec.type === "flag") return this.addChoiceRow(spec);
+    if (spec.type === "vector" || spec.type === "matrix") return this.addListRow(spec);
     const id = `ctl-${spec.path.replace(/\W/g, "-")}-${Math.random().toString(36).slice(2, 7)}`;
     const step = spec.step || (spec.maximum - spec.minimum) / 100;
     const sliderMin = spec.exclusive_minimum ? spec.minimum + step : spec.minimum;
@@ -86,6 +124,45 @@ export class ControlPanel {
     return { spec, number, slider, accept };
   }
 
+  /** A list field edited as text: a vector ("1, 1, 3") or a square matrix (rows separated by ";"). Checked here
+   * for its shape and each entry's range, as a number is; the scenario's own cross-checks (one weight per robot, a
+   * graph everyone can hear) are Python's, and their refusal is shown by the widget. */
+  addListRow(spec) {
+    const id = `ctl-${spec.path.replace(/\W/g, "-")}-${Math.random().toString(36).slice(2, 7)}`;
+    const row = document.createElement("div");
+    row.className = `control list ${spec.type}`;
+    row.dataset.path = spec.path;
+    const shape = spec.type === "vector"
+      ? (spec.min_length === spec.max_length ? `${spec.min_length} numbers` : `${spec.min_length} to ${spec.max_length} numbers`)
+      : `a square matrix of ${spec.min_size} to ${spec.max_size} rows, rows separated by ";"`;
+    row.innerHTML = `
+      <label for="${id}" title="${escapeHtml(spec.doc)}">${escapeHtml(spec.label)}</label>
+      <input id="${id}" class="list-text" type="text" spellcheck="false" value="${escapeHtml(listText(spec.value))}" aria-describedby="${id}-range">
+      <span class="unit">${escapeHtml(unitText(spec.unit))}</span>
+      <span class="range" id="${id}-range">${escapeHtml(shape)}, each ${escapeHtml(rangeText(spec))}</span>
+      <span class="provenance source-${escapeHtml(spec.provenance.source)}" title="${escapeHtml(provenanceText(spec.provenance))}">${escapeHtml(provenanceText(spec.provenance))}</span>
+      <span class="problem" role="alert" hidden></span>`;
+    this.root.appendChild(row);
+    const input = row.querySelector(".list-text");
+    const problem = row.querySelector(".problem");
+    const accept = (raw) => {
+      const text = typeof raw === "string" ? raw : listText(raw);
+      const { value, complaint } = parseList(spec, text);
+      row.classList.toggle("refused", Boolean(complaint));
+      problem.hidden = !complaint;
+      problem.textContent = complaint ? `Refused: ${complaint}` : "";
+      if (complaint) return;
+      input.value = listText(value);
+      const same = listText(value) === listText(spec.value);
+      row.classList.toggle("changed", !same);
+      if (listText(this.values[spec.path]) === listText(value)) return;
+      this.values[spec.path] = same ? spec.value : value;
+      this.onChange(this.overrides());
+    };
+    input.addEventListener("change", () => accept(input.value));
+    return { spec, number: input, slider: input, accept };
+  }
+
   /** A choice among the schema's options (a select), or a flag (a checkbox). */
   addChoiceRow(spec) {
     const id = `ctl-${spec.path.replace(/\W/g, "-")}-${Math.random().toString(36).slice(2, 7)}`;
@@ -118,11 +195,18 @@ export class ControlPanel {
   /** The controls whose values differ from the scenario file's. */
   overrides() {
     const changed = {};
-    for (const spec of this.specs) if (this.values[spec.path] !== spec.value) changed[spec.path] = this.values[spec.path];
+    for (const spec of this.specs) {
+      const value = this.values[spec.path];
+      const same = Array.isArray(spec.value) ? listText(value) === listText(spec.value) : value === spec.value;
+      if (!same) changed[spec.path] = value;
+    }
     return changed;
   }
 
   reset() {
-    for (const row of this.rows) row.accept(row.spec.type === "number" || !row.spec.type ? String(row.spec.value) : row.spec.value, null);
+    for (const row of this.rows) {
+      const type = row.spec.type;
+      row.accept(type === "number" || !type ? String(row.spec.value) : type === "vector" || type === "matrix" ? listText(row.spec.value) : row.spec.value, null);
+    }
   }
 }

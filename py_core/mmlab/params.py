@@ -291,7 +291,39 @@ class PlanarParams(_PlanarTuple):
         return OrderedDict((k, getattr(self, k)) for k in PLANAR_FIELD_NAMES)
 
 
-PLANAR_PRESETS = OrderedDict([("planar-thesis", PlanarParams(*_planar_thesis(), name="planar-thesis"))])
+_PAPER2_TABLE = "paper 2 (Ahmad, Pan and Shen 2020) Table 1, the slave mobile manipulators (all three identical)"
+
+
+def _planar_paper2():
+    """Paper 2's slave robot (its Table 1) in the lab's planar model; what the table does not give is assumed."""
+    stated = {"wheel_radius": (0.5, "radius of wheel R"), "m_base": (32.0, "mass of platform"),
+              "I_base": (1.0, "inertia of platform (taken about its mass centre, which the lab puts at the arm base)"),
+              "l_a": (1.5, "length of link 1"), "l_b": (1.5, "length of link 2"), "m_a": (3.0, "mass of link 1"),
+              "m_b": (3.0, "mass of link 2"), "I_a": (1.0, "inertia of link 1 (taken about its mass centre)"),
+              "I_b": (1.0, "inertia of link 2 (taken about its mass centre)")}
+    assumed = {
+        "track_width": (1.0, "paper 2 does not give the wheel separation 2D; 1 m, twice the wheel radius, a base "
+                             "as wide as its wheels are tall"),
+        "arm_offset": (0.5, "paper 2 mounts the arm at the axle midpoint (its eq. 8), where the base cannot move "
+                            "the arm sideways; the lab's model needs the arm base ahead of the axle (d > 0), 0.5 m"),
+        "m_waist": (0.0, "paper 2's arm has two links and no waist"),
+        "I_waist": (0.0, "paper 2's arm has two links and no waist"),
+        "com_a": (0.75, "paper 2 gives no link mass centres; a uniform link's, at its middle"),
+        "com_b": (0.75, "paper 2 gives no link mass centres; a uniform link's, at its middle"),
+    }
+    values, tags = OrderedDict(), {}
+    for name in PLANAR_FIELD_NAMES:
+        if name in stated:
+            values[name], what = stated[name]
+            tags[name] = {"source": "paper", "ref": "{}: {}".format(_PAPER2_TABLE, what)}
+        else:
+            values[name], why = assumed[name]
+            tags[name] = {"source": "assumed", "why": why}
+    return values, tags
+
+
+PLANAR_PRESETS = OrderedDict([("planar-thesis", PlanarParams(*_planar_thesis(), name="planar-thesis")),
+                              ("planar-paper2", PlanarParams(*_planar_paper2(), name="planar-paper2"))])
 
 
 def planar_preset(name="planar-thesis"):

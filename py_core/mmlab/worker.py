@@ -33,7 +33,7 @@ import traceback
 
 import numpy as np
 
-from .scenarios.fields import Choice, Flag, Quantity
+from .scenarios.fields import Choice, Flag, Matrix, Quantity, Vector
 from .scenarios.load import ScenarioError, from_dict
 from .sim import run
 from .viz.registry import payload_builder
@@ -45,7 +45,9 @@ def control_specs(scenario, paths):
     for path in paths:
         field = scenario.schema_field(path)
         if isinstance(field, Quantity):
-            spec = dict(field.control_spec(), type="number")
+            # a list field is edited as text on the page: "vector" (numbers), "matrix" (rows separated by ";")
+            kind = "vector" if isinstance(field, Vector) else "matrix" if isinstance(field, Matrix) else "number"
+            spec = dict(field.control_spec(), type=kind)
             spec.update({"path": path, "value": scenario.get(path), "provenance": scenario.provenance[path]})
         elif isinstance(field, (Choice, Flag)):
             spec = {"type": "choice" if isinstance(field, Choice) else "flag", "path": path, "doc": field.doc,

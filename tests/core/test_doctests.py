@@ -7,7 +7,9 @@ import pytest
 # The modules whose docstrings show examples (a new example in another module: add it here).
 MODULES = ["mmlab.kinematics", "mmlab.dynamics", "mmlab.params", "mmlab.model.base", "mmlab.model.arm",
            "mmlab.model.actuation", "mmlab.model.kinematics", "mmlab.control.backstepping", "mmlab.sim.reference",
-           "mmlab.model.planar_manipulator"]
+           "mmlab.model.planar_manipulator", "mmlab.viz.topdown", "mmlab.sim._kernel", "mmlab.control.delay",
+           "mmlab.control.consensus", "mmlab.control.adaptation", "mmlab.control.team_transport",
+           "mmlab.scenarios.graph"]
 
 
 @pytest.mark.parametrize("name", MODULES)

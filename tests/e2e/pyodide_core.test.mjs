@@ -99,6 +99,21 @@ test("the pair's closed chain in the bundled Pyodide gives CPython's metrics to 
   assertMetricsClose(response.payload.metrics, reference, 1e-6);
 });
 
+// The team of three and its payload (the lab engine, pin grasps, the object-level law, the distribution, the bases'
+// tracking in the null space): a well-damped loop, so 1e-6 as the pair's.
+test("the team's run in the bundled Pyodide gives CPython's metrics to 1e-6 (team_transport.yaml)", async () => {
+  const file = "team_transport.yaml";
+  const overrides = { "simulation.compare_engine": "none", "simulation.duration": 3 };
+  const response = await page.evaluate(async ({ scenario, source, overrides }) => {
+    window.mmlabRuntime.runTimeLimitMs = 120000;
+    return (await window.mmlabRuntime.run({ scenario, source, controls: [], overrides })).response;
+  }, { scenario: rawScenario(file), source: file, overrides });
+  assert.ok(response.ok, JSON.stringify(response.error));
+  const reference = cpythonMetrics(file, overrides);
+  assert.ok(reference.payload_travel > 0.1, "the payload moved");
+  assertMetricsClose(response.payload.metrics, reference, 1e-6);
+});
+
 function cmacCase(file, overrides, relative) {
   test(`a CMAC run in the bundled Pyodide gives CPython's metrics to ${relative} (${file})`, async () => {
     const scenario = rawScenario(file);

@@ -4,7 +4,7 @@
 import assert from "node:assert/strict";
 import { test } from "node:test";
 
-import { checkValue } from "../../lab/widgets/control_panel.js";
+import { checkValue, listText, parseList } from "../../lab/widgets/control_panel.js";
 import { formatNumber, unitText } from "../../lab/views/tables.js";
 import { chooseRuntime } from "../../lab/runtime/client.js";
 import { poseMatrix } from "../../lab/views/meshcat_view.js";
@@ -50,4 +50,22 @@ test("the runtime comes from the URL when valid, else from the build", () => {
   const bad = chooseRuntime("auto", "?runtime=cnd");
   assert.equal(bad.runtime, "auto");
   assert.match(bad.notice, /Unknown runtime "cnd"/);
+});
+
+test("a list control reads a vector or a square matrix from its text and refuses a wrong shape or entry", () => {
+  const weights = { type: "vector", min_length: 1, max_length: 6, minimum: 0, maximum: 1000, exclusive_minimum: true, unit: "" };
+  assert.deepEqual(parseList(weights, "1, 1, 3").value, [1, 1, 3]);
+  assert.deepEqual(parseList(weights, " 2 0.5\t4 ").value, [2, 0.5, 4]);
+  assert.match(parseList(weights, "").complaint, /0 numbers; 1 to 6 are needed/);
+  assert.match(parseList(weights, "1, 0, 2").complaint, /entry 2: 0 is outside the allowed range: > 0/);
+  assert.match(parseList(weights, "1, x").complaint, /entry 2: not a number/);
+  const graph = { type: "matrix", min_size: 2, max_size: 6, minimum: 0, maximum: 100, unit: "" };
+  assert.deepEqual(parseList(graph, "0 0 1; 1 0 0; 0 1 0").value, [[0, 0, 1], [1, 0, 0], [0, 1, 0]]);
+  assert.match(parseList(graph, "0 1; 1").complaint, /row 2 has 1 entries; the matrix is square, so 2/);
+  assert.match(parseList(graph, "0 -1; 1 0").complaint, /row 1, entry 2: -1 is outside/);
+  assert.match(parseList(graph, "0").complaint, /1 rows; 2 to 6 are needed/);
+  assert.equal(listText([[0, 1], [1, 0]]), "0, 1; 1, 0");
+  assert.equal(listText([1, 1, 3]), "1, 1, 3");
+  // what the box shows reads back as the same value
+  assert.deepEqual(parseList(graph, listText([[0, 0.5], [2, 0]])).value, [[0, 0.5], [2, 0]]);
 });

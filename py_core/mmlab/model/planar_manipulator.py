@@ -20,7 +20,7 @@ Two kinds of grasp hold the object (the beam, or the team's payload plate, whose
   object's axis at a fixed angle: 3 constraint rows (x, y, angle), a force and a moment;
 * a pin grasp :class:`PinGrasp` ``(a, b)``: the end effector (the tip of link b) is pinned to the point (a, b)
   of the object's frame and link b turns freely about it: 2 constraint rows (x, y), a force only
-  (a departure from paper 2, whose object is a translating point: sources.html#teleoperation-paper).
+  (a departure from paper 2, whose object is a translating point: sources.html#team-transport).
 
 A chain may mix them; its constraint rows follow the robots' order, 3 per rigid grasp and 2 per pin grasp
 (:func:`grasp_rows`, :func:`constraint_row_offsets`).

@@ -196,6 +196,20 @@ def step_count(values, problems):
                 sim["duration"], steps, MAX_STEPS, sim["duration"] / MAX_STEPS)))
 
 
+def live_and_compare_checks(values, problems):
+    """The checks of the engine worlds' ``simulation.live`` (its step count) and ``simulation.compare_engine`` (not
+    the run's own engine), appended to ``problems``."""
+    sim = values["simulation"]
+    live = sim.get("live")
+    if live is not None and live["duration"] / live["dt"] > MAX_STEPS:
+        problems.append(Problem("simulation.live.dt", live["dt"], (
+            "with the live duration {:g} s this is {:.0f} steps; at most {} are allowed").format(
+                live["duration"], live["duration"] / live["dt"], MAX_STEPS)))
+    if sim.get("compare_engine", "none") == sim["engine"]:
+        problems.append(Problem("simulation.compare_engine", sim["compare_engine"],
+                                "the same engine as simulation.engine; compare with the other one, or none"))
+
+
 def fields_match(section, path, needed, why, problems, allowed=()):
     """The fields of ``section`` other than ``type`` must be ``needed`` plus any of ``allowed``."""
     for name in sorted(set(needed) - set(section)):

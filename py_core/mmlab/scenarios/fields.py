@@ -236,7 +236,11 @@ class Quantity(object):
         if not ok:
             return None
         out.provenance[path] = {k: data[k] for k in ("source", "ref", "why", "note") if k in data}
-        return int(data["value"]) if self.integer else float(data["value"])
+        return self.cast(data["value"])
+
+    def cast(self, value):
+        """The checked value as the core uses it."""
+        return int(value) if self.integer else float(value)
 
     def json_schema(self):
         value = {"type": "integer" if self.integer else "number"}
@@ -270,6 +274,109 @@ class Quantity(object):
                 "minimum": self.minimum, "maximum": self.maximum,
                 "exclusive_minimum": self.exclusive_minimum, "exclusive_maximum": self.exclusive_maximum,
                 "step": 1 if self.integer else self.step}
+
+
+class Vector(Quantity):
+    """A list of physical numbers sharing one unit, range and provenance (one weight per robot, a gain per axis).
+
+    In a file: ``weights: {value: [1, 1, 1], source: paper, ref: "eq. 72, Q = I"}``.  ``length`` is the exact
+    number of entries, or (fewest, most); a scenario's cross-checks tie a length to another field (one weight
+    per robot of ``team.count``).
+    """
+
+    def __init__(self, unit, doc, minimum=None, maximum=None, length=(1, 6), exclusive_minimum=False,
+                 exclusive_maximum=False, label=None, step=None, integer=False):
+        Quantity.__init__(self, unit, doc, minimum, maximum, exclusive_minimum, exclusive_maximum, label, step,
+                          integer)
+        self.length = (length, length) if isinstance(length, int) else tuple(length)
+
+    def length_text(self):
+        low, high = self.length
+        return "{} numbers".format(low) if low == high else "{} to {} numbers".format(low, high)
+
+    def check_number(self, value):
+        """None when ``value`` is an allowed list, otherwise what is allowed."""
+        low, high = self.length
+        if not isinstance(value, (list, tuple)) or not low <= len(value) <= high:
+            return "must be a list of {}, each {}".format(self.length_text(), self.range_text())
+        for k, number in enumerate(value):
+            complaint = Quantity.check_number(self, number)
+            if complaint:
+                return "entry {} ({}) {}".format(k, _show(number), complaint)
+        return None
+
+    def validate(self, data, path, out):
+        if isinstance(data, (list, tuple)):
+            out.problems.append(Problem(path, data, (
+                "a bare list; write {value: [...], source: thesis|paper|assumed, ref or why: ...} so the numbers "
+                "carry their provenance")))
+            return None
+        return Quantity.validate(self, data, path, out)
+
+    def cast(self, value):
+        return [int(v) if self.integer else float(v) for v in value]
+
+    def json_schema(self):
+        schema = Quantity.json_schema(self)
+        item = schema["properties"]["value"]
+        schema["properties"]["value"] = {"type": "array", "items": item, "minItems": self.length[0],
+                                         "maxItems": self.length[1]}
+        return schema
+
+    def control_spec(self):
+        spec = Quantity.control_spec(self)
+        spec.update({"min_length": self.length[0], "max_length": self.length[1]})
+        return spec
+
+
+class Matrix(Quantity):
+    """A square matrix of numbers with one unit, range and provenance (a communication graph's adjacency).
+
+    In a file: ``adjacency: {value: [[0, 0, 1], [1, 0, 0], [0, 1, 0]], source: paper, ref: "Fig. 3"}``;
+    ``size`` (fewest, most) rows.
+    """
+
+    def __init__(self, unit, doc, minimum=None, maximum=None, size=(1, 6), label=None):
+        Quantity.__init__(self, unit, doc, minimum, maximum, label=label)
+        self.size = tuple(size)
+
+    def check_number(self, value):
+        low, high = self.size
+        shape = "a square list of {} to {} rows, each entry {}".format(low, high, self.range_text())
+        if not isinstance(value, (list, tuple)) or not low <= len(value) <= high:
+            return "must be " + shape
+        for i, row in enumerate(value):
+            if not isinstance(row, (list, tuple)) or len(row) != len(value):
+                return "row {} must hold {} entries (the matrix is square); it must be {}".format(i, len(value), shape)
+            for j, number in enumerate(row):
+                complaint = Quantity.check_number(self, number)
+                if complaint:
+                    return "entry [{}][{}] ({}) {}".format(i, j, _show(number), complaint)
+        return None
+
+    def validate(self, data, path, out):
+        if isinstance(data, (list, tuple)):
+            out.problems.append(Problem(path, data, (
+                "a bare list; write {value: [[...], ...], source: thesis|paper|assumed, ref or why: ...} so the "
+                "matrix carries its provenance")))
+            return None
+        return Quantity.validate(self, data, path, out)
+
+    def cast(self, value):
+        return [[float(v) for v in row] for row in value]
+
+    def json_schema(self):
+        schema = Quantity.json_schema(self)
+        item = schema["properties"]["value"]
+        schema["properties"]["value"] = {"type": "array", "minItems": self.size[0], "maxItems": self.size[1],
+                                         "items": {"type": "array", "items": item, "minItems": self.size[0],
+                                                   "maxItems": self.size[1]}}
+        return schema
+
+    def control_spec(self):
+        spec = Quantity.control_spec(self)
+        spec.update({"min_size": self.size[0], "max_size": self.size[1]})
+        return spec
 
 
 def _nonempty_text(value):

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 
 from ..params import PLANAR_PRESETS
-from .common import KANAYAMA_GAINS, MAX_STEPS, header, step_count
+from .common import KANAYAMA_GAINS, header, live_and_compare_checks, step_count
 from .fields import Choice, Problem, Quantity, Section, Text
 
 ENGINES = ("pymunk", "lab")
@@ -196,13 +196,5 @@ def cross_checks(values):
                                                                         0.5 * obj["length"])))
         return problems
     problems += reach_problems(values)
-    sim = values["simulation"]
-    live = sim.get("live")
-    if live is not None and live["duration"] / live["dt"] > MAX_STEPS:
-        problems.append(Problem("simulation.live.dt", live["dt"], (
-            "with the live duration {:g} s this is {:.0f} steps; at most {} are allowed").format(
-                live["duration"], live["duration"] / live["dt"], MAX_STEPS)))
-    if sim.get("compare_engine", "none") == sim["engine"]:
-        problems.append(Problem("simulation.compare_engine", sim["compare_engine"],
-                                "the same engine as simulation.engine; compare with the other one, or none"))
+    live_and_compare_checks(values, problems)
     return problems

@@ -4,8 +4,8 @@ One small state per step is where NumPy's per-call cost dominates (the reduced m
 faster per state here, more in Pyodide), so the closed-loop runs call these instead.  Each is a
 twin of a formula whose home is elsewhere (named in its section), and ``tests/core/test_kernel.py``
 holds every pair equal to 1e-12 over random states for every preset (the closed chain's twin to
-1e-10: it reorders the KKT solve), so this fast path can never drift from the model that the MuJoCo
-tests check.  Only :mod:`mmlab.sim` imports this module (an
+1e-10: it reorders the KKT solve; the team wing's laws: ``tests/core/test_team_kernel.py``), so this fast path
+can never drift from the model that the MuJoCo tests check.  Only :mod:`mmlab.sim` imports this module (an
 import-linter contract in CI).
 
 The reduced model is written in the base's own frame, where it is shortest.  There each point
@@ -822,3 +822,376 @@ def wrist_wrenches_floats(wrench, phi_e):
         fx, fy = wrench[3 * k], wrench[3 * k + 1]
         out += (ce * fx + se * fy, ce * fy - se * fx, wrench[3 * k + 2])
     return out
+
+
+# --- the team wing (lab issue 13): twins of mmlab.control.team_transport's laws, for the team run's fast path
+#
+# mmlab.sim.team_transport.simulate_fast calls these once per control step and robot, in place of the NumPy laws
+# (operational_space, operational_space_torques, object_model, ObjectController.command, distribute,
+# split_forces, look_ahead, formation_reference, tracking_acceleration, base_acceleration_for), on plain floats
+# and tuples; tests/core/test_team_kernel.py holds every pair equal (1e-12 relative, or the tolerance it states)
+# and simulate_fast equal to simulate over whole runs.  One robot's reduced model comes from the same dot products
+# as the closed chain's (its mass moments, _robot_mass_floats); the end effector's Lambda from a Cholesky factor of
+# Mbar, as in chain_derivatives_floats.
+
+TeamRobot = namedtuple("TeamRobot", [
+    "arm_offset", "l_a", "l_b", "mass", "sa", "sb", "saa", "sbb", "sab", "i_base", "i_arm", "i_b",
+    "wheel_radius", "half_track"])
+TeamRobot.__doc__ = """One team robot's constants for the operational-space twins (:func:`team_robot`): d, l_a, l_b
+[m], the mass moments Mt [kg], Sa, Sb [kg m], Saa, Sbb, Sab [kg m^2] and the yaw inertias I_base, I_waist + I_a,
+I_b [kg m^2] as :class:`ChainConstants` names them (so :func:`_robot_mass_floats` reads either), the wheel radius r
+and half the track width W/2 [m]."""
+
+
+def team_robot(model):
+    """:class:`TeamRobot` of a planar robot: a :class:`mmlab.params.PlanarParams` or a
+    :class:`mmlab.model.planar_dynamics.PlanarMassModel` (anything with the mass model's fields).
+
+        >>> from mmlab.params import planar_preset
+        >>> robot = team_robot(planar_preset("planar-paper2"))
+        >>> robot.mass, robot.sb, round(robot.sbb, 6)
+        (38.0, 2.25, 1.6875)
+    """
+    m_a, m_b, l_a, l_b = float(model.m_a), float(model.m_b), float(model.l_a), float(model.l_b)
+    # (mass, rho_a, rho_b) of the bodies: base and waist at the arm base, link a's middle, link b's middle
+    bodies = ((float(model.m_base) + float(model.m_waist), 0.0, 0.0), (m_a, 0.5 * l_a, 0.0), (m_b, l_a, 0.5 * l_b))
+    return TeamRobot(float(model.arm_offset), l_a, l_b, sum(m for m, _, _ in bodies),
+                     sum(m * ra for m, ra, _ in bodies), sum(m * rb for m, _, rb in bodies),
+                     sum(m * ra * ra for m, ra, _ in bodies), sum(m * rb * rb for m, _, rb in bodies),
+                     sum(m * ra * rb for m, ra, rb in bodies), float(model.I_base),
+                     float(model.I_waist) + float(model.I_a), float(model.I_b), float(model.wheel_radius),
+                     0.5 * float(model.track_width))
+
+
+def operational_space_floats(q, nu, robot):
+    """One robot's operational-space terms at (q, nu) (5 and 4 floats), as
+    :func:`mmlab.control.team_transport.operational_space`: a tuple (mass, hbar, jacobian, bias, inertia, inverse)
+
+    * ``mass`` Mbar (4 x 4 nested tuples) [kg, kg m, kg m^2] and ``hbar`` (4) [N, N m, N m, N m], the reduced model
+      (:func:`mmlab.model.planar_dynamics.reduced`);
+    * ``jacobian`` J (2 x 4), the end effector's position rows of the task Jacobian, and ``bias`` Jdot nu (2)
+      [m/s^2];
+    * ``inertia`` Lambda = (J Mbar^-1 J^T)^-1 (2 x 2) [kg] and ``inverse`` J_dc = Mbar^-1 J^T Lambda (4 x 2),
+      the dynamically consistent inverse (the projector N = I - J_dc J: :func:`nullspace_projector_floats`).
+
+    ``robot`` a :class:`TeamRobot`.  Mbar = L L^T (Cholesky, Mbar's (0, 2) entry equal to its (0, 1)); then
+    D = (L^-1 J^T)^T (L^-1 J^T) = J Mbar^-1 J^T and Mbar^-1 J^T = L^-T (L^-1 J^T)."""
+    cos, sin, sqrt = math.cos, math.sin, math.sqrt
+    d, l_a, l_b, mt, sa, sb, sab = robot.arm_offset, robot.l_a, robot.l_b, robot.mass, robot.sa, robot.sb, robot.sab
+    th, q1, q2 = q[2], q[3], q[4]
+    v, om, dq1, dq2 = nu[0], nu[1], nu[2], nu[3]
+    a1 = th + q1
+    a2 = a1 + q2
+    c0, s0, c1, s1, c2, s2 = cos(th), sin(th), cos(a1), sin(a1), cos(a2), sin(a2)
+    q12 = q1 + q2
+    cq1, sq1, cq2, sq2, c12, s12 = cos(q1), sin(q1), cos(q2), sin(q2), cos(q12), sin(q12)
+    m01, m03, m11, m12, m13, m22, m23 = _robot_mass_floats(cq1, sq1, cq2, c12, s12, robot)
+    m33 = robot.sbb + robot.i_b
+    # hbar (the closed chain's per-robot velocity terms, chain_derivatives_floats)
+    w1 = om + dq1
+    w2 = w1 + dq2
+    w1s, w2s = w1 * w1, w2 * w2
+    vom = v * om
+    dw0s = d * om * om
+    sabq = sab * sq2
+    h3 = sb * (vom * c12 + dw0s * s12) + sabq * w1s
+    h2 = sa * (vom * cq1 + dw0s * sq1) + h3 - sabq * w2s
+    h1 = d * (mt * vom - sa * w1s * sq1 - sb * w2s * s12) + h2
+    h0 = -(mt * dw0s + sa * w1s * cq1 + sb * w2s * c12)
+    # J: columns v, omega, dq1, dq2 of the end effector's position rows
+    j2x, j2y = -l_b * s2, l_b * c2
+    j1x, j1y = j2x - l_a * s1, j2y + l_a * c1
+    jwx, jwy = j1x - d * s0, j1y + d * c0
+    # Jdot nu = J_e Sdot nu + dJ_e/dt qdot: v omega n(theta) minus the centripetal terms
+    kd, ka, kb = dw0s, l_a * w1s, l_b * w2s
+    bias_x = -vom * s0 - (kd * c0 + ka * c1 + kb * c2)
+    bias_y = vom * c0 - (kd * s0 + ka * s1 + kb * s2)
+    # Mbar = L L^T
+    l00 = sqrt(mt)
+    i0 = 1.0 / l00
+    l10, l30 = m01 * i0, m03 * i0
+    l11 = sqrt(m11 - l10 * l10)
+    i1 = 1.0 / l11
+    l21 = (m12 - l10 * l10) * i1
+    l31 = (m13 - l30 * l10) * i1
+    l22 = sqrt(m22 - l10 * l10 - l21 * l21)
+    i2 = 1.0 / l22
+    l32 = (m23 - l30 * l10 - l31 * l21) * i2
+    l33 = sqrt(m33 - l30 * l30 - l31 * l31 - l32 * l32)
+    i3 = 1.0 / l33
+    # U = L^-1 J^T (columns x, y)
+    x0 = c0 * i0
+    x1 = (jwx - l10 * x0) * i1
+    x2 = (j1x - l10 * x0 - l21 * x1) * i2
+    x3 = (j2x - l30 * x0 - l31 * x1 - l32 * x2) * i3
+    y0 = s0 * i0
+    y1 = (jwy - l10 * y0) * i1
+    y2 = (j1y - l10 * y0 - l21 * y1) * i2
+    y3 = (j2y - l30 * y0 - l31 * y1 - l32 * y2) * i3
+    dxx = x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3
+    dxy = x0 * y0 + x1 * y1 + x2 * y2 + x3 * y3
+    dyy = y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3
+    det = dxx * dyy - dxy * dxy
+    lam00, lam01, lam11 = dyy / det, -dxy / det, dxx / det
+    # Mbar^-1 J^T = L^-T U (columns zx, zy), then J_dc = (Mbar^-1 J^T) Lambda
+    zx3 = x3 * i3
+    zx2 = (x2 - l32 * zx3) * i2
+    zx1 = (x1 - l21 * zx2 - l31 * zx3) * i1
+    zx0 = (x0 - l10 * zx1 - l10 * zx2 - l30 * zx3) * i0
+    zy3 = y3 * i3
+    zy2 = (y2 - l32 * zy3) * i2
+    zy1 = (y1 - l21 * zy2 - l31 * zy3) * i1
+    zy0 = (y0 - l10 * zy1 - l10 * zy2 - l30 * zy3) * i0
+    mass = ((mt, m01, m01, m03), (m01, m11, m12, m13), (m01, m12, m22, m23), (m03, m13, m23, m33))
+    inverse = ((zx0 * lam00 + zy0 * lam01, zx0 * lam01 + zy0 * lam11),
+               (zx1 * lam00 + zy1 * lam01, zx1 * lam01 + zy1 * lam11),
+               (zx2 * lam00 + zy2 * lam01, zx2 * lam01 + zy2 * lam11),
+               (zx3 * lam00 + zy3 * lam01, zx3 * lam01 + zy3 * lam11))
+    return (mass, (h0, h1, h2, h3), ((c0, jwx, j1x, j2x), (s0, jwy, j1y, j2y)), (bias_x, bias_y),
+            ((lam00, lam01), (lam01, lam11)), inverse)
+
+
+def nullspace_projector_floats(inverse, jacobian):
+    """N = I - J_dc J (4 x 4 nested tuples) from :func:`operational_space_floats`' ``inverse`` and ``jacobian``:
+    the dynamically consistent projector (``J N = 0``), as the ``projector`` of
+    :func:`mmlab.control.team_transport.operational_space`."""
+    jx, jy = jacobian
+    return tuple(tuple((1.0 if i == j else 0.0) - (inverse[i][0] * jx[j] + inverse[i][1] * jy[j]) for j in range(4))
+                 for i in range(4))
+
+
+def operational_space_torques_floats(terms, force, null_acceleration, robot):
+    """One robot's torques [tau_R, tau_L, tau_1, tau_2] [N m] (a tuple), as
+    :func:`mmlab.control.team_transport.operational_space_torques`:
+    ``Ebar^-1 (J^T (u_k - Lambda Jdot nu) + hbar + N^T Mbar u_N)`` with ``terms`` from
+    :func:`operational_space_floats`, ``force`` u_k (2) [N], ``null_acceleration`` u_N (4).  N^T y is formed as
+    ``y - J^T (J_dc^T y)`` (N = I - J_dc J), without N."""
+    mass, hbar, (jx, jy), (bias_x, bias_y), ((lam00, lam01), (_, lam11)), inverse = terms
+    fx = force[0] - (lam00 * bias_x + lam01 * bias_y)
+    fy = force[1] - (lam01 * bias_x + lam11 * bias_y)
+    u0, u1, u2, u3 = null_acceleration
+    m0, m1, m2, m3 = mass
+    y0 = m0[0] * u0 + m0[1] * u1 + m0[2] * u2 + m0[3] * u3
+    y1 = m1[0] * u0 + m1[1] * u1 + m1[2] * u2 + m1[3] * u3
+    y2 = m2[0] * u0 + m2[1] * u1 + m2[2] * u2 + m2[3] * u3
+    y3 = m3[0] * u0 + m3[1] * u1 + m3[2] * u2 + m3[3] * u3
+    (d00, d01), (d10, d11), (d20, d21), (d30, d31) = inverse
+    px = d00 * y0 + d10 * y1 + d20 * y2 + d30 * y3      # J_dc^T y
+    py = d01 * y0 + d11 * y1 + d21 * y2 + d31 * y3
+    gx, gy = fx - px, fy - py                             # J^T (f - J_dc^T y) + y = J^T f + N^T y
+    g0 = jx[0] * gx + jy[0] * gy + hbar[0] + y0
+    g1 = jx[1] * gx + jy[1] * gy + hbar[1] + y1
+    g2 = jx[2] * gx + jy[2] * gy + hbar[2] + y2
+    g3 = jx[3] * gx + jy[3] * gy + hbar[3] + y3
+    r, half = robot.wheel_radius, robot.half_track
+    return (0.5 * r * (g0 + g1 / half), 0.5 * r * (g0 - g1 / half), g2, g3)
+
+
+def object_model_floats(phi_o, omega_o, points, inertias, payload_mass=0.0, payload_inertia=0.0):
+    """(M_S, c_S) of :func:`mmlab.control.team_transport.object_model`: the payload with the end effectors'
+    Lambda_k (``inertias``, one 2 x 2 each) at its grasp ``points`` (a_k, b_k) [m] (payload frame), heading
+    ``phi_o`` [rad] turning at ``omega_o`` [rad/s]: M_S (3 x 3 tuples) [kg, kg m, kg m^2], c_S (3) [N, N, N m].
+    ``M_S = diag(m_o, m_o, I_o) + sum G_k Lambda_k G_k^T``, ``c_S = -omega_o^2 sum G_k Lambda_k r_k``, G_k's third
+    row (-r_y, r_x)."""
+    c, s = math.cos(phi_o), math.sin(phi_o)
+    w2 = omega_o * omega_o
+    m00 = m11 = float(payload_mass)
+    m22 = float(payload_inertia)
+    m01 = m02 = m12 = 0.0
+    b0 = b1 = b2 = 0.0
+    for (a, b), ((l00, l01), (_, l11)) in zip(points, inertias):
+        rx, ry = c * a - s * b, s * a + c * b
+        m00 += l00
+        m01 += l01
+        m11 += l11
+        t0 = rx * l01 - ry * l00          # G's third row times Lambda
+        t1 = rx * l11 - ry * l01
+        m02 += t0
+        m12 += t1
+        m22 += rx * t1 - ry * t0
+        p0 = l00 * rx + l01 * ry          # Lambda r
+        p1 = l01 * rx + l11 * ry
+        b0 -= w2 * p0
+        b1 -= w2 * p1
+        b2 -= w2 * (rx * p1 - ry * p0)
+    return ((m00, m01, m02), (m01, m11, m12), (m02, m12, m22)), (b0, b1, b2)
+
+
+ObjectGainsFloats = namedtuple("ObjectGainsFloats", "k_s1 K_d gamma lower upper sigma width")
+ObjectGainsFloats.__doc__ = """:class:`mmlab.control.team_transport.ObjectGains` as tuples of floats, with the box's
+diagonal ``width`` = ||theta_max - theta_min|| bound once (:func:`object_gains_floats`)."""
+
+
+def object_gains_floats(gains):
+    """:class:`ObjectGainsFloats` of an ``ObjectGains``; ValueError for sigma <= 0 (as the law's robust gain)."""
+    sigma = float(gains.sigma)
+    if not sigma > 0.0:
+        raise ValueError("sigma: must be > 0, got {!r}".format(sigma))
+    lower, upper = tuple(float(v) for v in gains.lower), tuple(float(v) for v in gains.upper)
+    return ObjectGainsFloats(tuple(float(v) for v in gains.k_s1), tuple(float(v) for v in gains.K_d),
+                             tuple(float(v) for v in gains.gamma), lower, upper, sigma,
+                             math.sqrt(sum((hi - lo) ** 2 for lo, hi in zip(lower, upper))))
+
+
+def object_command_floats(estimate, x_o, v_o, x_d, v_d, a_d, known_mass, known_bias, environment, dt, gains):
+    """One step of :meth:`mmlab.control.team_transport.ObjectController.command` (paper 2 eqs. 64-66):
+    (wrench u_S, error e, sliding s, the estimate after the step, robust gain h^2 / (4 sigma)), tuples of floats.
+
+    ``estimate`` theta_hat (5) before the step; poses [m, m, rad] and their rates; ``known_mass`` (3 x 3) and
+    ``known_bias`` (3) from :func:`object_model_floats`; ``environment`` F_e (3); ``dt`` [s]; ``gains`` an
+    :class:`ObjectGainsFloats`.  The regressor phi is written out: ``phi^T theta = [m a_x + b_x, m a_y + b_y,
+    I a_phi + b_m]``, ``||phi|| = sqrt(a_x^2 + a_y^2 + a_phi^2 + 3)``, ``-phi s = -[a_x s_x + a_y s_y, a_phi s_phi,
+    s_x, s_y, s_phi]``; the projection and the clip as :func:`mmlab.control.adaptation.adapt`."""
+    k0, k1, k2 = gains.k_s1
+    d0, d1, d2 = gains.K_d
+    pi = math.pi
+    e0, e1 = x_o[0] - x_d[0], x_o[1] - x_d[1]
+    e2 = pi - (pi - (x_o[2] - x_d[2])) % (2.0 * pi)
+    r0, r1, r2 = v_o[0] - v_d[0], v_o[1] - v_d[1], v_o[2] - v_d[2]
+    s0, s1, s2 = r0 + k0 * e0, r1 + k1 * e1, r2 + k2 * e2
+    a0, a1, a2 = a_d[0] - k0 * r0, a_d[1] - k1 * r1, a_d[2] - k2 * r2
+    h = gains.width * math.sqrt(a0 * a0 + a1 * a1 + a2 * a2 + 3.0)
+    gain = h * h / (4.0 * gains.sigma)
+    th0, th1, th2, th3, th4 = estimate
+    m0, m1, m2 = known_mass
+    wrench = (m0[0] * a0 + m0[1] * a1 + m0[2] * a2 + known_bias[0] - d0 * s0 - gain * s0 + (a0 * th0 + th2)
+              + environment[0],
+              m1[0] * a0 + m1[1] * a1 + m1[2] * a2 + known_bias[1] - d1 * s1 - gain * s1 + (a1 * th0 + th3)
+              + environment[1],
+              m2[0] * a0 + m2[1] * a1 + m2[2] * a2 + known_bias[2] - d2 * s2 - gain * s2 + (a2 * th1 + th4)
+              + environment[2])
+    adapted = []
+    for x, g, f, lo, hi in zip(estimate, gains.gamma, (-(a0 * s0 + a1 * s1), -(a2 * s2), -s0, -s1, -s2),
+                               gains.lower, gains.upper):
+        rate = g * f
+        if (x <= lo and rate < 0.0) or (x >= hi and rate > 0.0):
+            rate = 0.0
+        adapted.append(min(max(x + dt * rate, lo), hi))
+    return wrench, (e0, e1, e2), (s0, s1, s2), tuple(adapted), gain
+
+
+def grasp_frame_floats(phi_o, points, weights):
+    """What the distribution's twins share at one payload heading ``phi_o`` [rad]: (offsets, inverse weights,
+    (A Q^-1 A^T)^-1).  ``offsets`` r_k = R(phi_o) (a_k, b_k) (one pair per robot) [m]; the Gram matrix
+    ``A Q^-1 A^T = [[sum 1/w, 0, -sum r_y/w], [0, sum 1/w, sum r_x/w], [., ., sum |r|^2 / w]]`` inverted by
+    cofactors, its upper triangle (6 floats).  (Its condition number does not change with phi_o: the caller checks
+    the grasps once, :func:`mmlab.control.team_transport.weighted_pseudo_inverse`.)"""
+    c, s = math.cos(phi_o), math.sin(phi_o)
+    offsets, inverse_weights = [], []
+    g00 = g02 = g12 = g22 = 0.0
+    for (a, b), w in zip(points, weights):
+        qi = 1.0 / w
+        rx, ry = c * a - s * b, s * a + c * b
+        offsets.append((rx, ry))
+        inverse_weights.append(qi)
+        g00 += qi
+        g02 -= qi * ry
+        g12 += qi * rx
+        g22 += qi * (rx * rx + ry * ry)
+    c00 = g00 * g22 - g12 * g12
+    c11 = g00 * g22 - g02 * g02
+    det = g00 * (c00 - g02 * g02)
+    return offsets, inverse_weights, (c00 / det, g02 * g12 / det, -g00 * g02 / det, c11 / det, -g00 * g12 / det,
+                                      g00 * g00 / det)
+
+
+def grasp_wrench_floats(frame, forces):
+    """A U: the payload's wrench [F_x, F_y, M_z] [N, N, N m] from the robots' forces (flat, 2 N) at the grasps of
+    ``frame`` (:func:`grasp_frame_floats`), as :func:`mmlab.control.team_transport.grasp_map` times U."""
+    fx = fy = mz = 0.0
+    for k, (rx, ry) in enumerate(frame[0]):
+        ux, uy = forces[2 * k], forces[2 * k + 1]
+        fx += ux
+        fy += uy
+        mz += rx * uy - ry * ux
+    return fx, fy, mz
+
+
+def weighted_share_floats(frame, wrench):
+    """A_sharp u_S (flat, 2 N) [N]: the least ``U^T Q U`` that gives ``wrench``, ``u_k = (1/w_k) G_k^T y`` with
+    ``y = (A Q^-1 A^T)^-1 u_S`` (:func:`mmlab.control.team_transport.weighted_pseudo_inverse` times u_S)."""
+    offsets, inverse_weights, (i00, i01, i02, i11, i12, i22) = frame
+    f0, f1, f2 = wrench
+    y0 = i00 * f0 + i01 * f1 + i02 * f2
+    y1 = i01 * f0 + i11 * f1 + i12 * f2
+    y2 = i02 * f0 + i12 * f1 + i22 * f2
+    out = []
+    for (rx, ry), qi in zip(offsets, inverse_weights):
+        out += (qi * (y0 - ry * y2), qi * (y1 + rx * y2))
+    return out
+
+
+def internal_part_floats(frame, forces):
+    """(I - A_sharp A) U (flat, 2 N) [N]: the part of the forces that does not move the payload, as
+    :func:`mmlab.control.team_transport.split_forces`' ``internal``."""
+    moving = weighted_share_floats(frame, grasp_wrench_floats(frame, forces))
+    return [f - m for f, m in zip(forces, moving)]
+
+
+def squeeze_floats(frame, squeeze):
+    """F_int (flat, 2 N) [N] of :func:`mmlab.control.team_transport.squeeze_forces`: every grasp pushed with
+    ``squeeze`` [N] towards the grasps' centroid, projected by (I - A_sharp A)."""
+    offsets = frame[0]
+    n = len(offsets)
+    cx = sum(r[0] for r in offsets) / n
+    cy = sum(r[1] for r in offsets) / n
+    raw = []
+    for rx, ry in offsets:
+        ix, iy = cx - rx, cy - ry
+        length = math.sqrt(ix * ix + iy * iy)
+        if length == 0.0:
+            length = 1.0
+        raw += (squeeze * ix / length, squeeze * iy / length)
+    return internal_part_floats(frame, raw)
+
+
+def distribute_floats(frame, wrench, squeeze=0.0, naive=False):
+    """The robots' forces U (flat, 2 N) [N] for the payload wrench ``wrench`` u_S, as
+    :func:`mmlab.control.team_transport.distribute`: ``A_sharp u_S + F_int``, or (``naive``) every robot the whole
+    force [u_S,x, u_S,y] and no moment; the squeeze added in both."""
+    if naive:
+        forces = [float(wrench[0]), float(wrench[1])] * len(frame[0])
+    else:
+        forces = weighted_share_floats(frame, wrench)
+    if squeeze:
+        forces = [f + g for f, g in zip(forces, squeeze_floats(frame, squeeze))]
+    return forces
+
+
+def look_ahead_floats(q, nu, distance):
+    """:func:`mmlab.control.team_transport.look_ahead` in floats: the point ``distance`` [m] ahead of the axle
+    midpoint, (position, velocity, acceleration bias), pairs [m, m/s, m/s^2]."""
+    c, s = math.cos(q[2]), math.sin(q[2])
+    v, omega = nu[0], nu[1]
+    return ((q[0] + distance * c, q[1] + distance * s), (v * c - distance * omega * s, v * s + distance * omega * c),
+            (-v * omega * s - distance * omega * omega * c, v * omega * c - distance * omega * omega * s))
+
+
+def base_acceleration_floats(theta, bias, point_acceleration, distance):
+    """``[v', omega']`` of :func:`mmlab.control.team_transport.base_acceleration_for` (whose u_N is
+    ``[v', omega', 0, 0]``): ``B^-1 (u_p - bias)`` with ``bias`` the look-ahead point's (:func:`look_ahead_floats`)
+    at heading ``theta`` [rad]; ValueError for ``distance`` 0."""
+    if distance == 0.0:
+        raise ValueError("look_ahead: the distance d_p must not be 0 (at the axle midpoint the base cannot move "
+                         "sideways, so no (v', omega') gives a sideways acceleration)")
+    c, s = math.cos(theta), math.sin(theta)
+    ax, ay = point_acceleration[0] - bias[0], point_acceleration[1] - bias[1]
+    return c * ax + s * ay, (-s * ax + c * ay) / distance
+
+
+def formation_reference_floats(x_d, v_d, a_d, offset):
+    """:func:`mmlab.control.team_transport.formation_reference` in floats: a base's (X_pd, X_pd', X_pd''), pairs,
+    from its formation ``offset`` (payload frame) [m] and the payload's reference pose and rates."""
+    c, s = math.cos(x_d[2]), math.sin(x_d[2])
+    rx, ry = c * offset[0] - s * offset[1], s * offset[0] + c * offset[1]
+    w, alpha = v_d[2], a_d[2]
+    return ((x_d[0] + rx, x_d[1] + ry), (v_d[0] - w * ry, v_d[1] + w * rx),
+            (a_d[0] - alpha * ry - w * w * rx, a_d[1] + alpha * rx - w * w * ry))
+
+
+def tracking_acceleration_floats(position, velocity, reference, k_pv, k_bp):
+    """Paper 2's eq. 60 in floats, :func:`mmlab.control.team_transport.tracking_acceleration`:
+    ``X_pd'' + k_pv (X_pd' - X_p') + k_bp (X_pd - X_p)`` (a pair) [m/s^2]."""
+    (tx, ty), (tvx, tvy), (tax, tay) = reference
+    return (tax + k_pv * (tvx - velocity[0]) + k_bp * (tx - position[0]),
+            tay + k_pv * (tvy - velocity[1]) + k_bp * (ty - position[1]))

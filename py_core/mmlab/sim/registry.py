@@ -13,9 +13,9 @@ from __future__ import annotations
 import importlib
 
 KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration",
-         "pair_transport")
+         "pair_transport", "team_transport")
 SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking",
-             "pair_transport")  # the others evaluate one configuration
+             "pair_transport", "team_transport")  # the others evaluate one configuration
 
 
 def kind_module(kind):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 
 KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration",
-         "pair_transport")
+         "pair_transport", "team_transport")
 
 
 def kind_module(kind):
