@@ -247,6 +247,39 @@ def follower_step(q, reading, reading0, gains, robot):
     return _np.concatenate((base, arm))
 """),
     },
+    "weighted_distribution": {
+        "weighted_pseudo_inverse": ("paper 2's eq. 72 as printed, without the inverse", """
+def weighted_pseudo_inverse(grasp, weights):
+    a_q = _np.asarray(grasp, dtype=float) * _np.repeat(1.0 / _np.asarray(weights, dtype=float), 2)
+    return a_q.T.dot(a_q.dot(_np.asarray(grasp, dtype=float).T))
+"""),
+        "internal_projector": ("the unweighted I - A^+ A, which also gives A P = 0, P P = P and trace 2N - 3", """
+def internal_projector(grasp, weights):
+    grasp = _np.asarray(grasp, dtype=float)
+    return _np.eye(grasp.shape[1]) - _np.linalg.pinv(grasp).dot(grasp)
+"""),
+        "distribute": ("the naive distribution: every robot the whole force, the squeeze added", """
+def distribute(wrench, phi_o, points, weights, squeeze):
+    exact = _np.asarray(_SOLUTION["distribute"](wrench, phi_o, points, weights, squeeze))
+    moving = _np.asarray(_SOLUTION["distribute"](wrench, phi_o, points, weights, 0.0))
+    return exact - moving + _np.asarray(wrench, dtype=float)[:2]
+"""),
+    },
+    "consensus_step": {
+        "laplacian": ("the normalized I - D^-1 A, whose rows also sum to zero", """
+def laplacian(adjacency):
+    a = _np.asarray(adjacency, dtype=float)
+    degrees = a.sum(axis=1)
+    out = _np.eye(len(a)) - a / _np.where(degrees > 0.0, degrees, 1.0)[:, None]
+    out[degrees == 0.0] = 0.0
+    return out
+"""),
+        "consensus_step": ("zeros heard before the history reaches back the delay", """
+def consensus_step(velocities_history, adjacency, delay_steps, gain, dt):
+    padded = [[[0.0, 0.0]] * (delay_steps + 1) + list(samples) for samples in velocities_history]
+    return _SOLUTION["consensus_step"](padded, adjacency, delay_steps, gain, dt)
+"""),
+    },
 }
 
 
