@@ -38,7 +38,7 @@ object_control:
   k_s1: {value: [50.0, 150.0], source: paper, ref: "Sec. 5, k_s1 = diag{50, 150}"}
   k_s1_heading: {value: 50.0, source: assumed, why: "paper 2's object does not turn; k_s1 as on its first axis"}
   K_d: {value: [250.0, 375.0], source: paper, ref: "Sec. 5, K_d = diag{250, 375}"}
-  K_d_heading: {value: 60.0, source: assumed, why: "paper 2's object does not turn; K_d / M_S on the heading (about 15 kg m^2 with the arms) near the first axis's 250 N s/m over its 65 kg"}
+  K_d_heading: {value: 60.0, source: assumed, why: "paper 2's object does not turn; at the start M_S = diag(13.1 kg, 13.1 kg, 3.33 kg m^2) (measured), so 60 N m s/rad gives the heading K_d / M_S = 18 1/s, as the first axis's 250 / 13.1 = 19 1/s"}
   robust_sigma: {value: 100.0, source: assumed, why: "paper 2 gives no sigma_s; measured: with 10 N m/s the robust gain h^2 / (4 sigma), about 1700 N s/m, drives the sampled heading loop unstable within 0.3 s at the 5 ms step; 100 gives about 170 and keeps the object error near 1e-5 m"}
   adaptation:
     mass:

@@ -8,3 +8,5 @@ description: >-
   asked: watch the forces at the grasps from the first step.
 changes:
   distribution.mode: naive
+  # no comparison: the blow-up runs its own course in each engine within a few steps, and pymunk's reaches 1e10 m
+  simulation.compare_engine: none

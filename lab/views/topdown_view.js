@@ -93,7 +93,8 @@ export function specBounds(spec) {
   };
   const half = spec.beam ? 0.5 * spec.beam.length : 0;
   for (const p of spec.beam ? spec.beam.pose : []) add(p[0], p[1], half);
-  for (const g of spec.ghosts || []) for (const p of g.pose) add(p[0], p[1], half);
+  // ghosts (another engine's run of the same world) are drawn but do not set the view: a comparison that diverged
+  // would otherwise shrink it to nothing (a blown-up run's 1e10 m took the scale to 1e-8 px/m and crashed the renderer)
   for (const r of spec.robots || []) {
     const pad = 0.5 * Math.hypot(r.base_length, r.track_width + r.track_belt_width);
     for (const p of r.pose) add(p[0], p[1], pad);
@@ -638,8 +639,10 @@ export class TopdownView {
       if (trail.spec.dash) ctx.setLineDash([]);
     }
     // ghosts: outlined beams
+    const reach = 10 * Math.max(this.bounds ? this.bounds[2] - this.bounds[0] : 0, this.bounds ? this.bounds[3] - this.bounds[1] : 0, 1);
     for (const g of spec.ghosts || []) {
       const p = g.pose[k];
+      if (this.bounds && !(Math.abs(p[0] - this.bounds[0]) < reach && Math.abs(p[1] - this.bounds[1]) < reach)) continue;  // far off the view: not drawn
       ctx.strokeStyle = g.color;
       ctx.lineWidth = 1.5 * px;
       ctx.setLineDash([4 * px, 3 * px]);

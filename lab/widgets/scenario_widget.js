@@ -155,6 +155,10 @@ export class ScenarioWidget {
     this.setStatus(this.shownStatus);
     const notes = (payload.notes || []).map((note) => `${note[0].toUpperCase()}${note.slice(1)}.`);
     if (payload.status.reason && !payload.status.diverged) notes.unshift(payload.status.reason);
+    // a baked run that stops early is the lesson (the team chapter's naive split, its pure consensus): say so
+    if (payload.status.diverged && origin === "baked") {
+      notes.unshift(`This run stopped at t = ${payload.status.diverged_at.toFixed(2)} s: ${payload.status.reason}; its plots end there.`);
+    }
     this.setNotice(notes.join(" "));
     this.root.dataset.origin = origin;
   }

@@ -284,7 +284,8 @@ def _run(name, overrides=None):
 
 def test_claim_the_object_follows_its_path_within_a_stated_bound():
     """Paper 2 (its Fig. 7) shows the object error within about 1e-3 m.  The lab's default run: largest position
-    error 1.25e-5 m, heading 3.0e-5 rad (measured); the band: 5e-5 m and 1e-4 rad.  Paper 2's claim holds with
+    error 8.9e-6 m, heading 1.8e-9 rad (measured; the payload translates, as paper 2's); the band: 5e-5 m and
+    1e-4 rad.  Paper 2's claim holds with
     room: the lab's model of the robots is exact, its printed law is not."""
     trace = _run("team_transport.yaml")
     assert not trace.status["diverged"], trace.status
@@ -311,7 +312,7 @@ def test_claim_a_skewed_q_shifts_the_load_in_the_ratio_the_weights_predict():
     """Robot 2 weighted 3 on a straight carry (scenarios/team_transport_skewed.yaml): the robots' RMS forces along
     the path stand in the ratio the weighted pseudo-inverse gives a pure force along x at the start geometry
     (0.788 : 1 : 0.333; measured within 4e-5), robot 2 carrying least; and the payload's path is the same straight
-    carry's with Q = I (measured: 2e-9 m apart)."""
+    carry's with Q = I (measured: 9e-12 m apart)."""
     skewed = _run("team_transport_skewed.yaml")
     even = _run("team_transport_skewed.yaml", {"distribution.weights": [1.0, 1.0, 1.0]})
     points = skewed.details["grasp_points"]
@@ -325,7 +326,7 @@ def test_claim_a_skewed_q_shifts_the_load_in_the_ratio_the_weights_predict():
 def test_claim_a_squeeze_changes_the_internal_force_and_not_the_objects_path():
     """f_d = 20 N (scenarios/team_transport_squeeze.yaml): the commanded internal force's RMS is 20 N per robot
     (34.64 N over three, measured), the forces at the grasps carry it (34.63 N measured), and the payload's path is
-    the default's to 1e-7 m (measured: 1.1e-8 m; the lab engine's exact model, so only round-off and its Baumgarte
+    the default's to 1e-7 m (measured: 2.5e-9 m; the lab engine's exact model, so only round-off and its Baumgarte
     terms part them)."""
     squeeze = _run("team_transport_squeeze.yaml")
     default = _run("team_transport.yaml")
@@ -359,7 +360,7 @@ def test_claim_the_naive_distribution_is_the_wrong_gain_not_an_internal_force():
 
 def test_claim_pure_consensus_agrees_on_the_start_velocity_and_the_pinned_variant_on_the_reference():
     """The bases on delayed consensus (paper 2 eq. 61, its ring, T_d = 0.2 s; scenarios/team_transport_consensus.yaml):
-    over the first 10 s they agree (disagreement below 5e-3 m/s, measured 1.3e-3) on the velocity they started with,
+    over the first 10 s they agree (disagreement below 5e-3 m/s, measured 7.5e-4) on the velocity they started with,
     zero, not the payload's 0.1 m/s, so the arms stretch until one is singular (measured at 12.4 s: the run stops,
     diverged; near it the disagreement grows to 0.06 m/s).  Pinned to the reference through robot 0
     (team_transport_pinned.yaml), the bases move at the payload's speed (0.097 m/s at the end, measured) and the run
@@ -396,3 +397,20 @@ def test_the_team_runs_alike_in_both_engines():
         assert trace.details["compare"]["engine"] == "pymunk" and trace.details["compare"]["reason"] is None
         assert trace.metrics["compare_payload_max"] < 3.0 * path, (name, trace.metrics["compare_payload_max"])
         assert trace.metrics["compare_force_max"] < 3.0 * force, (name, trace.metrics["compare_force_max"])
+
+
+def test_a_short_or_diverging_team_run_gives_a_clean_payload():
+    """A run shorter than the consensus measure's settling time leaves that measure undefined (None, not NaN), and the
+    naive split's blow-up, compared in pymunk too, is reported as the run's outcome: the page's worker sends the
+    payload as strict JSON (no NaN), so a NaN here would fail the page's re-run instead of reporting it."""
+    import json
+
+    from mmlab.worker import widget_payload
+    pymunk_world_class()
+    short = widget_payload(claim_runs().scenario("team_transport.yaml", {"simulation.duration": 1.0,
+                                                                         "simulation.compare_engine": "none"}))
+    assert short["metrics"]["velocity_disagreement_max"] is None
+    json.dumps(short, allow_nan=False)
+    naive = widget_payload(claim_runs().scenario("team_transport_naive.yaml", {"simulation.compare_engine": "pymunk"}))
+    assert naive["status"]["diverged"] and "singular" in naive["status"]["reason"]
+    json.dumps(naive, allow_nan=False)

@@ -100,10 +100,11 @@ test("the pair's closed chain in the bundled Pyodide gives CPython's metrics to 
 });
 
 // The team of three and its payload (the lab engine, pin grasps, the object-level law, the distribution, the bases'
-// tracking in the null space): a well-damped loop, so 1e-6 as the pair's.
+// tracking in the null space): a well-damped loop, so 1e-6 as the pair's; the step and horizon given, so the page's
+// live settings leave them alone.
 test("the team's run in the bundled Pyodide gives CPython's metrics to 1e-6 (team_transport.yaml)", async () => {
   const file = "team_transport.yaml";
-  const overrides = { "simulation.compare_engine": "none", "simulation.duration": 3 };
+  const overrides = { "simulation.compare_engine": "none", "simulation.dt": 0.005, "simulation.duration": 3 };
   const response = await page.evaluate(async ({ scenario, source, overrides }) => {
     window.mmlabRuntime.runTimeLimitMs = 120000;
     return (await window.mmlabRuntime.run({ scenario, source, controls: [], overrides })).response;

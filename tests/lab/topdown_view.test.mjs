@@ -67,6 +67,11 @@ test("fit frames the whole run with equal scales, and specBounds holds everythin
   assert.ok(v.oy - v.scale * 1 < v.oy);
 });
 
+test("a ghost (the other engine's run) does not set the view: a diverged comparison far away leaves the bounds alone", () => {
+  const far = { ...SPEC, ghosts: [{ name: "pymunk's beam", color: "#555555", pose: SPEC.beam.pose.map(() => [1.2e10, -3e9, 0.1]) }] };
+  assert.deepEqual(specBounds(far), specBounds({ ...SPEC, ghosts: [] }));
+});
+
 test("the arrow scale bar is 0.1 m when that is readable, and says how many newtons it stands for", () => {
   assert.deepEqual(scaleBar(0.25, "N", 500), { metres: 0.1, px: 50, text: "0.1 m = 0.400 N" });
   const small = scaleBar(0.25, "N", 100);

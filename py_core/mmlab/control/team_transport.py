@@ -310,7 +310,7 @@ class ReferenceFilter(object):
     The filter smooths a raw reference into one with the velocity and acceleration the object law needs (paper 2:
     x_od = H_r[k_m Phi_o(x_m(t - T))]).  Why a first-order hold: a staircase input (held over each step) makes a
     filter as fast as the step ring within it, and its acceleration sampled at the steps' ends is biased (measured
-    on the default team run: about 0.5 m/s^2 along the path at tau_r = dt = 5 ms, 30 N of feed-forward error); with
+    on the default path's 0.1 m/s ramp at tau_r = dt = 5 ms: -6.77 m/s^2, tests/core/test_chapter_11.py); with
     the input a ramp within the step, a ramp in gives a ramp out, lagging by 2 tau_r with zero acceleration.
     Exact: with e = z - u, ``e'' + 2 e'/tau + e/tau^2 = -2 u'/tau``, whose solution from (e0, e0') is closed-form.
 

@@ -536,7 +536,11 @@ class PymunkPairWorld(object):
         ga = rob.ground.angle
         nx, ny = -math.sin(ga), math.cos(ga)
         # the base, moments about joint 1 (its mass centre): only the ground's impulse at the axle is left
-        s = lb0 / _cross(x0 - j1x, y0 - j1y, nx, ny)
+        # the lever of the ground's impulse about joint 1, -d cos(theta - ground angle): the ground is placed on the
+        # heading every substep, so it vanishes only when a blown-up state turns the base by 90 degrees within one
+        # substep; the reading is then undefined, and a NaN (not a ZeroDivisionError) lets the run stop as diverged
+        lever = _cross(x0 - j1x, y0 - j1y, nx, ny)
+        s = lb0 / lever if lever != 0.0 else float("nan")
         jx, jy = s * nx - pbx, s * ny - pby        # impulse on link a from the base (at joint 1)
         jex, jey = jx - pax, jy - pay              # impulse on link b from link a (at the elbow)
         fx, fy = pcx - jex, pcy - jey              # impulse on link b from the beam (at the end effector)

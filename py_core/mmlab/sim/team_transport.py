@@ -235,7 +235,8 @@ def simulate(values, engine, progress=None, share=(0.0, 1.0)):
     every = max(1, steps // PROGRESS_CALLS)
     for k in range(steps + 1):
         t = k * dt
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(nu)) and np.all(np.isfinite(q_o))):
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(nu)) and np.all(np.isfinite(q_o))
+                and np.all(np.isfinite(v_o)) and np.all(np.isfinite(grasp_forces))):
             reason, stop = "the state became non-finite at t = {:.3f} s".format(t), t
             break
         bent = np.abs(np.sin(q[:, 4]))
@@ -336,7 +337,14 @@ def team_metrics(s, status, engine, values):
         "grasp_residual_max": float(np.max(s["grasp_residual"])),
         "mass_estimate_end": float(s["estimate"][-1, 0]),
     }
-    return metrics
+    return _defined(metrics)
+
+
+def _defined(metrics):
+    """A measure a run does not define (consensus before the settling time, a correlation of constant forces) or one
+    that overflowed in a diverged run becomes None (null on the page, "not defined"), never NaN or infinity."""
+    return {key: (None if isinstance(value, float) and not math.isfinite(value) else value)
+            for key, value in metrics.items()}
 
 
 def _series(rec):
@@ -423,7 +431,7 @@ def run(scenario, progress=None, fast=True):
                                                                - recorded["grasp_forces"][1:n])))
     if progress is not None:
         progress(1.0)
-    return Trace("team_transport", _series(recorded), metrics, status, _columns(recorded["q"].shape[1]),
+    return Trace("team_transport", _series(recorded), _defined(metrics), status, _columns(recorded["q"].shape[1]),
                  params=params, warnings=warnings, details=details)
 
 
@@ -606,7 +614,7 @@ def simulate_fast(values, engine, progress=None, share=(0.0, 1.0)):
     space, torques = _kernel.operational_space_floats, _kernel.operational_space_torques_floats
     for k in range(steps + 1):
         t = k * dt
-        if not isfinite(sum(q) + sum(nu) + sum(q_o)):
+        if not isfinite(sum(q) + sum(nu) + sum(q_o) + sum(v_o) + sum(grasp_forces)):
             reason, stop = "the state became non-finite at t = {:.3f} s".format(t), t
             break
         bent = [abs(sin(q[5 * i + 4])) for i in range(n)]
