@@ -59,7 +59,7 @@ const SCRIPTS = [
   ["lab/build/build.mjs", "build failed: ", "--out DIR, --runtime auto|cdn|bundled, --python PATH"],
   ["lab/build/serve.mjs", "serve: ", "--dir DIR, --host HOST, --port PORT"],
   ["scripts/start.mjs", "npm start failed: ", "--port N, --host HOST, --runtime auto|cdn|bundled"],
-  ["scripts/test.mjs", "npm test: ", "--only core|e2e"],
+  ["scripts/test.mjs", "npm test: ", "--only core|e2e, --serial"],
   ["scripts/setup.mjs", "setup failed: ", "--browser, --sandbox"],
   ["bench/page_timing.mjs", "page_timing: ", "--runs N"],
   ["bench/exercise_timing.mjs", "exercise_timing: ", "--runs N, --repeats N, --only NAME"],
