@@ -79,10 +79,10 @@ DISTRIBUTIONS = ("weighted", "naive")
 # --- the grasp map and the distribution ---------------------------------------------------------------------------
 
 def grasp_offsets(phi_o, points):
-    """The grasp points' offsets from the payload centre in world axes, ``r_k = R(phi_o) (a_k, b_k)``: (N, 2) [m]."""
+    """The grasp points' offsets from the payload centre in world axes, ``r_k = R(phi_o) (a_k, b_k)``: (N, 2) [m]
+    (:func:`mmlab.model.planar_manipulator.object_point` of a payload centred at the origin)."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
-    c, s = math.cos(phi_o), math.sin(phi_o)
-    return np.stack((c * points[:, 0] - s * points[:, 1], s * points[:, 0] + c * points[:, 1]), axis=-1)
+    return planar.object_point([0.0, 0.0, float(phi_o)], points)
 
 
 def grasp_map(phi_o, points):

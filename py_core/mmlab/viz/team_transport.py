@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..model.planar_manipulator import object_point
 from .meshcat import scene_to_meshcat
 from .scene import planar_pair_scene
 from .topdown import BEAM_COLOR, robot_color, topdown_view
@@ -65,7 +66,7 @@ def payload(scenario, trace):
         color = robot_color(k)
         q = s["q_{}".format(k)]
         robots.append({"name": "robot {}".format(k), "color": color, "q": q, "params": params})
-        grasp = s["payload"][:, :2] + _grasp_world(s["payload"][:, 2], d["grasp_points"][k])
+        grasp = object_point(s["payload"], d["grasp_points"][k])  # the pin on the plate, over time
         internal = s["internal_command_{}".format(k)]
         arrows.append({"name": "robot {}".format(k), "color": color, "unit": "N", "at": grasp,
                        "vector": s["force_{}".format(k)] - internal, "moment": None, "scale": None,
@@ -146,10 +147,3 @@ def payload(scenario, trace):
     return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
             "meshcat": scene_to_meshcat(scene), "views": views,
             "default_views": ["topdown", "metrics", "forces", "internal"]}
-
-
-def _grasp_world(phi, point):
-    """The grasp point's offset from the payload centre in world axes over time (N, 2) (a drawing position: the
-    payload's own rotation of a fixed point, no physics)."""
-    c, s = np.cos(phi), np.sin(phi)
-    return np.stack((c * point[0] - s * point[1], s * point[0] + c * point[1]), axis=-1)
