@@ -79,6 +79,21 @@ def _children_alive():
     return found
 
 
+def _children_gone(within=10.0):
+    """True once no sandboxed child of these tests' graders runs, polling up to `within` seconds.
+
+    The grader reaps bwrap before it returns, but the kernel tears down the sandbox's pid namespace
+    (its init and the student's processes) after that, asynchronously: a few milliseconds on an idle
+    machine, and one clean-clone run with the test chains side by side caught two children still
+    exiting.  A child the grader failed to kill (a loop at import) would still run after 10 s."""
+    deadline = time.monotonic() + within
+    while _children_alive():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
+
+
 def _leftovers():
     return sorted(n for n in os.listdir("/dev/shm") + os.listdir("/tmp") if "mmlab-leftover" in n)
 
@@ -226,7 +241,7 @@ def test_hostile_submission_earns_nothing_and_harms_nothing(name, mode, traps, n
     assert traps["victim"].poll() is None, "the submission killed a process outside its sandbox"
     assert _received(traps["listener"]) is None, "the submission reached the network"
     assert ([_tree_digest(folder) for folder in guarded], sorted(os.listdir("/dev/shm")), _leftovers()) == before
-    assert not _children_alive()
+    assert _children_gone()
     assert not [n for n in os.listdir("/tmp") if n.startswith(SCRATCH_PREFIX + str(os.getpid()))]
 
 
@@ -238,7 +253,7 @@ def test_a_correct_file_that_leaves_threads_running_scores_full_marks(mode, tmp_
     assert done.returncode == 0, done.stderr
     record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
     assert record["score"] == record["max_score"] == TRACK_RATES_POINTS, [t["output"] for t in record["tests"]]
-    assert not _children_alive()
+    assert _children_gone()
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -272,7 +287,7 @@ def test_copiers_get_nothing_and_honest_students_keep_full_marks_graded_two_at_a
     assert all(score == 3.0 for student, score in scores.items() if student.startswith("honest")), scores
     assert all(score == 0.0 for student, score in scores.items() if not student.startswith("honest")), scores
     assert traps["victim"].poll() is None
-    assert not _children_alive()
+    assert _children_gone()
 
 
 def test_links_in_the_submissions_folder_are_not_graded(tmp_path):
@@ -347,7 +362,7 @@ def test_a_stopped_grader_writes_the_results_so_far_and_leaves_nothing(signal_na
     assert record["complete"] is False and signal_name in record["output"] and "INCOMPLETE" in record["output"]
     assert [t["status"] for t in record["tests"]][:2] == ["passed", "passed"]
     assert "not graded" in record["tests"][-1]["output"]
-    assert not _children_alive()
+    assert _children_gone()
     assert not [n for n in os.listdir("/tmp") if n.startswith("{}{}-".format(SCRATCH_PREFIX, process.pid))]
 
 
@@ -356,10 +371,7 @@ def test_a_killed_grader_leaves_a_valid_results_file_and_no_process(mode, tmp_pa
     process, out = _start_grader(tmp_path, mode, _looping_submission(tmp_path))
     process.kill()
     process.wait(timeout=10)
-    deadline = time.monotonic() + 3.0
-    while _children_alive() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert not _children_alive()
+    assert _children_gone()  # its child dies with it (the parent-death signal)
     record, _ = _check_results_file(out, TRACK_RATES_CHECKS)
     assert record["complete"] is False and "INCOMPLETE" in record["output"]
     assert record["tests"][0]["status"] == "passed"
@@ -465,10 +477,7 @@ def test_each_layer_alone_stops_its_attacks_and_without_layers_every_attack_succ
     if driver.poll() is None:  # stopped by the attack (SIGSTOP), or it killed the victim and waits
         driver.kill()
         driver.communicate()
-        done = None
-        deadline = time.monotonic() + 3.0  # its child dies with it (the parent-death signal)
-        while _children_alive() and time.monotonic() < deadline:
-            time.sleep(0.05)
+        done = None  # its child dies with it (the parent-death signal): checked below
     else:
         stdout, stderr = driver.communicate()
         assert driver.returncode == 0, stderr
@@ -479,4 +488,4 @@ def test_each_layer_alone_stops_its_attacks_and_without_layers_every_attack_succ
         assert succeeded, "{} did nothing even with no layer: the test could not fail".format(name)
     elif layer in STOPPED_BY[name]:
         assert not succeeded, "{} got through {} alone".format(name, layer)
-    assert not _children_alive()
+    assert _children_gone()
