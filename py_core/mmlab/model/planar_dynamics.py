@@ -53,6 +53,18 @@ rigid (:class:`mmlab.model.planar_manipulator.Grasp`, 3 constraint rows) or a pi
 (:class:`mmlab.model.planar_manipulator.PinGrasp`, 2 rows: x, y); a pin's multiplier is ``[f_x, f_y]``, the
 object's force on the end effector, and its row of the (n, 3) ``wrenches`` carries the moment exactly 0.
 
+**The environment** (lab issue 14, the teleoperation wing; sources.html#teleoperation): the payload may touch a
+visco-elastic contact, one per world axis, described by an :class:`Environment` (rest point p_0, damping B,
+stiffness K, bias C, 2-vectors).  The force the payload exerts on it is (:func:`environment_force`, paper 2 eq. 3)
+
+    F_e = B o v + K o (p - p_0) + C        [N], world axes (o: entry by entry)
+
+with p the payload's centre and v its velocity; the environment pushes back with -F_e at the centre (no moment),
+a generalized force [-F_e, 0] on the payload's coordinates q_o = [x_o, y_o, phi_o]:
+``Mbar w_dot + hbar = Ebar tau + G^T lambda + [0, ..., 0, -F_e, 0]`` (:func:`chain_accelerations`'
+``environment``).  B and K carry no sign restriction: a negative damping is an active environment, which feeds
+energy in.
+
 Units SI.  Functions of one robot accept leading batch dimensions; the chain's take one configuration.
 """
 from __future__ import annotations
@@ -96,6 +108,11 @@ BaumgarteGains.__doc__ = """Baumgarte's stabilisation of the grasp constraint: i
 # O(h^2) residual of RK4's intermediate stages, which lie on straight lines off the constraint manifold).
 # The terms' share of the wrenches is of order M omega_b^2 c, below 1e-6 N.
 DEFAULT_GAINS = BaumgarteGains(5.0, 1.0)
+Environment = namedtuple("Environment", "origin damping stiffness offset")
+Environment.__doc__ = """The payload's visco-elastic environment, per world axis (x, y): its rest point ``origin``
+p_0 [m], ``damping`` B [N s/m], ``stiffness`` K [N/m] and bias ``offset`` C [N], each a pair of floats
+(:func:`environment_force`; :func:`mmlab.sim.pymunk_world.payload_environment` builds one from a world's
+``"environment"`` key)."""
 
 
 def _field(source, name):
@@ -352,16 +369,38 @@ def chain_constraint_jacobian(z, grasps, model):
     return planar.closed_chain_jacobian(z, grasps, model) @ chain_velocity_map(z, n)
 
 
-def chain_accelerations(z, w, tau, grasps, model, beam, gains=DEFAULT_GAINS):
+def environment_force(position, velocity, environment):
+    """F_e = B o v + K o (p - p_0) + C [N] (..., 2): the force the payload exerts on its :class:`Environment` (what
+    a force sensor at the contact reads; the environment's force on the payload is -F_e), from the payload's centre
+    ``position`` p (..., 2 or more: [x_o, y_o, ...] [m], only x and y read) and its ``velocity`` v (..., 2 or more
+    [m/s]).  Zeros for ``environment`` None.
+
+        >>> env = Environment(origin=(0.0, 0.0), damping=(50.0, 30.0), stiffness=(50.0, 10.0), offset=(0.0, 1.0))
+        >>> environment_force([0.1, 0.0, 0.3], [0.2, -0.1, 0.0], env).tolist()
+        [15.0, -2.0]
+    """
+    p = np.asarray(position, dtype=float)[..., :2]
+    v = np.asarray(velocity, dtype=float)[..., :2]
+    if environment is None:
+        return np.zeros(np.broadcast(p, v).shape)
+    origin, damping, stiffness, offset = (np.asarray(f, dtype=float) for f in environment)
+    return damping * v + stiffness * (p - origin) + offset
+
+
+def chain_accelerations(z, w, tau, grasps, model, beam, gains=DEFAULT_GAINS, environment=None):
     """The closed chain's accelerations and grasp wrenches at one state: :class:`ChainAccelerations`.
 
     z (5 n + 3) and w (4 n + 3) the state, ``tau`` (n, 4) [N m] each robot's [tau_R, tau_L, tau_1, tau_2],
     ``grasps`` (a :class:`mmlab.model.planar_manipulator.Grasp` or ``PinGrasp`` per robot, mixed as wanted),
     ``model`` a :class:`PlanarMassModel` (all robots alike), ``beam`` a :class:`BeamMass` (the object's mass and
-    inertia), ``gains`` Baumgarte's (:data:`DEFAULT_GAINS`; ``BaumgarteGains(0, 0)`` for none).  Solves the KKT
-    system (m constraint rows: 3 per rigid grasp, 2 per pin)
+    inertia), ``gains`` Baumgarte's (:data:`DEFAULT_GAINS`; ``BaumgarteGains(0, 0)`` for none), ``environment`` the
+    payload's :class:`Environment` (None: none).  Solves the KKT system (m constraint rows: 3 per rigid grasp, 2 per
+    pin)
 
-        [[Mbar, -G^T], [G, 0]] [w_dot, lambda] = [Ebar tau - hbar, -Gdot w - 2 zeta omega G w - omega^2 c].
+        [[Mbar, -G^T], [G, 0]] [w_dot, lambda] = [Ebar tau - hbar + Q_e, -Gdot w - 2 zeta omega G w - omega^2 c],
+
+    Q_e zero but in the payload's x and y rows, where it is the environment's force -F_e (:func:`environment_force`
+    at this state).
 
     The grasp point's own velocity-product acceleration, ``-dphi_o^2 r_k`` with r_k the object centre to the
     grasp point (:func:`mmlab.model.planar_manipulator.grasp_offset`), enters Gdot w negated: ``+dphi_o^2 r_k``
@@ -410,6 +449,8 @@ def chain_accelerations(z, w, tau, grasps, model, beam, gains=DEFAULT_GAINS):
             gdot_w[offsets[k]] += s_k * dphi_o * dphi_o * math.cos(phi_o)
             gdot_w[offsets[k] + 1] += s_k * dphi_o * dphi_o * math.sin(phi_o)
     kkt[4 * n:size, 4 * n:size] = np.diag([beam.mass, beam.mass, beam.inertia])
+    if environment is not None:
+        rhs[4 * n:4 * n + 2] = -environment_force(q_o, v_o, environment)
     kkt[:size, size:] = -g.T
     kkt[size:, :size] = g
     g_w = g @ w

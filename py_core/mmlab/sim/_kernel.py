@@ -36,6 +36,7 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 
+from ..model.planar_dynamics import Environment
 from ..model.planar_manipulator import PinGrasp
 
 # --- the reduced model (eq. 5.53) at one state: twin of mmlab.model.dynamics.reduced / forward
@@ -496,19 +497,23 @@ def rk4_step_floats(rate, t, state, dt, control):
 
 ChainConstants = namedtuple("ChainConstants", [
     "n", "arm_offset", "l_a", "l_b", "mass", "sa", "sb", "saa", "sbb", "sab", "i_base", "i_arm", "i_b",
-    "inv_r", "half_w_r", "beam_mass", "beam_inertia", "s", "angle", "damping", "stiffness", "pin", "point_b"])
+    "inv_r", "half_w_r", "beam_mass", "beam_inertia", "s", "angle", "damping", "stiffness", "pin", "point_b",
+    "environment"])
 ChainConstants.__doc__ = """What :func:`chain_derivatives_floats` needs, bound once (:func:`chain_constants`): the
 number of robots, d, l_a, l_b [m], the mass moments Mt [kg], Sa, Sb [kg m], Saa, Sbb, Sab [kg m^2] (the section's
 comment), the yaw inertias [kg m^2] turning with theta alone (I_base), with theta + q1 (I_waist + I_a) and with
 phi_e (I_b), Ebar's 1/r and W/(2 r) [1/m], the object's mass [kg] and inertia [kg m^2], per robot the grasp point's
 first coordinate in the object's frame ``s`` [m] (a rigid grasp's s, a pin's a) and the rigid grasp's ``angle``
 [rad] (0 for a pin), Baumgarte's 2 zeta omega_b [1/s] and omega_b^2 [1/s^2], and per robot whether its grasp is a
-pin (``pin``) and the point's second coordinate ``point_b`` [m] (a pin's b, 0 for a rigid grasp)."""
+pin (``pin``) and the point's second coordinate ``point_b`` [m] (a pin's b, 0 for a rigid grasp), and the payload's
+``environment``, a :class:`mmlab.model.planar_dynamics.Environment` of floats or None (:func:`environment_force_floats`;
+``damping`` and ``stiffness`` here are Baumgarte's, not the environment's)."""
 
 
-def chain_constants(model, beam, grasps, gains):
+def chain_constants(model, beam, grasps, gains, environment=None):
     """:class:`ChainConstants` of a :class:`mmlab.model.planar_dynamics.PlanarMassModel` (all robots alike), a
-    ``BeamMass``, the grasps (a ``Grasp`` (s, angle) or a ``PinGrasp`` (a, b) per robot) and ``BaumgarteGains``."""
+    ``BeamMass``, the grasps (a ``Grasp`` (s, angle) or a ``PinGrasp`` (a, b) per robot), ``BaumgarteGains`` and the
+    payload's ``environment`` (an ``Environment`` or None: none)."""
     m_a, m_b, l_a, l_b = model.m_a, model.m_b, model.l_a, model.l_b
     # (mass, rho_a, rho_b) of the bodies: base and waist at the arm base, link a's middle, link b's middle
     bodies = ((model.m_base + model.m_waist, 0.0, 0.0), (m_a, 0.5 * l_a, 0.0), (m_b, l_a, 0.5 * l_b))
@@ -522,7 +527,33 @@ def chain_constants(model, beam, grasps, gains):
         beam.mass, beam.inertia, tuple(float(g[0]) for g in grasps),
         tuple(0.0 if p else float(g[1]) for g, p in zip(grasps, pin)),
         2.0 * gains.zeta * gains.omega, gains.omega * gains.omega, pin,
-        tuple(float(g[1]) if p else 0.0 for g, p in zip(grasps, pin)))
+        tuple(float(g[1]) if p else 0.0 for g, p in zip(grasps, pin)), _environment_floats(environment))
+
+
+def _environment_floats(environment):
+    """An ``Environment`` with every field a pair of floats (None stays None)."""
+    if environment is None:
+        return None
+    return Environment(*(tuple(float(v) for v in field) for field in environment))
+
+
+def environment_force_floats(payload_pose, payload_velocity, environment):
+    """F_e = B o v + K o (p - p_0) + C (a pair) [N]: the force the payload exerts on its ``environment`` (an
+    :class:`mmlab.model.planar_dynamics.Environment`; None: (0.0, 0.0)), world axes, from its ``payload_pose``
+    [x_o, y_o, ...] [m] and ``payload_velocity`` [vx, vy, ...] [m/s] (only x and y read): what a force sensor at the
+    contact reads.  The environment's force on the payload is its negative.  Twin of
+    :func:`mmlab.model.planar_dynamics.environment_force`.
+
+        >>> from mmlab.model.planar_dynamics import Environment
+        >>> env = Environment((0.0, 0.0), (50.0, 30.0), (50.0, 10.0), (0.0, 1.0))
+        >>> environment_force_floats((0.1, 0.0, 0.3), (0.2, -0.1, 0.0), env)
+        (15.0, -2.0)
+    """
+    if environment is None:
+        return 0.0, 0.0
+    (x0, y0), (b1, b2), (k1, k2), (c1, c2) = environment
+    return (b1 * payload_velocity[0] + k1 * (payload_pose[0] - x0) + c1,
+            b2 * payload_velocity[1] + k2 * (payload_pose[1] - y0) + c2)
 
 
 def _robot_mass_floats(cq1, sq1, cq2, c12, s12, c):
@@ -551,7 +582,7 @@ def chain_derivatives_floats(s, tau, c):
     :func:`mmlab.model.planar_manipulator.rows_per_robot`).
     """
     (n, d, l_a, l_b, mt, sa, sb, saa, sbb, sab, i_base, i_arm, i_b, inv_r, half_w_r, beam_mass, beam_inertia,
-     grasp_s, grasp_angle, damping, stiffness, grasp_pin, grasp_b) = c
+     grasp_s, grasp_angle, damping, stiffness, grasp_pin, grasp_b, environment) = c
     cos, sin, sqrt = math.cos, math.sin, math.sqrt
     pi, two_pi = math.pi, 2.0 * math.pi
     sbb_b = sbb + i_b
@@ -715,7 +746,11 @@ def chain_derivatives_floats(s, tau, c):
             g2 -= t2 + px * t0 + py * t1
         robots.append((pin, l10, l21, l30, l31, l32, i0, i1, i2, i3, u0, u1, u2, u3, x0, x1, x2, x3, y0, y1, y2, y3,
                        p1, p2, p3, q00, q01, q02, q11, q12, q22, t0, t1, t2, px, py))
-    # the object's acceleration a_o: (Mo + sum P^T Q P) a_o = -sum P^T t, by Cholesky
+    if environment is not None:  # the environment's force -F_e on the object's centre (its x and y rows)
+        (ex0, ey0), (eb1, eb2), (ek1, ek2), (ec1, ec2) = environment
+        g0 -= eb1 * vxo + ek1 * (xo - ex0) + ec1
+        g1 -= eb2 * vyo + ek2 * (yo - ey0) + ec2
+    # the object's acceleration a_o: (Mo + sum P^T Q P) a_o = -sum P^T t (+ the environment's force), by Cholesky
     l00 = sqrt(b00)
     l10, l20 = b01 / l00, b02 / l00
     l11 = sqrt(b11 - l10 * l10)

@@ -35,6 +35,13 @@ residual, energy and wrist wrenches from its twins too; with ``fast=False`` the 
 and :func:`mmlab.model.planar_dynamics.chain_accelerations` at every stage.  tests/core/test_kernel.py
 holds the two equal (accelerations and multipliers to 1e-10, a 2 s run to 1e-9); bench/pair_lab_engine.py
 times both.
+
+The payload's environment (lab issue 14, the config's optional ``"environment"``,
+:func:`mmlab.sim.pymunk_world.payload_environment`) is part of the dynamics on both paths: its force -F_e on the
+payload's centre enters the KKT system at every one of the four stages (:func:`mmlab.model.planar_dynamics.
+chain_accelerations`' ``environment``; in the float twin, bound in :class:`mmlab.sim._kernel.ChainConstants`, so a
+caller stepping the kernel directly gets it too).  ``state()["environment_force"]`` is F_e at the state, the force
+the payload exerts on the environment (tests/core/test_environment_engines.py).
 """
 from __future__ import annotations
 
@@ -46,7 +53,8 @@ import numpy as np
 from ..model import planar_dynamics as dyn
 from ..model import planar_manipulator as planar
 from . import _kernel
-from .pymunk_world import check_config, default_config, robot_grasp, start_coordinates, step_torques
+from .pymunk_world import (check_config, default_config, payload_environment, robot_grasp, start_coordinates,
+                           step_torques)
 
 N_TAU = dyn.N_TAU
 _RK4_WEIGHTS = (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)
@@ -67,6 +75,7 @@ class LabPairWorld(object):
         check_config(cfg)
         self.model = dyn.mass_model(cfg)
         self.beam = dyn.beam_mass(cfg)
+        self.environment = payload_environment(cfg)
         self.gains = gains
         self.dt = float(cfg["dt"])
         self.time = 0.0
@@ -88,7 +97,8 @@ class LabPairWorld(object):
     def _chain(self):
         """The fast path's :class:`mmlab.sim._kernel.ChainConstants`, bound again if ``gains`` was replaced."""
         if self._constants is None or self._bound_gains is not self.gains:
-            self._constants = _kernel.chain_constants(self.model, self.beam, self.grasps, self.gains)
+            self._constants = _kernel.chain_constants(self.model, self.beam, self.grasps, self.gains,
+                                                      self.environment)
             self._bound_gains = self.gains
         return self._constants
 
@@ -107,23 +117,26 @@ class LabPairWorld(object):
     def state(self):
         """``q`` (n, 5), ``nu`` (n, 4), ``beam`` [x_o, y_o, phi_o], ``beam_velocity`` [vx, vy, omega], ``slip``
         (n,) (zero by construction: qdot = S nu), ``grasp_residual`` (n, 3) (a pin's angle entry 0), ``energy``
-        [J]."""
+        [J] (the chain's kinetic energy), ``environment_force`` F_e (2,) [N] (the force the payload exerts on its
+        environment at this state, world axes; zeros without one)."""
         n = self.n
         if self.fast:
             s = self.z.tolist() + self.w.tolist()
             c = self._chain()
             residual = np.array(_kernel.chain_residual_floats(s, c)).reshape(n, 3)
             energy = _kernel.chain_energy_floats(s, c)
+            push = np.array(_kernel.environment_force_floats(self.z[5 * n:], self.w[4 * n:], self.environment))
         else:
             residual = planar.rows_per_robot(planar.closed_chain_residual(self.z, self.grasps, self.model),
                                              self.grasps)
             energy = dyn.chain_energy(self.z, self.w, n, self.model, self.beam)
+            push = dyn.environment_force(self.z[5 * n:], self.w[4 * n:], self.environment)
         return {"q": self.z[:5 * n].reshape(n, 5).copy(), "nu": self.w[:4 * n].reshape(n, 4).copy(),
                 "beam": self.z[5 * n:].copy(), "beam_velocity": self.w[4 * n:].copy(), "slip": np.zeros(n),
-                "grasp_residual": residual, "energy": energy}
+                "grasp_residual": residual, "energy": energy, "environment_force": push}
 
     def _rate(self, z, w, tau):
-        acc = dyn.chain_accelerations(z, w, tau, self.grasps, self.model, self.beam, self.gains)
+        acc = dyn.chain_accelerations(z, w, tau, self.grasps, self.model, self.beam, self.gains, self.environment)
         return dyn.chain_rate(z, w, self.n), acc.w_dot, acc.wrenches
 
     def step(self, tau):
@@ -172,6 +185,8 @@ class LabPairWorld(object):
         return {"q": self.z[:5 * n].reshape(n, 5).copy(), "nu": self.w[:4 * n].reshape(n, 4).copy(),
                 "beam": self.z[5 * n:].copy(), "beam_velocity": self.w[4 * n:].copy(), "slip": np.zeros(n),
                 "grasp_residual": np.array(residual).reshape(n, 3), "energy": energy,
+                "environment_force": np.array(_kernel.environment_force_floats(s[5 * n:5 * n + 3], s[9 * n + 3:],
+                                                                               self.environment)),
                 "wrench_world": np.array(wrench).reshape(n, 3),
                 "wrench_wrist": np.array(_kernel.wrist_wrenches_floats(wrench, self._phi_e(s))).reshape(n, 3),
                 "time": self.time}
@@ -180,13 +195,14 @@ class LabPairWorld(object):
         """Run for ``duration`` [s] (whole steps); ``torques`` (n, 4) held, (steps, n, 4) one row per step, or a
         callable ``torques(t, state) -> (n, 4)``.  Returns arrays with a leading axis of samples at t = 0, dt,
         ...: ``t``, ``q`` (N, n, 5), ``nu`` (N, n, 4), ``beam`` (N, 3), ``beam_velocity`` (N, 3), ``slip``
-        (N, n), ``grasp_residual`` (N, n, 3), ``energy`` (N,), ``wrench_world`` and ``wrench_wrist`` (N, n, 3),
+        (N, n), ``grasp_residual`` (N, n, 3), ``energy`` (N,), ``environment_force`` (N, 2) [N] (at each sample's
+        state), ``wrench_world`` and ``wrench_wrist`` (N, n, 3),
         NaN at index 0 (no step yet), as :meth:`mmlab.sim.pymunk_world.PymunkPairWorld.run`."""
         steps = int(round(duration / self.dt))
         if self.fast and not callable(torques):
             return self._fast_run(np.asarray(torques, dtype=float), steps)
         state = self.state()
-        keys_state = ("q", "nu", "beam", "beam_velocity", "slip", "grasp_residual", "energy")
+        keys_state = ("q", "nu", "beam", "beam_velocity", "slip", "grasp_residual", "energy", "environment_force")
         out = {key: [state[key]] for key in keys_state}
         out["wrench_world"] = [np.full((self.n, 3), np.nan)]
         out["wrench_wrist"] = [np.full((self.n, 3), np.nan)]
@@ -230,9 +246,13 @@ class LabPairWorld(object):
         self.z, self.w = np.array(s[:size]), np.array(s[size:])
         rows = np.array(rows)
         count = len(times)
+        push_of, environment = _kernel.environment_force_floats, self.environment
+        pushes = np.array([push_of(row[5 * n:size], row[size + 4 * n:], environment) for row in rows.tolist()]
+                          if environment is not None else np.zeros((count, 2)))
         return {"q": rows[:, :5 * n].reshape(count, n, 5), "nu": rows[:, size:size + 4 * n].reshape(count, n, 4),
                 "beam": rows[:, 5 * n:size], "beam_velocity": rows[:, size + 4 * n:], "slip": np.zeros((count, n)),
                 "grasp_residual": np.array(residuals).reshape(count, n, 3), "energy": np.array(energies),
+                "environment_force": pushes,
                 "wrench_world": np.array(wrenches).reshape(count, n, 3),
                 "wrench_wrist": np.array(wrists).reshape(count, n, 3), "t": np.array(times)}
 

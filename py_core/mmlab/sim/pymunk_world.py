@@ -76,6 +76,18 @@ averaged over the step (the impulses of its substeps divided by ``dt``):
   y to its left, z up: ``[F . u(phi_e), F . n(phi_e), M_z]``.
 
 This needs the joint 1 axis off the axle (``arm_offset > 0``, as in the thesis's 0.2 m).
+
+The environment (lab issue 14, optional key ``"environment"``, :func:`payload_environment`): a visco-elastic
+contact per world axis whose force on the payload is ``-F_e``, ``F_e = B o v + K o (p - p_0) + C``
+(:func:`mmlab.model.planar_dynamics.environment_force`), at the payload's centre (no moment).  It is the payload
+body's ``velocity_func``: pymunk calls it in every substep after it has moved the bodies and before it solves the
+constraints, so it reads the payload's position after this substep's position update and the velocity the last
+solve left, sets the force, and lets pymunk's own velocity update apply it.  That is exact where setting the force
+before ``space.step`` (or ``apply_force_at_world_point``) is not: the position update adds the bias velocity of
+the last solve's position correction, which pymunk does not expose, so a position predicted from outside would be
+off by it; and the spring then enters the symplectic (semi-implicit) Euler scheme pymunk uses for everything else
+(the velocity from the updated position), whose energy error stays bounded, instead of the explicit one, whose
+error grows.  Its impulse joins ``external_impulse``; ``state()["environment_force"]`` is ``F_e`` at the state.
 """
 from __future__ import annotations
 
@@ -85,12 +97,14 @@ import math
 import numpy as np
 
 from ..model import planar_manipulator as planar
-from ..model.planar_dynamics import rod_inertia
+from ..model.planar_dynamics import Environment, rod_inertia
 from ..params import planar_preset
+from . import _kernel
 
 PYMUNK_VERSION = "7.4.0"
 ROBOT_KEYS = ("s", "grasp_angle", "theta", "q1", "q", "grasped", "base_held", "point", "pin")
 PIN_KEYS = ("point", "pin", "q", "grasped")  # what a pin robot's dict may hold
+ENVIRONMENT_KEYS = ("origin", "damping", "stiffness", "offset")  # the "environment" dict's (Environment's fields)
 START_TOLERANCE = 1e-9  # m, rad: the largest grasp residual a given start "q" may have
 N_TAU, N_Q, N_NU = 4, 5, 4
 
@@ -138,9 +152,12 @@ def default_config(params=None):
     or, for a pin grasp, ``{"pin": True, "point": [a, b], "q": [x, y, theta, q1, q2]}``: the grasp point in
     the beam's (plate's) frame [m] and a full start whose end effector is on it (``grasped`` allowed, nothing
     else); stepping: ``dt`` [s] (one step = one sensor sample = one torque command), ``substeps`` per step,
-    ``iterations`` of pymunk's solver, ``groove_half_length`` [m].  ``I_a``, ``I_b`` [kg m^2] are the links'
-    yaw inertias about their middles (the links' mass centres; the preset's ``com_a``, ``com_b`` are the
-    middles and are not read).  :data:`PROVENANCE` says where each default comes from (the robot's values:
+    ``iterations`` of pymunk's solver, ``groove_half_length`` [m]; optionally ``environment``, the payload's
+    visco-elastic contact ``{"origin": [x_0, y_0] [m], "damping": [B_1, B_2] [N s/m], "stiffness": [K_1, K_2]
+    [N/m], "offset": [C_1, C_2] [N]}`` (each key optional: the origin defaults to the payload's start centre,
+    the others to [0, 0]; absent or None: no environment; :func:`payload_environment`).  ``I_a``, ``I_b``
+    [kg m^2] are the links' yaw inertias about their middles (the links' mass centres; the preset's ``com_a``,
+    ``com_b`` are the middles and are not read).  :data:`PROVENANCE` says where each default comes from (the robot's values:
     ``params.provenance``).
     """
     p = params if params is not None else planar_preset()
@@ -219,6 +236,54 @@ def check_config(config):
                              "grasp is placed by s along the beam's axis)".format(k))
         if robot.get("grasped", True) and abs(float(robot["s"])) > half:
             raise ValueError("robots[{}].s: {!r} is off the beam (|s| <= {:g} m)".format(k, robot["s"], half))
+    _check_environment(config.get("environment"))
+
+
+def _check_environment(environment):
+    """ValueError naming the bad key of a world's ``environment`` dict (None: no environment, nothing to check).
+    No sign is required of the damping or the stiffness: a negative damping is an active environment."""
+    if environment is None:
+        return
+    if not isinstance(environment, dict):
+        raise ValueError("environment: {!r} must be a dict with keys {} (or absent: no environment)".format(
+            environment, ", ".join(ENVIRONMENT_KEYS)))
+    unknown = sorted(str(key) for key in set(environment) - set(ENVIRONMENT_KEYS))
+    if unknown:
+        raise ValueError("environment: unknown key(s) {}; known: {}".format(", ".join(unknown),
+                                                                         ", ".join(ENVIRONMENT_KEYS)))
+    units = {"origin": "[x_0, y_0] [m]", "damping": "[B_1, B_2] [N s/m]", "stiffness": "[K_1, K_2] [N/m]",
+             "offset": "[C_1, C_2] [N]"}
+    for key in ENVIRONMENT_KEYS:
+        if key not in environment:
+            continue
+        value = environment[key]
+        try:
+            pair = [float(v) for v in value] if not isinstance(value, (str, bytes, dict)) else []
+        except (TypeError, ValueError):
+            pair = []
+        if len(pair) != 2 or not all(math.isfinite(v) for v in pair):
+            raise ValueError("environment.{}: {!r} must be two finite numbers {} (one per world axis)".format(
+                key, value, units[key]))
+
+
+def payload_environment(config):
+    """The payload's :class:`mmlab.model.planar_dynamics.Environment` of a world description (its ``environment``
+    key, checked as :func:`check_config` does), or None when it has none.  Unset keys: ``origin`` the payload's start
+    centre (``beam_pose``'s x, y: the environment at rest where the payload starts), ``damping``, ``stiffness`` and
+    ``offset`` [0, 0].
+
+        >>> env = payload_environment(dict(default_config(), environment={"damping": [50.0, -30.0]}))
+        >>> env.origin, env.damping, env.stiffness
+        ((0.0, 0.0), (50.0, -30.0), (0.0, 0.0))
+    """
+    spec = config.get("environment")
+    _check_environment(spec)
+    if spec is None:
+        return None
+    start = config.get("beam_pose", (0.0, 0.0, 0.0))
+    origin = spec.get("origin", (start[0], start[1]))
+    return Environment(*(tuple(float(v) for v in value) for value in (
+        origin, spec.get("damping", (0.0, 0.0)), spec.get("stiffness", (0.0, 0.0)), spec.get("offset", (0.0, 0.0)))))
 
 
 def _check_pin_robot(k, robot, half_diagonal):
@@ -356,6 +421,8 @@ class PymunkPairWorld(object):
         space.damping = 1.0
         space.iterations = int(cfg["iterations"])
         self.time = 0.0
+        self.environment = payload_environment(cfg)
+        self._environment_push = (0.0, 0.0, 0.0, 0.0)  # the last substep's (f_x, f_y) on the payload at (x, y)
 
         length, mass, width = float(cfg["beam_length"]), float(cfg["beam_mass"]), float(cfg["beam_width"])
         beam_pose = [float(v) for v in cfg["beam_pose"]]
@@ -421,6 +488,17 @@ class PymunkPairWorld(object):
                 space.add(rob.ground, rob.groove)
             self.robots.append(rob)
         self.n = len(self.robots)
+        if self.environment is not None:
+            self.beam.velocity_func = self._environment_velocity
+
+    def _environment_velocity(self, body, gravity, damping, dt):
+        """The payload's velocity update with the environment's force -F_e (the module's docstring: called by pymunk
+        after its position update, so ``body.position`` is this substep's, ``body.velocity`` the last solve's)."""
+        px, py = body.position
+        fx, fy = _kernel.environment_force_floats((px, py), body.velocity, self.environment)
+        body.force = (-fx, -fy)
+        self._environment_push = (-fx, -fy, px, py)
+        _pymunk().Body.update_velocity(body, gravity, damping, dt)
 
     # -- reading the state ----------------------------------------------------------------------
 
@@ -428,7 +506,8 @@ class PymunkPairWorld(object):
         """The current state: ``q`` (n, 5), ``nu`` (n, 4), ``beam`` [x_o, y_o, phi_o], ``beam_velocity``
         [vx, vy, omega] (at its centre), ``slip`` (n,) the lateral velocity of each axle midpoint
         along n(theta) [m/s], ``grasp_residual`` (n, 3) [m, m, rad] (zeros where not grasped; a pin's angle
-        entry 0: it has no angle row)."""
+        entry 0: it has no angle row), ``environment_force`` F_e (2,) [N] the force the payload exerts on its
+        environment at this state (world axes; zeros without one)."""
         q = np.zeros((self.n, N_Q))
         nu = np.zeros((self.n, N_NU))
         slip = np.zeros(self.n)
@@ -451,7 +530,8 @@ class PymunkPairWorld(object):
                 res[k, :planar.grasp_rows(rob.grasp)] = planar.grasp_residual(q[k], beam, rob.grasp, self.geometry)
         bv = self.beam.velocity
         return {"q": q, "nu": nu, "beam": beam, "beam_velocity": np.array([bv[0], bv[1], self.beam.angular_velocity]),
-                "slip": slip, "grasp_residual": res}
+                "slip": slip, "grasp_residual": res,
+                "environment_force": np.array(_kernel.environment_force_floats(beam, bv, self.environment))}
 
     def momentum(self):
         """[p_x, p_y, L_z] of all moving bodies: linear momentum [kg m/s], angular momentum about the world
@@ -558,8 +638,8 @@ class PymunkPairWorld(object):
 
         Returns a dict: ``wrench_world`` and ``wrench_wrist`` (n, 3) [N, N, N m] (see the module's docstring),
         ``ground_force`` (n,) [N] the no-slip force on each base (lateral, along its left normal, at the axle),
-        ``external_impulse`` [J_x, J_y, H_z] of the tracks and the ground on the system over the step
-        [N s, N s, N m s about the world origin], ``pymunk_force`` (n, 3) pymunk's own impulse magnitudes of the
+        ``external_impulse`` [J_x, J_y, H_z] of the tracks, the ground and the environment on the system over the
+        step [N s, N s, N m s about the world origin], ``pymunk_force`` (n, 3) pymunk's own impulse magnitudes of the
         grasp pivot, the grasp gear and the groove over the last substep divided by the substep [N, N m, N],
         ``reading_residual`` (n,) the unused angular balance of link a over the step (a pin robot's: the larger
         of it and link b's about the pin) [N m], and the :meth:`state` after the step.  A pin robot's moment in
@@ -606,6 +686,11 @@ class PymunkPairWorld(object):
                     ey += s * ny
                     ez += _cross(after[0][0], after[0][1], s * nx, s * ny)
                 snaps[k] = after
+            if self.environment is not None:  # the environment's impulse on the payload, at its moved centre
+                fx, fy, px, py = self._environment_push
+                ex += fx * h
+                ey += fy * h
+                ez += _cross(px, py, fx, fy) * h
         self.time += self.dt
         out = self.state()
         impulse = np.array(impulse)
@@ -634,14 +719,15 @@ class PymunkPairWorld(object):
         ``t``, ``q`` (N, n, 5), ``nu`` (N, n, 4), ``beam`` (N, 3), ``beam_velocity`` (N, 3), ``slip`` (N, n)
         [m/s] (the axle's lateral velocity after each step), ``slip_step`` (N, n) [m/s] (the axle's lateral
         displacement over the step, along the normal of the step's mean heading, over dt), ``grasp_residual``
-        (N, n, 3), ``wrench_world``, ``wrench_wrist`` (N, n, 3), ``ground_force`` (N, n),
+        (N, n, 3), ``environment_force`` (N, 2) [N] (at each sample's state), ``wrench_world``, ``wrench_wrist``
+        (N, n, 3), ``ground_force`` (N, n),
         ``reading_residual`` (N, n), ``pymunk_force`` (N, n, 3), ``momentum`` (N, 3) and
         ``external_impulse`` (N, 3) (cumulative from the start).  Readings at index 0 are NaN (no step yet).
         """
         steps = int(round(duration / self.dt))
         state = self.state()
         n = self.n
-        keys_state = ("q", "nu", "beam", "beam_velocity", "slip", "grasp_residual")
+        keys_state = ("q", "nu", "beam", "beam_velocity", "slip", "grasp_residual", "environment_force")
         keys_step = ("wrench_world", "wrench_wrist", "ground_force", "reading_residual", "pymunk_force")
         out = {key: [state[key]] for key in keys_state}
         for key, shape in (("wrench_world", (n, 3)), ("wrench_wrist", (n, 3)), ("ground_force", (n,)),
