@@ -393,3 +393,95 @@ def beam_params(length=None, width=None, mass=None, grasp_margin=None, provenanc
     values["inertia"] = float(values["mass"]) * float(values["length"]) ** 2 / 12.0
     tags["inertia"] = {"source": "assumed", "why": _BEAM_INERTIA_WHY}
     return BeamParams(values, tags)
+
+
+# --- The master arm (the teleoperation wing, lab issue 14) -----------------------------------------------------
+#
+# The operator's arm: a fixed-base 2-link planar arm moving in a VERTICAL plane, gravity along -y of its base frame
+# (the lab's decision, matching paper 2's four-parameter Gamma_m and its gravity-carrying regressor;
+# sources.html#teleoperation).  Its model is :mod:`mmlab.model.master_arm`.  Kept apart from the robots' presets.
+
+MASTER_FIELDS = (
+    # name, unit, lower bound, whether the bound is exclusive, what it is
+    ("m1", "kg", 0.0, False, "mass of link 1"),
+    ("m2", "kg", 0.0, False, "mass of link 2"),
+    ("I1", "kg m^2", 0.0, False, "rotational inertia of link 1 about its mass centre"),
+    ("I2", "kg m^2", 0.0, False, "rotational inertia of link 2 about its mass centre"),
+    ("lc1", "m", 0.0, False, "distance from joint 1 along link 1 to its mass centre"),
+    ("lc2", "m", 0.0, False, "distance from joint 2 along link 2 to its mass centre"),
+    ("L1", "m", 0.0, True, "length of link 1 (joint 1 to joint 2)"),
+    ("L2", "m", 0.0, True, "length of link 2 (joint 2 to the handle, the end effector)"),
+    ("g", "m/s^2", 0.0, False, "gravitational acceleration, along -y of the master's base frame"),
+)
+MASTER_FIELD_NAMES = tuple(f[0] for f in MASTER_FIELDS)
+
+_PAPER2_MASTER = "paper 2 (Ahmad, Pan and Shen 2020) section 5, the master manipulator"
+
+_MasterTuple = namedtuple("_MasterTuple", MASTER_FIELD_NAMES + ("provenance", "name"))
+
+
+class MasterArmParams(_MasterTuple):
+    """The master arm's parameters: one attribute per name in :data:`MASTER_FIELDS` (SI units), plus
+    ``provenance`` (field -> {"source", "ref" or "why"}) and ``name``.  Build variants with :meth:`replace`.
+
+        >>> p = master_preset("master-paper2")
+        >>> p.m1, p.I1, p.lc1, p.L1, p.g
+        (1.0, 0.2, 0.05, 0.1, 9.8)
+        >>> p.provenance["lc2"]["source"]
+        'paper'
+        >>> p.replace(m2=1.5).m2, p.replace(m2=1.5).provenance["m2"]["source"]
+        (1.5, 'assumed')
+    """
+
+    __slots__ = ()
+
+    def __new__(cls, values, provenance, name="custom"):
+        unknown = sorted(set(values) - set(MASTER_FIELD_NAMES))
+        if unknown:
+            raise ValueError("unknown master arm parameter(s) {}; fields: {}".format(
+                ", ".join(unknown), ", ".join(MASTER_FIELD_NAMES)))
+        _check_fields(MASTER_FIELDS, values, provenance)
+        tags = MappingProxyType({k: MappingProxyType(dict(provenance[k])) for k in MASTER_FIELD_NAMES})
+        return _MasterTuple.__new__(cls, *[float(values[k]) for k in MASTER_FIELD_NAMES], provenance=tags, name=name)
+
+    def as_dict(self):
+        """The values as a plain dict (name -> float)."""
+        return OrderedDict((k, getattr(self, k)) for k in MASTER_FIELD_NAMES)
+
+    def replace(self, provenance=None, **changes):
+        """A copy with ``changes`` applied; their provenance is ``provenance[name]`` or 'assumed: set by replace'."""
+        values = self.as_dict()
+        values.update(changes)
+        tags = {k: dict(v) for k, v in self.provenance.items()}
+        for key in changes:
+            tags[key] = dict((provenance or {}).get(key)
+                             or {"source": "assumed", "why": "set by MasterArmParams.replace"})
+        return MasterArmParams(values, tags, name=self.name + "+changes")
+
+
+def _master_paper2():
+    """Paper 2's master arm (its section 5); every value stated there."""
+    stated = OrderedDict([
+        ("m1", (1.0, "m1 = 1 kg")), ("m2", (1.0, "m2 = 1 kg")),
+        ("I1", (0.2, "I1 = 0.2 kg m^2 (taken about link 1's mass centre)")),
+        ("I2", (0.2, "I2 = 0.2 kg m^2 (taken about link 2's mass centre)")),
+        ("lc1", (0.05, "lci = 0.05 m, read as lc1 = lc2 (sources.html#teleoperation)")),
+        ("lc2", (0.05, "lci = 0.05 m, read as lc1 = lc2 (sources.html#teleoperation)")),
+        ("L1", (0.1, "L1 = 0.1 m")), ("L2", (0.1, "L2 = 0.1 m")),
+        ("g", (9.8, "g = 9.8 m/s^2; the arm moves in a vertical plane, gravity along -y (the lab's reading of "
+                    "its gravity-carrying regressor, sources.html#teleoperation)")),
+    ])
+    values = OrderedDict((k, v[0]) for k, v in stated.items())
+    tags = {k: {"source": "paper", "ref": "{}: {}".format(_PAPER2_MASTER, v[1])} for k, v in stated.items()}
+    return values, tags
+
+
+MASTER_PRESETS = OrderedDict([("master-paper2", MasterArmParams(*_master_paper2(), name="master-paper2"))])
+
+
+def master_preset(name="master-paper2"):
+    """The named master arm's parameters; ValueError listing the known names for an unknown one."""
+    try:
+        return MASTER_PRESETS[name]
+    except KeyError:
+        raise ValueError("unknown master preset {!r}; known master presets: {}".format(name, ", ".join(MASTER_PRESETS)))
