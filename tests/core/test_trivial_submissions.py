@@ -280,6 +280,12 @@ def consensus_step(velocities_history, adjacency, delay_steps, gain, dt):
     return _SOLUTION["consensus_step"](padded, adjacency, delay_steps, gain, dt)
 """),
     },
+    "rls_update": {
+        "rls_update": ("the estimate and the covariance handed back unchanged: inside the box, nothing learned", """
+def rls_update(estimate, covariance, regressor, measured, dt, forgetting, nu, cap, lower, upper):
+    return list(estimate), [list(row) for row in covariance]
+"""),
+    },
 }
 
 
