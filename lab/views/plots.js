@@ -47,7 +47,8 @@ function sizeOf(container, aspect) {
 
 /**
  * A line plot over one series: time (with a marker that follows playback) or a swept variable.
- * spec: {title, x, x_label, x_unit, series: [{key, label, unit, axis: "left"|"right"}], marker, log}.
+ * spec: {title, x, x_label, x_unit, series: [{key, label, unit, axis: "left"|"right", dash?: [on, off] px}], marker,
+ * log}.
  */
 export class LinePlot {
   constructor(container, spec, { aspect = 0.55 } = {}) {
@@ -77,6 +78,7 @@ export class LinePlot {
           label: `${s.label} [${unitText(s.unit)}]`,
           stroke: COLORS[i % COLORS.length],
           width: 1.5,
+          ...(Array.isArray(s.dash) ? { dash: s.dash } : {}),
           scale: s.axis === "right" ? "right" : "left",
           value: (u, v) => (v === null || v === undefined ? "-" : v.toPrecision(4)),
         })),

@@ -3,12 +3,16 @@
 // tracked base with its tracks and heading, each arm (points computed in Python), the grasp forces as arrows to
 // scale (solid or dashed, grouped in the legend), trails up to the current time, ghosts and snapshot marks, and the
 // communication graph (curved arrows from sender to receiver under the robots and the payload, their delays written
-// beside them over everything), over a metre grid.  It computes no physics: every position it draws is in the spec, or a rectangle placed at a pose
+// beside them over everything), and the environment the payload presses on (per axis a spring and a damper from a
+// wall beside the rest point to the payload centre's position along the axis, their values written beside them,
+// and the environment's force on the payload), over a metre grid.  It computes no physics: every position it draws is in the spec, or a rectangle placed at a pose
 // the spec gives, or a curve between two points the spec gives.
 //
 // It follows the widget's playback clock (setFrame), pans (drag, arrow keys), zooms (wheel, pinch, + and -
 // keys and buttons), fits the whole run, and keeps a text readout of the frame for screen readers.
 // Per frame it draws only the current frame; trails are Path2D prefixes built once per payload.
+
+import { DrawTimings, ThrottledText } from "../dom.js";
 
 const GRID_STEPS = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100];
 const SCALE_BARS = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5];
@@ -28,6 +32,23 @@ const INK = "#1d2a30"; // the page's text colour (static/lab.css --ink), 14.7:1 
 export const GRAPH_COLOR = "#56606b";
 export const GRAPH_LABEL_COLOR = INK;
 const GRAPH_NODE_RADIUS = 3.5; // px
+// The environment (lab issue 14): its springs, dampers, walls and force in a dark neutral grey (10.6:1 on white: no
+// robot's hue, so told apart from them with any colour vision); a negative damping (an active environment) in the
+// page's warning colour (static/lab.css --warn, 5.3:1 on white: enough for its small text too).
+export const ENVIRONMENT_COLOR = "#3b3f45";
+export const WARNING_COLOR = "#b5482f";
+// Where the environment is drawn, in the payload's half-diagonals: each axis's spring and damper run along a line
+// this far to the side of the rest point (the x axis's above it, the y axis's to its left), from a wall this far
+// behind the rest point (further when the payload moves back past it).  Each axis's label is written behind its
+// wall, away from the other axis (the x axis's to the left of its wall, the y axis's under its wall).  A drawing
+// choice.
+export const ENVIRONMENT_SIDE = 1.35;
+export const ENVIRONMENT_REST = 1.0;
+const ENVIRONMENT_MIN_REST = 0.35; // at least this share of ENVIRONMENT_REST between the wall and the payload
+const ENVIRONMENT_AXES = [
+  { name: "x", direction: [1, 0], side: [0, 1] },
+  { name: "y", direction: [0, 1], side: [-1, 0] },
+];
 const GRAPH_HEAD = 7; // px: the length of an edge's arrowhead
 
 /** The largest index k with times[k] <= t (0 when t is before the first time). */
@@ -101,6 +122,11 @@ export function specBounds(spec) {
     for (const a of r.arm) for (const point of a) add(point[0], point[1]);
   }
   for (const trail of spec.trails || []) for (const p of trail.points) add(p[0], p[1]);
+  for (const axis of environmentLayout(spec)) {
+    add(axis.wall[0], axis.wall[1]);
+    add(axis.rest[0], axis.rest[1]);
+    for (const end of axis.extremes) add(end[0], end[1]);
+  }
   if (spec.graph) for (const frame of spec.graph.points) for (const p of frame) add(p[0], p[1]);
   if (!Number.isFinite(box[0])) return [-1, -1, 1, 1];
   return box;
@@ -176,6 +202,11 @@ export function readoutText(spec, k) {
     const p = r.pose[k];
     parts.push(`${capitalise(r.name)}: axle midpoint (${p[0].toFixed(3)}, ${p[1].toFixed(3)}) m, heading ${angleText(p[2])}.`);
   }
+  if (spec.environment) {
+    const f = spec.environment.force[k];
+    parts.push(`${capitalise(spec.environment.label)}'s force on the ${spec.beam.name || "beam"} (−F_e): ` +
+      `${formatValue(Math.hypot(f[0], f[1]))} N (x ${numberLabel(-f[0] || 0)}, y ${numberLabel(-f[1] || 0)} N).`);
+  }
   for (const line of arrowLegend(spec.arrows)) {
     if (!line.group) parts.push(`${capitalise(line.label)}: ${forceText(line.arrows[0], k)}.`);
     else {
@@ -222,6 +253,59 @@ export function edgeCurve(from, to, { bend = 0.16, minBend = 8, maxBend = 30, tr
     side, label: [mid[0] + labelGap * side[0], mid[1] + labelGap * side[1]] };
 }
 
+/** A number for a label: up to four significant figures, a real minus sign ("50", "−30", "0.125"). */
+export function numberLabel(value) {
+  return String(Number(value.toPrecision(4))).replace(/^-/, "−");
+}
+
+/** One axis of the environment as a label: "x: K 50 N/m, B 30 N s/m" (", C 2 N" when C is not 0; an active
+ * damper, B < 0, says so: "y: K 10 N/m, B −30 N s/m, active (B < 0)"). */
+export function environmentAxisText(environment, j) {
+  const K = environment.stiffness[j], B = environment.damping[j], C = environment.offset[j];
+  return `${ENVIRONMENT_AXES[j].name}: K ${numberLabel(K)} N/m, B ${numberLabel(B)} N s/m` +
+    `${C !== 0 ? `, C ${numberLabel(C)} N` : ""}${B < 0 ? ", active (B < 0)" : ""}`;
+}
+
+/** The environment in words, for the legend and the canvas's text alternative. */
+export function environmentText(spec) {
+  const env = spec.environment;
+  if (!env) return "";
+  const o = env.origin;
+  return `${env.label}: a spring and a damper per axis, at rest with the ${spec.beam.name || "beam"} centre at ` +
+    `(${numberLabel(o[0])}, ${numberLabel(o[1])}) m; ${[0, 1].map((j) => environmentAxisText(env, j)).join("; ")}`;
+}
+
+/**
+ * Where each axis of the environment is drawn (world metres, the same over the run): {name, direction, side (unit
+ * vectors), rest (the rest point moved to the side), wall (the fixed wall's middle), restLength (wall to rest
+ * point), extremes (where the moving end goes furthest either way)}.  The moving end of frame k is
+ * `environmentEnd(axis, spec, k)`.  [] without an environment.
+ */
+export function environmentLayout(spec) {
+  const env = spec.environment;
+  if (!env || !spec.beam) return [];
+  const half = 0.5 * Math.hypot(spec.beam.length, spec.beam.width);
+  return ENVIRONMENT_AXES.map((axis, j) => {
+    const o = env.origin, d = axis.direction, n = axis.side, side = ENVIRONMENT_SIDE * half;
+    let back = -Infinity, ahead = -Infinity;
+    for (const p of spec.beam.pose) {
+      back = Math.max(back, o[j] - p[j]);
+      ahead = Math.max(ahead, p[j] - o[j]);
+    }
+    const restLength = Math.max(ENVIRONMENT_REST * half, back + ENVIRONMENT_MIN_REST * ENVIRONMENT_REST * half);
+    const rest = [o[0] + side * n[0], o[1] + side * n[1]];
+    const at = (s) => [rest[0] + s * d[0], rest[1] + s * d[1]];
+    return { name: axis.name, index: j, direction: d, side: n, rest, wall: at(-restLength), restLength,
+      extremes: [at(-back), at(ahead)] };
+  });
+}
+
+/** The moving end of `axis` (environmentLayout) at frame k: the payload centre's position along the axis, beside it. */
+export function environmentEnd(axis, spec, k) {
+  const s = spec.beam.pose[k][axis.index] - spec.environment.origin[axis.index];
+  return [axis.rest[0] + s * axis.direction[0], axis.rest[1] + s * axis.direction[1]];
+}
+
 function capitalise(text) {
   return text ? text[0].toUpperCase() + text.slice(1) : text;
 }
@@ -254,10 +338,7 @@ export class TopdownView {
     this.height = 0;
     this.dpr = 1;
     this.drawScheduled = false;
-    this.timings = new Float64Array(TIMING_SAMPLES);
-    this.draws = 0;
-    this.lastReadout = -Infinity;
-    this.readoutTimer = null;
+    this.timings = new DrawTimings(TIMING_SAMPLES);
     this.pointers = new Map();
     this.build();
     if (spec) this.update(spec);
@@ -322,7 +403,9 @@ export class TopdownView {
     this.captionEl.textContent = spec.caption || "";
     this.canvas.setAttribute("aria-label", `${spec.title || "Top-down view"}: the ${spec.beam.name || "beam"} and the robots seen from above. ` +
       "The text below the view reads out the current frame" +
-      `${spec.graph ? "; the legend lists the communication links and their delays" : ""}. ` +
+      `${spec.graph ? "; the legend lists the communication links and their delays" : ""}` +
+      `${spec.environment ? `; the ${spec.environment.label} is drawn as springs and dampers (${environmentText(spec)}), ` +
+        `its force on the ${spec.beam.name || "beam"} as an arrow at its centre` : ""}. ` +
       "Arrow keys pan, + and − zoom, 0 fits the whole run.");
     this.prepare();
     this.index = frameAt(spec.t, previousTime);
@@ -342,6 +425,12 @@ export class TopdownView {
     const spec = this.spec;
     this.bounds = specBounds(spec);
     this.graphDrawn = null;
+    this.environmentDrawn = null;
+    this.environmentAxes = environmentLayout(spec);
+    // the environment's force on the payload, -F_e, drawn at the payload's centre like any arrow
+    this.environmentArrow = spec.environment ? { name: `${spec.environment.label}'s force`, color: ENVIRONMENT_COLOR,
+      unit: "N", scale: spec.environment.scale, at: spec.beam.pose, vector: spec.environment.force.map((f) => [-f[0], -f[1]]),
+      moment: null, dash: null } : null;
     this.trails = (spec.trails || []).map((trail) => {
       const pts = trail.points;
       const prefixes = [];
@@ -508,20 +597,8 @@ export class TopdownView {
 
   updateReadout(now) {
     if (!this.spec) return;
-    const elapsed = performance.now() - this.lastReadout;
-    if (now || elapsed >= READOUT_INTERVAL_MS) {
-      if (this.readoutTimer) clearTimeout(this.readoutTimer);
-      this.readoutTimer = null;
-      this.lastReadout = performance.now();
-      this.readout.textContent = readoutText(this.spec, this.index);
-      this.readout.dataset.frame = String(this.index);
-    } else if (!this.readoutTimer) {
-      // a trailing update, so the readout ends on the frame playback stopped at
-      this.readoutTimer = setTimeout(() => {
-        this.readoutTimer = null;
-        this.updateReadout(true);
-      }, READOUT_INTERVAL_MS - elapsed);
-    }
+    if (!this.readoutText) this.readoutText = new ThrottledText(this.readout, READOUT_INTERVAL_MS);
+    this.readoutText.show(() => readoutText(this.spec, this.index), this.index, now);
   }
 
   buildLegend() {
@@ -558,9 +635,24 @@ export class TopdownView {
         `communication (delay)</li>`);
       items.push(`<li class="graph-edges" style="flex-basis: 100%">${escapeText(graphText(spec))}</li>`);
     }
+    if (spec.environment) {
+      const env = spec.environment;
+      items.push(`<li class="environment-key"><svg class="swatch-line" width="28" height="12" aria-hidden="true">` +
+        `<path d="M2 1 V11 M2 6 H7 L9 2 L12 10 L15 2 L18 10 L21 2 L23 6 H27" fill="none" stroke="${ENVIRONMENT_COLOR}" ` +
+        `stroke-width="1.5"/></svg>${escapeText(env.label)} (spring and damper per axis)</li>`);
+      items.push(`<li class="environment-force"><svg class="swatch-line" width="28" height="10" aria-hidden="true"><line x1="1" y1="5" ` +
+        `x2="21" y2="5" stroke="${ENVIRONMENT_COLOR}" stroke-width="2"/><path d="M27 5 L19 1.5 L19 8.5 Z" fill="${ENVIRONMENT_COLOR}"/>` +
+        `</svg>${escapeText(env.label)}'s force on the ${escapeText(spec.beam.name || "beam")} (−F_e)</li>`);
+      const axes = [0, 1].map((j) => {
+        const text = escapeText(environmentAxisText(env, j));
+        return env.damping[j] < 0 ? `<span class="environment-active" style="color:${WARNING_COLOR}; font-weight:600">${text}</span>` : text;
+      });
+      items.push(`<li class="environment-axes" style="flex-basis: 100%"><span>${escapeText(env.label)}, at rest at ` +
+        `(${numberLabel(env.origin[0])}, ${numberLabel(env.origin[1])}) m: ${axes.join("; ")}</span></li>`);
+    }
     // one scale bar per distinct arrow scale
     const scales = [];
-    for (const a of spec.arrows || []) {
+    for (const a of [...(spec.arrows || []), ...(this.environmentArrow ? [this.environmentArrow] : [])]) {
       if (!scales.some((s) => s.scale === a.scale && s.unit === a.unit)) scales.push({ scale: a.scale, unit: a.unit });
     }
     this.scales = scales;
@@ -710,11 +802,13 @@ export class TopdownView {
       ctx.stroke();
     }
     if (spec.graph) this.drawGraphMarks(ctx);
+    if (spec.environment) this.drawEnvironment(ctx, k);
     (spec.arrows || []).forEach((a, i) => this.drawArrow(ctx, a, this.momentMax[i], k));
+    if (this.environmentArrow) this.drawArrow(ctx, this.environmentArrow, 0, k);
+    if (spec.environment) this.drawEnvironmentLabels(ctx);
     this.drawLabels(ctx);
     const elapsed = performance.now() - start;
-    this.timings[this.draws % TIMING_SAMPLES] = elapsed;
-    this.draws++;
+    this.timings.add(elapsed);
   }
 
   drawBase(ctx, r, style, p, px) {
@@ -802,6 +896,119 @@ export class TopdownView {
         ctx.closePath();
         ctx.fill();
       }
+    }
+  }
+
+  /**
+   * The environment at frame `k` (screen px, over the payload and the arms): per axis a wall (hatched) fixed behind
+   * the rest point, a spring (zig-zag) and a damper (dashpot) side by side from it to a bar at the payload centre's
+   * position along the axis, a dotted line from that bar to the payload's centre, and a tick at the rest point.  An
+   * axis with K = 0 has no spring, with B = 0 no damper; a negative B's damper is drawn in the warning colour.  What
+   * was drawn is kept in `environmentDrawn` (for the tests and the labels).
+   */
+  drawEnvironment(ctx, k) {
+    const v = this.view, s = v.scale, spec = this.spec, env = spec.environment;
+    const screen = (p) => [v.ox + s * p[0], v.oy - s * p[1]];
+    const b = spec.beam.pose[k], centre = screen(b);
+    const axes = [];
+    ctx.lineCap = "butt";
+    for (const axis of this.environmentAxes) {
+      const j = axis.index, K = env.stiffness[j], B = env.damping[j];
+      const wall = screen(axis.wall), rest = screen(axis.rest), end = screen(environmentEnd(axis, spec, k));
+      const d = [axis.direction[0], -axis.direction[1]], o = [axis.side[0], -axis.side[1]]; // screen: along, outward
+      const at = (p, along, out) => [p[0] + along * d[0] + out * o[0], p[1] + along * d[1] + out * o[1]];
+      const length = (end[0] - wall[0]) * d[0] + (end[1] - wall[1]) * d[1];
+      const restPx = s * axis.restLength;
+      const line = (a, z) => { ctx.moveTo(a[0], a[1]); ctx.lineTo(z[0], z[1]); };
+      // the rest point: a dashed tick across the line
+      ctx.strokeStyle = LABEL_COLOR;
+      ctx.lineWidth = 1;
+      ctx.setLineDash([2, 2]);
+      ctx.beginPath();
+      line(at(rest, 0, -12), at(rest, 0, 12));
+      ctx.stroke();
+      ctx.setLineDash([]);
+      // the wall, hatched on its far side
+      ctx.strokeStyle = ENVIRONMENT_COLOR;
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      line(at(wall, 0, -11), at(wall, 0, 11));
+      ctx.stroke();
+      ctx.lineWidth = 1;
+      ctx.beginPath();
+      for (let h = -10; h <= 10; h += 5) line(at(wall, 0, h), at(wall, -5, h + 4));
+      ctx.stroke();
+      // the moving bar and the dotted line to the payload's centre
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      line(at(end, 0, -9), at(end, 0, 9));
+      ctx.stroke();
+      ctx.lineWidth = 1;
+      ctx.setLineDash([1.5, 2.5]);
+      ctx.beginPath();
+      line(end, centre);
+      ctx.stroke();
+      ctx.setLineDash([]);
+      ctx.lineWidth = 1.5;
+      const spring = K !== 0, damper = B !== 0;
+      // the spring on the payload's side of the line, the damper outside (each on the line when alone)
+      const springOut = damper ? -5 : 0, damperOut = spring ? 5 : 0;
+      if (spring) {
+        ctx.beginPath();
+        const lead = Math.min(8, 0.15 * Math.max(length, 0)), coils = 6, amplitude = 4;
+        ctx.moveTo(...at(wall, 0, springOut));
+        ctx.lineTo(...at(wall, lead, springOut));
+        const span = length - 2 * lead;
+        for (let c = 0; c < 2 * coils; c++) {
+          ctx.lineTo(...at(wall, lead + span * (c + 0.5) / (2 * coils), springOut + (c % 2 ? -amplitude : amplitude)));
+        }
+        ctx.lineTo(...at(wall, length - lead, springOut));
+        ctx.lineTo(...at(end, 0, springOut));
+        ctx.stroke();
+      }
+      if (damper) {
+        // a cylinder fixed to the wall (open towards the payload), a piston on a rod from the moving bar
+        const c0 = 0.2 * restPx, c1 = 0.65 * restPx, half = 3.5;
+        const piston = Math.min(Math.max(length - 0.5 * restPx, c0 + 1.5), c1 - 0.5);
+        ctx.strokeStyle = B < 0 ? WARNING_COLOR : ENVIRONMENT_COLOR;
+        ctx.beginPath();
+        line(at(wall, 0, damperOut), at(wall, c0, damperOut));
+        ctx.moveTo(...at(wall, c1, damperOut - half));
+        ctx.lineTo(...at(wall, c0, damperOut - half));
+        ctx.lineTo(...at(wall, c0, damperOut + half));
+        ctx.lineTo(...at(wall, c1, damperOut + half));
+        line(at(wall, piston, damperOut - half + 1), at(wall, piston, damperOut + half - 1));
+        line(at(wall, piston, damperOut), at(end, 0, damperOut));
+        ctx.stroke();
+      }
+      // the label behind the wall (it stays put): a horizontal axis's ends 10 px left of it, a vertical axis's
+      // hangs 10 px under it
+      const vertical = Math.abs(d[1]) > 0.5;
+      axes.push({ name: axis.name, wall, rest, end, centre, length, restLength: restPx, negative: B < 0, spring, damper,
+        text: environmentAxisText(env, j), label: at(wall, -10, 0), vertical });
+    }
+    ctx.lineCap = "round";
+    this.environmentDrawn = { axes };
+  }
+
+  /** Each axis's values behind its wall, over everything; `labelBox` [x0, y0, x1, y1] (px) says where. */
+  drawEnvironmentLabels(ctx) {
+    const drawn = this.environmentDrawn;
+    if (!drawn) return;
+    const size = 10.5;
+    ctx.font = `600 ${size}px system-ui, sans-serif`;
+    ctx.lineJoin = "round";
+    ctx.lineWidth = 3;
+    ctx.strokeStyle = "#ffffff";
+    for (const axis of drawn.axes) {
+      const [x, y] = axis.label, width = ctx.measureText(axis.text).width;
+      ctx.textAlign = axis.vertical ? "center" : "right";
+      ctx.textBaseline = axis.vertical ? "top" : "middle";
+      ctx.fillStyle = axis.negative ? WARNING_COLOR : INK;
+      ctx.strokeText(axis.text, x, y);
+      ctx.fillText(axis.text, x, y);
+      axis.labelBox = axis.vertical ? [x - 0.5 * width, y, x + 0.5 * width, y + size + 2]
+        : [x - width, y - 0.5 * size - 1, x, y + 0.5 * size + 1];
     }
   }
 
@@ -922,10 +1129,7 @@ export class TopdownView {
 
   /** Draw timings [ms] of the last draws (at most TIMING_SAMPLES), oldest first, and the count of draws. */
   stats() {
-    const n = Math.min(this.draws, TIMING_SAMPLES);
-    const out = new Array(n);
-    for (let i = 0; i < n; i++) out[i] = this.timings[(this.draws - n + i) % TIMING_SAMPLES];
-    return { draws: this.draws, times: out };
+    return this.timings.stats();
   }
 }
 

@@ -8,6 +8,7 @@
 
 import { escapeHtml } from "../dom.js";
 import { MeshcatView } from "../views/meshcat_view.js";
+import { MasterArmView } from "../views/master_view.js";
 import { LinePlot, PathPlot } from "../views/plots.js";
 import { Playback } from "../views/playback.js";
 import { MatrixView, ValuesView } from "../views/tables.js";
@@ -118,6 +119,16 @@ export class ScenarioWidget {
       }
       return view;
     }
+    if (spec.type === "master_arm") {
+      const view = new MasterArmView(figure, null);
+      // a widget with neither a 3D nor a top-down view: the master arm carries the playback controls
+      const carried = baked.view_order.some((name) => ["meshcat", "topdown"].includes(baked.views[name].type));
+      if (!this.playback && spec.t.length > 1 && !carried) {
+        this.playback = new Playback(view.playbackSlot, { onFrame: (i, t) => this.onFrame(i, t) });
+        this.playback.root.style.flexWrap = "wrap"; // fits a phone (as the top-down view's row, static/lab.css)
+      }
+      return view;
+    }
     if (spec.type === "line") return new LinePlot(figure, spec);
     if (spec.type === "path") return new PathPlot(figure, spec);
     if (spec.type === "matrix") return new MatrixView(figure);
@@ -163,11 +174,21 @@ export class ScenarioWidget {
     this.root.dataset.origin = origin;
   }
 
-  /** The playback clock's frame times: the top-down view's when there is one (its frames are the finest), else the 3D view's. */
+  /**
+   * The playback clock's frame times: the top-down view's when there is one (its frames are the finest), else the
+   * 3D view's, else those of the first other view with frames of its own (the master arm's).
+   */
   clockTimes(payload) {
     const topdown = payload.view_order.find((name) => payload.views[name].type === "topdown");
     if (topdown) return payload.views[topdown].t;
-    return payload.meshcat.frames.t;
+    if (payload.view_order.some((name) => payload.views[name].type === "meshcat")) return payload.meshcat.frames.t;
+    const animated = payload.view_order.find((name) => this.isAnimated(payload.views[name]));
+    return animated ? payload.views[animated].t : payload.meshcat.frames.t;
+  }
+
+  /** Whether a view spec has frames of its own that the playback clock drives (the top-down and master arm views). */
+  isAnimated(spec) {
+    return spec.type !== "meshcat" && Array.isArray(spec.t) && spec.t.length > 0;
   }
 
   onFrame(index, t) {
@@ -178,9 +199,10 @@ export class ScenarioWidget {
       this.meshcat.setFrame(times === this.playback?.times ? index : frameAt(times, t));
     }
     for (const name of this.current.view_order) {
-      const view = this.views[name];
-      if (view instanceof TopdownView) {
-        const times = this.current.views[name].t;
+      const view = this.views[name], spec = this.current.views[name];
+      // every view with frames of its own (the top-down view, the master arm) shows its frame at t
+      if (this.isAnimated(spec) && typeof view.setFrame === "function") {
+        const times = spec.t;
         view.setFrame(times === this.playback?.times ? index : frameAt(times, t), { playing });
       } else if (view instanceof LinePlot) view.setMarker(t);
       else if (view instanceof PathPlot) view.setMarkerIndex(nearestIndex(this.current.series.t || [], t));

@@ -474,3 +474,76 @@ def test_the_modules_examples_run():
     """viz.topdown's docstring examples (robot_color) print what they say."""
     result = doctest.testmod(topdown_module, optionflags=doctest.NORMALIZE_WHITESPACE, verbose=False)
     assert result.attempted >= 1 and result.failed == 0, result
+
+
+# --- the environment (lab issue 14) -------------------------------------------------------------------------------
+
+def _environment(run, **changes):
+    """An environment at rest where the beam starts: paper 2's values (B_2 < 0), its force from the beam's motion."""
+    centre = run["beam"][:, :2]
+    velocity = np.gradient(centre, run["t"], axis=0)
+    stiffness, damping, offset = (50.0, 10.0), (50.0, -30.0), (0.5, 0.0)
+    force = np.asarray(damping) * velocity + np.asarray(stiffness) * (centre - centre[0]) + np.asarray(offset)
+    environment = {"origin": centre[0], "stiffness": stiffness, "damping": damping, "offset": offset,
+                   "force": force, "label": "the wall"}
+    environment.update(changes)
+    return environment
+
+
+def test_the_environment_round_trips_sampled_like_the_rest_and_shares_the_arrows_scale(run):
+    environment = _environment(run)
+    spec = topdown_view(**inputs(run, environment=environment), max_frames=40)
+    assert plain(spec)
+    json.dumps(spec)
+    out = spec["environment"]
+    assert sorted(out) == ["damping", "force", "label", "offset", "origin", "scale", "stiffness"]
+    assert out["stiffness"] == [50.0, 10.0] and out["damping"] == [50.0, -30.0] and out["offset"] == [0.5, 0.0]
+    assert out["label"] == "the wall"
+    assert np.abs(np.array(out["origin"]) - run["beam"][0, :2]).max() <= 0.5e-4 + 1e-12
+    pick = frame_indices(len(run["t"]), 40)
+    force = np.array(out["force"])
+    assert force.shape == (len(spec["t"]), 2)
+    assert np.abs(force - environment["force"][pick]).max() <= 0.5e-3 + 1e-12
+    # one scale for the environment's force and the grasp forces (all in N, none with a scale of its own): the
+    # largest of all of them over the whole run drawn ARROW_LENGTH long
+    grasp = np.hypot(run["wrench_world"][:, :, 0], run["wrench_world"][:, :, 1]).max()
+    pushed = np.hypot(environment["force"][:, 0], environment["force"][:, 1]).max()
+    assert {a["scale"] for a in spec["arrows"]} == {out["scale"]}
+    assert out["scale"] * max(grasp, pushed) == pytest.approx(ARROW_LENGTH, rel=1e-5)
+    # an environment pushing harder than the grasps sets the scale for both
+    strong = _environment(run, force=environment["force"] + [3.0 * grasp, 0.0])
+    spec = topdown_view(**inputs(run, environment=strong), max_frames=40)
+    largest = np.hypot(strong["force"][:, 0], strong["force"][:, 1]).max()
+    assert largest > grasp
+    assert spec["environment"]["scale"] * largest == pytest.approx(ARROW_LENGTH, rel=1e-5)
+    assert spec["arrows"][0]["scale"] == spec["environment"]["scale"]
+    # the label and the offset may be left out; no environment: the key says so
+    bare = {key: value for key, value in environment.items() if key not in ("label", "offset")}
+    out = topdown_view(**inputs(run, environment=bare))["environment"]
+    assert out["label"] == "environment" and out["offset"] == [0.0, 0.0]
+    assert topdown_view(**inputs(run))["environment"] is None
+    # without any arrow of its own unit the environment's force still gets its scale
+    alone = topdown_view(**inputs(run, arrows=[], environment=environment))["environment"]
+    assert alone["scale"] * pushed == pytest.approx(ARROW_LENGTH, rel=1e-5)
+
+
+@pytest.mark.parametrize("make, named", [
+    (lambda r: [_environment(r)], r"environment: 'list' is not a dict"),
+    (lambda r: _environment(r, rest=[0.0, 0.0]), r"environment\.rest: unknown key \(allowed: origin, stiffness,"),
+    (lambda r: {k: v for k, v in _environment(r).items() if k != "force"}, r"environment: missing 'force'"),
+    (lambda r: {k: v for k, v in _environment(r).items() if k != "damping"}, r"environment: missing 'damping'"),
+    (lambda r: _environment(r, origin=[0.0, 0.0, 0.0]), r"environment\.origin: shape \(3,\) is not two numbers \[m\]"),
+    (lambda r: _environment(r, origin="here"), r"environment\.origin: 'here' is not two numbers \[m\]"),
+    (lambda r: _environment(r, stiffness=(50.0, -10.0)), r"environment\.stiffness\[1\]: -10\.0 must be >= 0 \[N/m\]"),
+    (lambda r: _environment(r, damping=(float("nan"), -30.0)), r"environment\.damping\[0\]: nan is not finite"),
+    (lambda r: _environment(r, damping=(50.0, None)), r"environment\.damping\[1\]: None is not a number \[N s/m\]"),
+    (lambda r: _environment(r, offset=(0.0, float("inf"))), r"environment\.offset\[1\]: inf is not finite"),
+    (lambda r: _environment(r, force=_environment(r)["force"][:-1]), r"environment\.force: shape \(200, 2\)"),
+    (lambda r: _environment(r, force=np.where(np.arange(201)[:, None] == 9, np.nan, _environment(r)["force"])),
+     r"environment\.force: a value is not finite \(sample 9\)"),
+    (lambda r: _environment(r, label=""), r"environment\.label: '' is not a name"),
+    (lambda r: _environment(r, label=3), r"environment\.label: 3 is not a name"),
+])
+def test_bad_environments_raise_naming_the_field(run, make, named):
+    with pytest.raises(ValueError, match="^" + named):
+        topdown_view(**inputs(run, environment=make(run)))

@@ -1,14 +1,16 @@
 // Unit tests of the top-down view's pure helpers (lab/views/topdown_view.js), which need no DOM: the
 // frame a playback time selects, the grid step and its labels, fitting the run into the canvas, the arrow
 // scale bar, and the text readout; and the team wing's (lab issue 13): the communication graph's curved edges,
-// its text, the grouped arrows' legend lines and readout, the graph's colours against the canvas.
+// its text, the grouped arrows' legend lines and readout, the graph's colours against the canvas; and the
+// teleoperation wing's (lab issue 14): where the environment's springs and dampers go, their labels, its readout.
 
 import assert from "node:assert/strict";
 import { test } from "node:test";
 
 import {
-  arrowLegend, delayLabel, edgeCurve, fitTransform, formatValue, frameAt, GRAPH_COLOR, GRAPH_LABEL_COLOR, graphText,
-  gridStep, metreLabel, readoutText, scaleBar, specBounds, timeLabel,
+  arrowLegend, delayLabel, edgeCurve, ENVIRONMENT_COLOR, ENVIRONMENT_REST, ENVIRONMENT_SIDE, environmentAxisText,
+  environmentEnd, environmentLayout, environmentText, fitTransform, formatValue, frameAt, GRAPH_COLOR, GRAPH_LABEL_COLOR,
+  graphText, gridStep, metreLabel, numberLabel, readoutText, scaleBar, specBounds, timeLabel, WARNING_COLOR,
 } from "../../lab/views/topdown_view.js";
 
 const SPEC = {
@@ -187,4 +189,53 @@ test("the graph's lines and labels stand out on the white canvas (WCAG 2.1: 3:1 
   // measured: the edges 6.4:1, the labels (the page's ink) 14.7:1
   assert.ok(contrast(GRAPH_COLOR) >= 3, `${contrast(GRAPH_COLOR)}`);
   assert.ok(contrast(GRAPH_LABEL_COLOR) >= 4.5, `${contrast(GRAPH_LABEL_COLOR)}`);
+});
+
+// a payload that moves back 0.4 m along x (past the drawn rest length) and 0.1 m up; the y axis's damping negative
+const PRESSED = {
+  ...SPEC, beam: { length: 0.6, width: 0.8, pose: [[1, 2, 0], [0.8, 2.05, 0], [0.6, 2.1, 0], [1.2, 2, 0]] },
+  environment: { origin: [1, 2], stiffness: [50, 10], damping: [50, -30], offset: [0, 2.5], label: "environment",
+    force: [[0, 2.5], [-20, 4], [-30, 6], [10, 2.5]], scale: 0.01 },
+};
+
+test("each axis of the environment runs from a wall behind the rest point, beside the payload, to its centre's position", () => {
+  const half = 0.5; // the 0.6 x 0.8 m payload's half-diagonal
+  const [x, y] = environmentLayout(PRESSED);
+  // the x axis above the rest point, the y axis to its left, ENVIRONMENT_SIDE half-diagonals away
+  assert.deepEqual(x.rest, [1, 2 + ENVIRONMENT_SIDE * half]);
+  assert.deepEqual(y.rest, [1 - ENVIRONMENT_SIDE * half, 2]);
+  // the wall: ENVIRONMENT_REST half-diagonals behind, or further when the payload moves back past that (x: 0.4 m)
+  assert.ok(Math.abs(x.restLength - (0.4 + 0.35 * ENVIRONMENT_REST * half)) < 1e-12, `${x.restLength}`);
+  assert.equal(y.restLength, ENVIRONMENT_REST * half);
+  assert.deepEqual(x.wall, [1 - x.restLength, x.rest[1]]);
+  assert.deepEqual(y.wall, [y.rest[0], 2 - y.restLength]);
+  // the moving end: the payload centre's position along the axis, on the axis's line
+  assert.deepEqual(environmentEnd(x, PRESSED, 0), x.rest, "at rest the end is at the rest point");
+  assert.ok(Math.abs(environmentEnd(x, PRESSED, 2)[0] - 0.6) < 1e-12 && environmentEnd(x, PRESSED, 2)[1] === x.rest[1]);
+  assert.ok(Math.abs(environmentEnd(y, PRESSED, 2)[1] - 2.1) < 1e-12 && environmentEnd(y, PRESSED, 2)[0] === y.rest[0]);
+  // the view frames the walls and the ends' travel
+  const box = specBounds(PRESSED);
+  assert.ok(box[0] <= x.wall[0] && box[1] <= y.wall[1] && box[3] >= x.rest[1], `${box}`);
+  assert.deepEqual(environmentLayout(SPEC), [], "no environment, nothing drawn");
+});
+
+test("the environment's labels give K and B per axis, an active damper says so, and the readout gives its force", () => {
+  assert.equal(numberLabel(-30), "−30");
+  assert.equal(numberLabel(0.125), "0.125");
+  assert.equal(numberLabel(49.99999), "50");
+  assert.equal(environmentAxisText(PRESSED.environment, 0), "x: K 50 N/m, B 50 N s/m");
+  assert.equal(environmentAxisText(PRESSED.environment, 1), "y: K 10 N/m, B −30 N s/m, C 2.5 N, active (B < 0)");
+  assert.equal(environmentText(PRESSED), "environment: a spring and a damper per axis, at rest with the beam centre at " +
+    "(1, 2) m; x: K 50 N/m, B 50 N s/m; y: K 10 N/m, B −30 N s/m, C 2.5 N, active (B < 0)");
+  assert.equal(environmentText(SPEC), "");
+  // the force on the payload is -F_e
+  assert.match(readoutText(PRESSED, 1), /Environment's force on the beam \(−F_e\): 20\.4 N \(x 20, y −4 N\)\./);
+  assert.doesNotMatch(readoutText(SPEC, 1), /Environment/);
+});
+
+test("the environment's lines and the warning colour stand out on the white canvas", () => {
+  const contrast = (hex) => 1.05 / (luminance(hex) + 0.05);
+  // measured: the environment 10.6:1, the warning colour 5.3:1 (it writes the active damper's label: text, 4.5:1)
+  assert.ok(contrast(ENVIRONMENT_COLOR) >= 3, `${contrast(ENVIRONMENT_COLOR)}`);
+  assert.ok(contrast(WARNING_COLOR) >= 4.5, `${contrast(WARNING_COLOR)}`);
 });

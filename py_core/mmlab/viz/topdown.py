@@ -19,7 +19,9 @@ The spec (plain lists, JSON-ready; the contract of lab issue 12, ``type`` = "top
      "ghosts": [{"name", "color", "pose": [[x, y, phi], ...]}, ...],
      "snapshots": [t, ...],
      "graph": None or {"edges": [{"from": j, "to": i, "weight": w, "delay": T_d}, ...], "anchor": str or None,
-                       "points": [[[x, y] per robot] per frame]}}
+                       "points": [[[x, y] per robot] per frame]},
+     "environment": None or {"origin": [x0, y0], "stiffness": [K1, K2], "damping": [B1, B2], "offset": [C1, C2],
+                             "force": [[F1, F2], ...], "label": str, "scale": m per N}}
 
 Every per-frame list holds one row per frame, the same frames for all (:func:`mmlab.viz.scene.frame_indices`:
 evenly strided samples, the last always kept).  Rounding: positions 1e-4 m, angles 1e-4 rad, forces 1e-3 N,
@@ -37,6 +39,18 @@ The team wing's keys (lab issue 13):
   consensus ``weight`` (> 0, no unit); ``points`` is where each robot's node is drawn in each frame [m] (the team
   pages pass the bases' look-ahead points, ``anchor`` "look_ahead").  The view draws each edge as a curved arrow
   from the sender to the receiver, labelled with its delay.
+
+The teleoperation wing's key (lab issue 14):
+
+- ``environment``: the environment the payload presses on, per world axis j a spring K_j [N/m] and a damper B_j
+  [N s/m] in parallel with an offset C_j [N], at rest with the payload centre at ``origin`` [m].  ``force`` is the
+  payload's force on the environment F_e [N] in each frame (as the run recorded it, F_e = B o x' + K o (p - p_0) + C,
+  sources.html#teleoperation); the view draws the environment's force on the payload, -F_e, at the payload's
+  centre, to the scale ``scale`` [m per N] it shares with the arrows of unit "N" without a scale of their own (the
+  largest force of all of them over the run drawn ARROW_LENGTH long).  Per axis the view draws a spring and a
+  damper from a wall fixed beside the rest point to the payload centre's position along that axis, with K and B
+  written beside them; a negative B (an active environment, which feeds energy in) is drawn in the warning colour,
+  its label saying so.
 """
 from __future__ import annotations
 
@@ -67,6 +81,7 @@ BEAM_COLOR = "#{:06x}".format(PAIR_BEAM_COLOR)
 ARROW_STYLES = ("solid", "dashed")
 DASHED_ARROW = (6.0, 4.0)  # px: the dash pattern of an arrow of style "dashed" (a drawing choice)
 GRAPH_KEYS, EDGE_KEYS = ("edges", "points", "anchor"), ("from", "to", "weight", "delay")
+ENVIRONMENT_KEYS = ("origin", "stiffness", "damping", "offset", "force", "label")
 
 
 def robot_color(index):
@@ -115,7 +130,7 @@ def _poses(pose):
 
 
 def topdown_view(title, caption, t, robots, beam, arrows=(), trails=(), ghosts=(), snapshots=(), graph=None,
-                 max_frames=MAX_FRAMES):
+                 environment=None, max_frames=MAX_FRAMES):
     """The top-down view spec of a run (module docstring), sampled to at most ``max_frames`` frames.
 
     ``t`` (N,) [s].  ``robots``: dicts {"name", "color", "q": (N, 5) planar q = [x, y, theta, q1, q2],
@@ -133,6 +148,9 @@ def topdown_view(title, caption, t, robots, beam, arrows=(), trails=(), ghosts=(
     ``graph``: None or {"edges": [{"from", "to", "weight", "delay"}, ...], "points": (N, len(robots), 2) [m],
     "anchor": what the points are, e.g. "look_ahead" (optional)}: robot indices from the sender to the receiver,
     distinct and in range, no edge twice; weight finite and > 0; delay [s] finite and >= 0.
+    ``environment``: None or {"origin": (2,) [m], "stiffness": (2,) [N/m] finite and >= 0, "damping": (2,)
+    [N s/m] finite (negative: an active environment), "offset": (2,) [N] (optional, default 0), "force": (N, 2)
+    [N] the payload's force on the environment, "label": a name (optional, default "environment")}.
     ValueError naming the argument on mismatched lengths, non-finite values, missing or unknown keys.
     """
     times = np.asarray(t, dtype=float)
@@ -191,16 +209,21 @@ def topdown_view(title, caption, t, robots, beam, arrows=(), trails=(), ghosts=(
             scale = _positive(scale, name + ".scale")
         checked.append((name, arrow, at, vector, moment, scale, str(arrow.get("unit", "N"))))
     styles = _arrow_styles(arrows)
+    env = None if environment is None else _environment(environment, count)
     # arrows without a scale share one per unit, so that equal forces are drawn equally long: the largest of them
-    # over the whole run (not only the sampled frames: the scale must not depend on the sampling) ARROW_LENGTH long
-    largest = {}
+    # over the whole run (not only the sampled frames: the scale must not depend on the sampling) ARROW_LENGTH long;
+    # the environment's force is one of them (unit N)
+    largest = {} if env is None else {"N": float(np.max(np.hypot(env["force"][:, 0], env["force"][:, 1])))}
     for name, arrow, at, vector, moment, scale, unit in checked:
         if scale is None:
             largest[unit] = max(largest.get(unit, 0.0), float(np.max(np.hypot(vector[:, 0], vector[:, 1]))))
+    def shared_scale(unit):
+        return ARROW_LENGTH / largest[unit] if largest[unit] > 0.0 else ARROW_LENGTH
+
     out_arrows = []
     for (name, arrow, at, vector, moment, scale, unit), (dash, group) in zip(checked, styles):
         if scale is None:
-            scale = ARROW_LENGTH / largest[unit] if largest[unit] > 0.0 else ARROW_LENGTH
+            scale = shared_scale(unit)
         out_arrows.append({
             "name": str(need(arrow, "name", name)), "color": str(need(arrow, "color", name)),
             "unit": unit, "scale": float("{:.6g}".format(scale)),
@@ -229,11 +252,15 @@ def topdown_view(title, caption, t, robots, beam, arrows=(), trails=(), ghosts=(
     marks = np.asarray(list(snapshots), dtype=float).reshape(-1)
     if not np.all(np.isfinite(marks)):
         raise ValueError("snapshots: a time is not finite")
+    if env is not None:
+        env = dict(env, force=_round(env["force"][pick], FORCE_DECIMALS),
+                   scale=float("{:.6g}".format(shared_scale("N"))))
     return {"type": "topdown", "title": str(title), "caption": str(caption),
             "t": _round(times[pick], TIME_DECIMALS), "beam": out_beam, "robots": out_robots,
             "arrows": out_arrows, "trails": out_trails, "ghosts": out_ghosts,
             "snapshots": _round(marks, TIME_DECIMALS),
-            "graph": None if graph is None else _graph(graph, len(out_robots), count, pick)}
+            "graph": None if graph is None else _graph(graph, len(out_robots), count, pick),
+            "environment": env}
 
 
 def _arrow_styles(arrows):
@@ -320,3 +347,51 @@ def _graph(graph, robots, count, pick):
         edges.append({"from": sender, "to": receiver, "weight": float("{:.6g}".format(weight)),
                       "delay": round(delay, TIME_DECIMALS)})
     return {"edges": edges, "anchor": anchor, "points": _round(points, LENGTH_DECIMALS)}
+
+
+def _pair(value, name, unit, minimum=None):
+    """``value`` as two finite floats (one per world axis); ValueError naming ``name`` (and the axis)."""
+    if isinstance(value, (str, dict)) or not hasattr(value, "__len__"):
+        raise ValueError("{}: {!r} is not two numbers [{}] (one per axis)".format(name, value, unit))
+    if np.ndim(value) != 1 or len(value) != 2:
+        raise ValueError("{}: shape {} is not two numbers [{}] (one per axis)".format(name, np.shape(value), unit))
+    out = []
+    for j, item in enumerate(value):
+        try:
+            number = float(item)
+        except (TypeError, ValueError):
+            raise ValueError("{}[{}]: {!r} is not a number [{}]".format(name, j, item, unit))
+        if not math.isfinite(number):
+            raise ValueError("{}[{}]: {!r} is not finite".format(name, j, number))
+        if minimum is not None and number < minimum:
+            raise ValueError("{}[{}]: {!r} must be >= {:g} [{}]".format(name, j, number, minimum, unit))
+        out.append(number)
+    return out
+
+
+def _significant(values):
+    return [float("{:.6g}".format(v)) for v in values]
+
+
+def _environment(environment, count):
+    """The ``environment`` key checked (module docstring); its force still whole, (count, 2), for the scale."""
+    if not isinstance(environment, dict):
+        raise ValueError("environment: {!r} is not a dict with {}".format(
+            type(environment).__name__, ", ".join(ENVIRONMENT_KEYS)))
+    unknown = sorted(set(environment) - set(ENVIRONMENT_KEYS))
+    if unknown:
+        raise ValueError("environment.{}: unknown key (allowed: {})".format(unknown[0], ", ".join(ENVIRONMENT_KEYS)))
+    for key in ("origin", "stiffness", "damping", "force"):
+        if key not in environment:
+            raise ValueError("environment: missing {!r}".format(key))
+    label = environment.get("label", "environment")
+    if not isinstance(label, str) or not label.strip():
+        raise ValueError("environment.label: {!r} is not a name (a non-empty string)".format(label))
+    return {
+        "origin": [round(v, LENGTH_DECIMALS) for v in _pair(environment["origin"], "environment.origin", "m")],
+        "stiffness": _significant(_pair(environment["stiffness"], "environment.stiffness", "N/m", minimum=0.0)),
+        "damping": _significant(_pair(environment["damping"], "environment.damping", "N s/m")),
+        "offset": _significant(_pair(environment.get("offset", (0.0, 0.0)), "environment.offset", "N")),
+        "force": _array(environment["force"], "environment.force", (2,), count),
+        "label": label,
+    }

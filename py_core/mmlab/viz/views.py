@@ -37,8 +37,12 @@ def line_view(title, series, x="t", x_label="time", x_unit="s", marker="playback
             "marker": marker, "log": log}
 
 
-def curve(key, label, unit, axis="left"):
-    return {"key": key, "label": label, "unit": unit, "axis": axis}
+def curve(key, label, unit, axis="left", dash=None):
+    """One line of a line view; ``dash`` [on, off] in pixels draws it dashed (a true value beside its estimate)."""
+    spec = {"key": key, "label": label, "unit": unit, "axis": axis}
+    if dash is not None:
+        spec["dash"] = [float(v) for v in dash]
+    return spec
 
 
 BASE_PATH_COLORS = {"reference": "#d1495b", "robot": "#00798c"}
