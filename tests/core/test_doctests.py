@@ -9,7 +9,9 @@ MODULES = ["mmlab.kinematics", "mmlab.dynamics", "mmlab.params", "mmlab.model.ba
            "mmlab.model.actuation", "mmlab.model.kinematics", "mmlab.control.backstepping", "mmlab.sim.reference",
            "mmlab.model.planar_manipulator", "mmlab.viz.topdown", "mmlab.sim._kernel", "mmlab.control.delay",
            "mmlab.control.consensus", "mmlab.control.adaptation", "mmlab.control.team_transport",
-           "mmlab.scenarios.graph"]
+           "mmlab.scenarios.graph", "mmlab.model.master_arm", "mmlab.control.teleoperation",
+           "mmlab.control.estimation", "mmlab.model.planar_dynamics", "mmlab.sim.pymunk_world",
+           "mmlab.viz.master"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -6,11 +6,14 @@ payload in ``mmlab.viz.K``; this module only lists them.
 from __future__ import annotations
 
 from . import (arm_configuration, base_dynamic, base_kinematic, mm_configuration, mm_dynamic, mm_tracking, pair_transport,
-               team_transport)
+               team_transport, teleoperation)
+from . import contact_estimation
 
 KINDS = {"base_kinematic": base_kinematic, "base_dynamic": base_dynamic, "mm_dynamic": mm_dynamic,
          "mm_tracking": mm_tracking, "arm_configuration": arm_configuration, "mm_configuration": mm_configuration,
-         "pair_transport": pair_transport, "team_transport": team_transport}
+         "pair_transport": pair_transport, "team_transport": team_transport,
+         "teleoperation": teleoperation}
+KINDS["contact_estimation"] = contact_estimation
 SCHEMAS = {kind: module.SCHEMA for kind, module in KINDS.items()}
 CROSS_CHECKS = {kind: module.cross_checks for kind, module in KINDS.items()}
 

@@ -13,9 +13,11 @@ from __future__ import annotations
 import importlib
 
 KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration",
-         "pair_transport", "team_transport")
+         "pair_transport", "team_transport", "teleoperation")
+KINDS += ("contact_estimation",)
 SIMULATED = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking",
-             "pair_transport", "team_transport")  # the others evaluate one configuration
+             "pair_transport", "team_transport", "teleoperation")  # the others evaluate one configuration
+SIMULATED += ("contact_estimation",)
 
 
 def kind_module(kind):

@@ -574,69 +574,69 @@ def _unpack_fast(rows, n):
     return out
 
 
-def simulate_fast(values, engine, progress=None, share=(0.0, 1.0)):
-    """:func:`simulate` on floats: the same (dict of arrays, reason or None, stop time or None), the same keys and
-    shapes, from the laws' float twins (:mod:`mmlab.sim._kernel`), the lab engine's kernel called directly (pymunk
-    through its world's step()) and one flat row of floats per sample.  The checks the NumPy laws make at every
-    step that do not change during a run (the weights, the grasps' rank, the distribution mode, d_p != 0) are made
-    once, before the first step, with the same errors."""
-    params = robot_params(values)
-    robot = _kernel.team_robot(params)
-    world = make_world(values, engine)
-    sim = values["simulation"]
-    dt = float(sim["dt"])
-    steps = int(round(sim["duration"] / dt))
-    points = [(float(a), float(b)) for a, b in grasp_points(values)]
-    n = len(points)
-    dist = values["distribution"]
-    squeeze, mode = float(dist["squeeze"]), dist["mode"]
-    weights = law.check_weights(robot_weights(values), n).tolist()
-    if mode not in law.DISTRIBUTIONS:
-        raise ValueError("mode: {!r} is not one of {}".format(mode, ", ".join(law.DISTRIBUTIONS)))
-    naive = mode == "naive"
-    stepper = _LabTeamStepper(world) if engine == "lab" else _WorldTeamStepper(world)
-    q, nu, q_o, v_o, residual, grasp_forces = stepper.start()
-    # the grasp map's rank (the distribution's refusal; its condition number is the same at every heading)
-    law.weighted_pseudo_inverse(law.grasp_map(q_o[2], points), weights)
-    gains, initial = _object_gains(values)
-    estimate = tuple(law.ObjectController(gains, initial).estimate)   # the law's own checks of the box
-    object_gains = _kernel.object_gains_floats(gains)
-    reference = law.ReferenceFilter(values["reference"]["filter_time_constant"], raw_reference(0.0, values))
-    x_d, v_d, a_d = list(reference.position), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
-    bases = _FloatBases(values, np.array(q).reshape(n, 5), np.array(q_o), dt)
-    if bases.d == 0.0:
-        _kernel.base_acceleration_floats(0.0, (0.0, 0.0), (0.0, 0.0), bases.d)   # raises the law's ValueError
-    no_environment = (0.0, 0.0, 0.0)
-    rows, count, reason, stop = array("d"), 0, None, None
-    record, extend = rows.append, rows.extend
-    every = max(1, steps // PROGRESS_CALLS)
-    isfinite, sin = math.isfinite, math.sin
-    space, torques = _kernel.operational_space_floats, _kernel.operational_space_torques_floats
-    for k in range(steps + 1):
-        t = k * dt
-        if not isfinite(sum(q) + sum(nu) + sum(q_o) + sum(v_o) + sum(grasp_forces)):
-            reason, stop = "the state became non-finite at t = {:.3f} s".format(t), t
-            break
-        bent = [abs(sin(q[5 * i + 4])) for i in range(n)]
+class _FloatTeam(object):
+    """The team's laws on floats for one run, built once from the scenario (the slaves of :func:`simulate_fast` and
+    of the teleoperation run): ``start()`` the engine's first sample, ``commands(...)`` one step's laws,
+    ``record(...)`` one step's row.  The checks the NumPy laws make at every step that do not change during a run
+    (the weights, the grasps' rank, the distribution mode, d_p != 0) are made here, once, with the same errors."""
+
+    def __init__(self, values, world, engine):
+        params = robot_params(values)
+        self.robot = _kernel.team_robot(params)
+        self.dt = float(values["simulation"]["dt"])
+        self.points = [(float(a), float(b)) for a, b in grasp_points(values)]
+        self.n = n = len(self.points)
+        dist = values["distribution"]
+        self.squeeze, mode = float(dist["squeeze"]), dist["mode"]
+        self.weights = law.check_weights(robot_weights(values), n).tolist()
+        if mode not in law.DISTRIBUTIONS:
+            raise ValueError("mode: {!r} is not one of {}".format(mode, ", ".join(law.DISTRIBUTIONS)))
+        self.naive = mode == "naive"
+        self.stepper = _LabTeamStepper(world) if engine == "lab" else _WorldTeamStepper(world)
+        self.first = self.stepper.start()
+        q, q_o = self.first[0], self.first[2]
+        # the grasp map's rank (the distribution's refusal; its condition number is the same at every heading)
+        law.weighted_pseudo_inverse(law.grasp_map(q_o[2], self.points), self.weights)
+        gains, initial = _object_gains(values)
+        self.estimate = tuple(law.ObjectController(gains, initial).estimate)   # the law's own checks of the box
+        self.object_gains = _kernel.object_gains_floats(gains)
+        self.bases = _FloatBases(values, np.array(q).reshape(n, 5), np.array(q_o), self.dt)
+        if self.bases.d == 0.0:
+            _kernel.base_acceleration_floats(0.0, (0.0, 0.0), (0.0, 0.0), self.bases.d)   # raises the law's error
+
+    def singular(self, q, t):
+        """The stop reason when an arm is (nearly) stretched or folded, else None."""
+        bent = [abs(math.sin(q[5 * i + 4])) for i in range(self.n)]
         least = min(bent)
         if least < SINGULAR_SIN_Q2:
             who = bent.index(least)
-            reason = ("robot {}'s arm reached a singular posture at t = {:.3f} s (|sin q2| = {:.3f}: stretched or "
-                      "folded, where its end effector's inertia is unbounded)").format(who, t, least)
-            stop = t
-            break
+            return ("robot {}'s arm reached a singular posture at t = {:.3f} s (|sin q2| = {:.3f}: stretched or "
+                    "folded, where its end effector's inertia is unbounded)").format(who, t, least)
+        return None
+
+    def commands(self, t, q, nu, q_o, v_o, x_d, v_d, a_d, environment):
+        """One step of the laws (``environment`` the measured wrench F_e the object law compensates, (3,)):
+        (wrench, error, frame, forces, (u_null, look, look_v, look_ref), tau); advances the payload estimate."""
+        n, robot, points = self.n, self.robot, self.points
+        space, torques = _kernel.operational_space_floats, _kernel.operational_space_torques_floats
         terms = [space(q[5 * i:5 * i + 5], nu[4 * i:4 * i + 4], robot) for i in range(n)]
         known_mass, known_bias = _kernel.object_model_floats(q_o[2], v_o[2], points, [term[4] for term in terms])
-        wrench, error, _, estimate, _ = _kernel.object_command_floats(estimate, q_o, v_o, x_d, v_d, a_d, known_mass,
-                                                                      known_bias, no_environment, dt, object_gains)
-        frame = _kernel.grasp_frame_floats(q_o[2], points, weights)
-        forces = _kernel.distribute_floats(frame, wrench, squeeze, naive)
-        u_null, look, look_v, look_ref = bases.commands_floats(t, q, nu, x_d, v_d, a_d)
+        wrench, error, _, self.estimate, _ = _kernel.object_command_floats(
+            self.estimate, q_o, v_o, x_d, v_d, a_d, known_mass, known_bias, environment, self.dt, self.object_gains)
+        frame = _kernel.grasp_frame_floats(q_o[2], points, self.weights)
+        forces = _kernel.distribute_floats(frame, wrench, self.squeeze, self.naive)
+        bases = self.bases.commands_floats(t, q, nu, x_d, v_d, a_d)
+        u_null = bases[0]
         tau = []
         for i in range(n):
             tau += torques(terms[i], forces[2 * i:2 * i + 2], u_null[i], robot)
+        return wrench, error, frame, forces, bases, tau
+
+    def record(self, extend, t, q, nu, q_o, v_o, x_d, out, grasp_forces, residual):
+        """Append one row of :func:`_fast_row`'s columns (``out`` what :meth:`commands` returned)."""
+        wrench, error, frame, forces, (_, look, look_v, look_ref), tau = out
         on_payload = [-f for f in grasp_forces]  # the robots' force on the payload over the last step
-        record(t)
+        extend((t,))
         extend(q)
         extend(nu)
         extend(q_o)
@@ -652,19 +652,48 @@ def simulate_fast(values, engine, progress=None, share=(0.0, 1.0)):
         extend(look)
         extend(look_v)
         extend(look_ref)
-        extend(estimate)
-        record(residual)
+        extend(self.estimate)
+        extend((residual,))
+
+
+def simulate_fast(values, engine, progress=None, share=(0.0, 1.0)):
+    """:func:`simulate` on floats: the same (dict of arrays, reason or None, stop time or None), the same keys and
+    shapes, from the laws' float twins (:mod:`mmlab.sim._kernel`, through :class:`_FloatTeam`), the lab engine's
+    kernel called directly (pymunk through its world's step()) and one flat row of floats per sample."""
+    team = _FloatTeam(values, make_world(values, engine), engine)
+    sim = values["simulation"]
+    dt = team.dt
+    steps = int(round(sim["duration"] / dt))
+    q, nu, q_o, v_o, residual, grasp_forces = team.first
+    reference = law.ReferenceFilter(values["reference"]["filter_time_constant"], raw_reference(0.0, values))
+    x_d, v_d, a_d = list(reference.position), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+    no_environment = (0.0, 0.0, 0.0)
+    rows, count, reason, stop = array("d"), 0, None, None
+    every = max(1, steps // PROGRESS_CALLS)
+    isfinite = math.isfinite
+    for k in range(steps + 1):
+        t = k * dt
+        if not isfinite(sum(q) + sum(nu) + sum(q_o) + sum(v_o) + sum(grasp_forces)):
+            reason, stop = "the state became non-finite at t = {:.3f} s".format(t), t
+            break
+        reason = team.singular(q, t)
+        if reason:
+            stop = t
+            break
+        out = team.commands(t, q, nu, q_o, v_o, x_d, v_d, a_d, no_environment)
+        tau = out[-1]
+        team.record(rows.extend, t, q, nu, q_o, v_o, x_d, out, grasp_forces, residual)
         count += 1
         if k == steps:
             break
         if not isfinite(sum(tau)):
             reason, stop = "the torques became non-finite at t = {:.3f} s".format(t), t
             break
-        q, nu, q_o, v_o, residual, grasp_forces = stepper.step(tau)
+        q, nu, q_o, v_o, residual, grasp_forces = team.stepper.step(tau)
         x_d, v_d, a_d = reference.step(raw_reference(t + dt, values), dt)
         if progress is not None and k % every == 0:
             progress(share[0] + share[1] * k / float(steps))
     if not count:
         raise ValueError("the run could not take its first step: {}".format(reason))
-    stepper.finish()
-    return _unpack_fast(rows, n), reason, stop
+    team.stepper.finish()
+    return _unpack_fast(rows, team.n), reason, stop

@@ -10,7 +10,8 @@ from __future__ import annotations
 import importlib
 
 KINDS = ("base_kinematic", "base_dynamic", "mm_dynamic", "mm_tracking", "arm_configuration", "mm_configuration",
-         "pair_transport", "team_transport")
+         "pair_transport", "team_transport", "teleoperation")
+KINDS += ("contact_estimation",)
 
 
 def kind_module(kind):
