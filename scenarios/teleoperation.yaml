@@ -78,7 +78,7 @@ master:
   target:
     mass: {value: [2.0, 2.0], source: paper, ref: "Sec. 5, theta_d = [2, 0.4]: M_d = diag{2, 2}"}
     damping: {value: [0.4, 0.4], source: assumed, why: "paper 2 prints theta_d = [2, 0.4] and also C_d = 0; the lab reads the 0.4 as C_d = 0.4 I (sources.html#teleoperation)"}
-    gravity: {value: [0.0, 0.0], source: assumed, why: "paper 2 prints G_d = [0, 2 x 9.8], which drifts the target 13 m off within the run; the lab drops it: the operator is not asked to hold a weight (sources.html#teleoperation)"}
+    gravity: {value: [0.0, 0.0], source: assumed, why: "paper 2 prints G_d = [0, 2 x 9.8] N, a constant force on the 2 kg target: a free fall that carries it 0.19 m, nearly the master's whole 0.2 m reach, within 0.2 s; the lab drops it: the operator is not asked to hold a weight (sources.html#teleoperation)"}
   control:
     k_m1: {value: [150.0, 150.0], source: paper, ref: "Sec. 5, k_m1 = diag{150, 150}"}
     K_p: {value: [75.0, 37.5], source: paper, ref: "Sec. 5, K_p = diag{75, 37.5}"}

@@ -296,6 +296,11 @@ def force_similarity(forces):
     """(the ratio of the largest to the smallest robot's RMS force, the smallest correlation between two robots'
     force histories along world x, the path's direction in the default run) of the robots' commanded forces
     (T, N, 2): paper 2's claim (its Fig. 8, the slaves' inputs of eq. 72) that they are of one level and in phase."""
+    with np.errstate(over="ignore", invalid="ignore"):   # a diverged run's forces: the measures become None
+        return _force_similarity(forces)
+
+
+def _force_similarity(forces):
     size = np.sqrt(np.mean(np.sum(forces ** 2, axis=2), axis=0))
     n = forces.shape[1]
     corr = 1.0
