@@ -177,9 +177,10 @@ def test_a_master_starting_stretched_is_refused_naming_the_field(tmp_path):
 
 def test_both_engines_carry_the_payload_against_the_environment_alike():
     """The default run in pymunk beside the lab engine (simulation.compare_engine: pymunk, the file's own setting).
-    Measured: the payload paths within 1.3e-3 m, the environment forces within 3.1 N (of a 25.7 N peak: the
-    damping term B_e x' reads each engine's payload velocity, and pymunk's iterative solver leaves it a little
-    rougher); the bounds are about twice those."""
+    Measured: the payload paths within 1.3e-3 m, the environment forces within 3.1 N of a 25.7 N peak.  Open
+    loop the engines agree to 3e-4 N (tests/core/test_environment_engines.py); closed through the slaves' and the
+    master's laws for 15 s, small differences grow (the run's peak errors move by tens of per cent for a 1e-12
+    change of the operator's force, chapter 12 notes).  The bounds are about twice the measured values."""
     from conftest import pymunk_world_class
     pymunk_world_class()
     m = claim_runs().run("teleoperation.yaml").metrics
