@@ -118,6 +118,7 @@ function packCore(options, out) {
   fs.mkdirSync(path.dirname(zip), { recursive: true });
   const result = spawnSync(options.python, [path.join(ROOT, "lab", "build", "pack_core.py"), path.join(ROOT, "py_core", "mmlab"), zip],
     { encoding: "utf8" });
+  if (result.error) throw new Error(`packing py_core for the browser: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
   if (result.status !== 0) throw new Error(`packing py_core for the browser failed: ${result.stderr}`);
   return `py/mmlab.zip?v=${hashOf(fs.readFileSync(zip))}`;
 }
@@ -254,12 +255,47 @@ function exerciseHtml(widget, exercise, { payload, statementHtml }) {
 </div>`;
 }
 
-function readChapters(md) {
+/** A scenario value quoted in a page's prose: `{{ base_circle.reference.radius }}` (mmlab.viz.quote). */
+export const QUOTE = /\{\{\s*([A-Za-z][A-Za-z0-9_]*(?:\.[A-Za-z0-9_]+)+)\s*\}\}/g;
+
+/**
+ * The pages' sources with every quoted scenario value replaced by its text (value and unit, as the scenario file
+ * holds it now), all resolved in one Python process; a PageError at the first quote that names no file or field.
+ */
+function quoteScenarioValues(options, sources) {
+  const found = [];
+  for (const [file, source] of sources) {
+    for (const m of source.matchAll(QUOTE)) found.push({ file, line: source.slice(0, m.index).split("\n").length, ref: m[1] });
+  }
+  if (!found.length) return sources;
+  const request = path.join(options.out, "quotes.json");
+  fs.writeFileSync(request, JSON.stringify(found.map((q) => q.ref)));
+  const result = spawnSync(options.python, ["-m", "mmlab", "quote", request], { cwd: ROOT, encoding: "utf8" });
+  fs.rmSync(request);
+  if (result.error) throw new Error(`quotes: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
+  let texts;
+  try {
+    texts = JSON.parse(result.stdout);
+  } catch {
+    throw new Error(`quotes: mmlab quote failed (exit ${result.status}): ${result.stderr.trim()}`);
+  }
+  texts.forEach((t, k) => {
+    if (t.error) throw new PageError(found[k].file, found[k].line, t.error);
+  });
+  let k = 0;
+  return new Map([...sources].map(([file, source]) => [file, source.replace(QUOTE, () => texts[k++].text)]));
+}
+
+function readChapters(md, options) {
   const dir = path.join(ROOT, "pages");
   const files = fs.readdirSync(dir).filter((f) => f.endsWith(".md")).sort();
+  const sources = quoteScenarioValues(options, new Map(files.map((name) => {
+    const file = path.join("pages", name);
+    return [file, fs.readFileSync(path.join(ROOT, file), "utf8")];
+  })));
   const chapters = files.map((name) => {
     const file = path.join("pages", name);
-    const source = fs.readFileSync(path.join(ROOT, file), "utf8");
+    const source = sources.get(file);
     const { front, body, bodyLine } = splitFrontMatter(source, file);
     const slug = front.slug || name.replace(/^\d+[-_]/, "").replace(/\.md$/, "");
     const steps = splitSteps(body, bodyLine, file);
@@ -275,13 +311,43 @@ function readChapters(md) {
   return chapters;
 }
 
+/**
+ * Build the site into `--out`, never leaving it broken: the pages are written into a staging folder beside it
+ * (`<out>.staging-<pid>`), which replaces the old site only once the whole build has succeeded (two renames, a few
+ * milliseconds apart); a failed build removes its staging folder and leaves the site that was there, so a running
+ * `npm start` keeps serving the last good course while its author mends the mistake.
+ */
 export function build(argv = []) {
   const options = parseArgs(argv);
+  const site = options.out;
+  const staging = `${site}.staging-${process.pid}`;
+  fs.rmSync(staging, { recursive: true, force: true });
+  options.out = staging;
+  try {
+    const result = buildInto(options, site);
+    swapIn(staging, site);
+    options.out = site;
+    return { ...result, options };
+  } catch (error) {
+    fs.rmSync(staging, { recursive: true, force: true });
+    throw error;
+  }
+}
+
+/** Replace the folder `site` by `staging` (the old site removed after the swap). */
+function swapIn(staging, site) {
+  const old = `${site}.old-${process.pid}`;
+  fs.rmSync(old, { recursive: true, force: true });
+  if (fs.existsSync(site)) fs.renameSync(site, old);
+  fs.renameSync(staging, site);
+  fs.rmSync(old, { recursive: true, force: true });
+}
+
+function buildInto(options, site) {
   const started = Date.now();
   const log = (text) => console.log(`build: ${text}`);
-  fs.rmSync(options.out, { recursive: true, force: true });
   fs.mkdirSync(path.join(options.out, "data"), { recursive: true });
-  log(`site into ${path.relative(ROOT, options.out) || "."} (runtime ${options.runtime})`);
+  log(`site into ${path.relative(ROOT, site) || "."} (runtime ${options.runtime}; staged in ${path.basename(options.out)} until it succeeds)`);
   const { importMap, packages } = copyAssets(options.out);
   log(`assets copied (meshcat viewer, uPlot, KaTeX, Pyodide ${PYODIDE_BUNDLED} subset, ${Object.keys(packages).length} npm modules: ` +
     `${Object.entries(packages).filter(([name]) => name.startsWith("@codemirror/")).map(([n, v]) => `${n}@${v}`).join(" ")} ...)`);
@@ -299,7 +365,7 @@ export function build(argv = []) {
   const figureNames = python(options, ["figures", "--list"], "figures").split("\n").filter(Boolean);
   const md = createRenderer({ exercises, figures: figureNames });
   const figures = []; // every figure widget, drawn at once after the pages (mmlab figures)
-  const chapters = readChapters(md);
+  const chapters = readChapters(md, options);
   const writtenExercises = new Map();
   let claims = null; // the thesis's claims, measured at the first claims widget (mmlab claims)
   const bakes = []; // every scenario widget's bake request, run at once after the pages (bakeAll)
@@ -377,7 +443,7 @@ export function build(argv = []) {
   }
   fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config, importMap }));
   log(`${chapters.length} chapter(s) and the index written in ${((Date.now() - started) / 1000).toFixed(1)} s`);
-  return { options, chapters };
+  return { chapters };
 }
 
 if (process.argv[1] && path.resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {

@@ -73,6 +73,10 @@ def _parser():
     bake_batch.add_argument("requests", help='a JSON file (or - for standard input): a list of {"scenario", "out", '
                                              '"controls", "views", "label"}, each as bake takes it')
 
+    quote = commands.add_parser("quote", help="scenario values quoted in the chapters' prose")
+    quote.add_argument("references", help="a JSON file: a list of quotes, each \"file.dotted.path\"")
+    quote.add_argument("--out", help="write the texts as a JSON list here (default: standard output)")
+    quote.add_argument("--scenarios", default=None, help="the scenario folder (default: the lab's scenarios/)")
     figures = commands.add_parser("figures", help="draw the chapters' figures as SVG files")
     figures.add_argument("names", nargs="*", metavar="NAME", help="figures to draw (default: all; --list names them)")
     figures.add_argument("--out", metavar="DIR", help="write NAME.svg for each into this folder")
@@ -273,6 +277,32 @@ def cmd_bake_batch(args):
         print("mmlab bake-batch: [{}/{}] {} ({:.0f} ms)".format(
             index + 1, len(requests), label, 1000 * (time.perf_counter() - started)), file=sys.stderr)
     return 0
+
+
+def cmd_quote(args):
+    """Each quote's text (mmlab.viz.quote) as a JSON list of {"text"} or {"error"}; exit 2 if any has an error (each
+    also on standard error)."""
+    from .viz.quote import QuoteError, quote
+
+    folder = args.scenarios or os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+        os.path.abspath(__file__)))), "scenarios")
+    with open(args.references, encoding="utf-8") as handle:
+        references = json.load(handle)
+    if not isinstance(references, list) or not all(isinstance(r, str) for r in references):
+        raise ValueError("{}: expected a JSON list of quotes (strings)".format(args.references))
+    out, failed = [], False
+    for reference in references:
+        try:
+            out.append({"text": quote(folder, reference.strip())})
+        except (QuoteError, ScenarioError) as error:
+            out.append({"error": str(error)})
+            print("mmlab quote: {}".format(error), file=sys.stderr)
+            failed = True
+    if args.out:
+        _write_json(args.out, out)
+    else:
+        print(json.dumps(out))
+    return EXIT_INVALID if failed else 0
 
 
 def cmd_figures(args):
@@ -501,6 +531,7 @@ def cmd_exercises(args):
 
 COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
             "bake-batch": cmd_bake_batch, "results": cmd_results, "claims": cmd_claims, "figures": cmd_figures,
+            "quote": cmd_quote,
             "grade": cmd_grade, "grade-all": cmd_grade_all, "exercises": cmd_exercises}
 
 
