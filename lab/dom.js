@@ -63,3 +63,66 @@ export class DrawTimings {
     return { draws: this.draws, times: out };
   }
 }
+
+/**
+ * The page's localStorage, or a stand-in whose every call throws the browser's error (a browser may refuse
+ * storage to a page: private modes, disabled site data, a sandboxed frame).
+ */
+export function pageStorage() {
+  try {
+    const storage = window.localStorage;
+    if (!storage) throw new Error("this browser has no localStorage");
+    return storage;
+  } catch (error) {
+    const refuse = () => { throw error; };
+    return { getItem: refuse, setItem: refuse, removeItem: refuse };
+  }
+}
+
+/**
+ * A value the lab stored as JSON under `key`, read back defensively: `clean(value)` returns the value the caller
+ * may use (a fresh object built from the fields it knows, never the parsed one) or null to refuse it.  A stored
+ * text longer than `maxChars` characters, not JSON, or refused by `clean` is removed from the storage (a bad value
+ * would fail every later visit too).  Returns {value, problem, dropped}: value null when there was nothing usable;
+ * problem a sentence for the reader when something stored was dropped or storage could not be read (else ""),
+ * dropped why a stored value was dropped (else "").
+ */
+export function readStored(storage, key, clean, { maxChars }) {
+  let text;
+  try {
+    text = storage.getItem(key);
+  } catch (error) {
+    return { value: null, problem: `your browser does not let this page read what it saved (${error.message})`, dropped: "" };
+  }
+  if (text === null || text === undefined) return { value: null, problem: "", dropped: "" };
+  let value = null;
+  let why = "";
+  if (typeof text !== "string" || text.length > maxChars) {
+    why = `it is longer than ${maxChars} characters`;
+  } else {
+    try {
+      value = clean(JSON.parse(text));
+      if (value === null) why = "it is not in the form this page saves";
+    } catch (error) {
+      why = error instanceof SyntaxError ? "it is not valid JSON" : `it could not be read (${error.message})`;
+      value = null;
+    }
+  }
+  if (value !== null) return { value, problem: "", dropped: "" };
+  try {
+    storage.removeItem(key);
+  } catch (error) {
+    // removing is a courtesy; the bad value is ignored either way
+  }
+  return { value: null, problem: `what this browser had saved under ${key} was dropped: ${why}`, dropped: why };
+}
+
+/** Whether `value` is a plain JSON object (not null, not an array). */
+export function isPlainObject(value) {
+  return typeof value === "object" && value !== null && !Array.isArray(value);
+}
+
+/** `object`'s own property `name` (never one inherited through its prototype), or undefined. */
+export function ownField(object, name) {
+  return Object.prototype.hasOwnProperty.call(object, name) ? object[name] : undefined;
+}

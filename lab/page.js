@@ -1,6 +1,7 @@
 // Entry point of every page: step navigation, the Python runtime, and the widgets.
 
 import { ChapterSteps } from "./chapter/steps.js";
+import "./chapter/file_notice.js"; // from disk (file://) it says why nothing loads, and how to serve the site
 import { escapeHtml } from "./dom.js";
 import { chooseRuntime, PythonRuntime } from "./runtime/client.js";
 import { RuntimeStatus } from "./views/runtime_status.js";
@@ -16,7 +17,8 @@ const config = JSON.parse(document.getElementById("mmlab-config").textContent);
 const article = document.querySelector("article.chapter");
 if (article) new ChapterSteps(article);
 
-const hosts = [...document.querySelectorAll("[data-widget]")];
+// from disk (file://) the widgets' data, editor and Python cannot load: file_notice.js says so instead
+const hosts = location.protocol === "file:" ? [] : [...document.querySelectorAll("[data-widget]")];
 if (hosts.length) {
   const { runtime: chosen, notice } = chooseRuntime(config.runtime, location.search);
   const runtime = new PythonRuntime({

@@ -2,8 +2,20 @@
 //
 //   node lab/build/serve.mjs [--dir build] [--host 127.0.0.1] [--port 8000]
 //
-// Any static host works for the site; this one only adds the right MIME types
-// (application/wasm for Pyodide) and refuses paths outside the site folder.
+// Any static host works for the site; this one adds the right MIME types (application/wasm for
+// Pyodide), serves nothing outside the site folder, and lets the browser cache:
+// - confinement: the URL path is decoded once and resolved, and so is every symlink on the way
+//   (realpath); the file is served only when the result is the site folder or inside it (the
+//   folder's path plus a separator, so a sibling folder whose name starts with the site's is
+//   outside).  NUL bytes and backslashes in the decoded path are refused (400), paths outside
+//   403, anything missing 404; none of those answers carries a file's contents.
+// - caching: every file has an ETag (its size and modification time) and a Last-Modified date,
+//   and a request that names them (If-None-Match, else If-Modified-Since) gets 304 without a
+//   body.  Files under a path that carries their version (the bundled Pyodide in
+//   pyodide/<version>/, npm modules in assets/vendor/npm/<name>@<version>/, wheels, whose file
+//   names carry their version) never change under that path: they are cached for a year
+//   without asking again (`immutable`).  Pages and the lab's own modules change on a rebuild:
+//   `no-cache`, so the browser asks each time and gets 304 while they have not changed.
 
 import fs from "node:fs";
 import http from "node:http";
@@ -18,40 +30,123 @@ const TYPES = {
   ".ttf": "font/ttf", ".png": "image/png", ".svg": "image/svg+xml", ".txt": "text/plain; charset=utf-8",
 };
 
+export const IMMUTABLE = "public, max-age=31536000, immutable";
+export const REVALIDATE = "no-cache";
+
+// site-relative paths (with "/") whose contents are fixed by a version in the path itself
+const VERSIONED = [
+  /^pyodide\/\d+\.\d+[^/]*\//, // pyodide/0.17.1/...
+  /^assets\/vendor\/npm\/(@[^/]+\/)?[^/@]+@\d+\.\d+[^/]*\//, // assets/vendor/npm/@codemirror/view@6.38.1/...
+  /^assets\/wheels\/[^/]+-\d+(\.\d+)*[^/]*\.whl$/, // assets/wheels/pymunk-7.4.0-cp313-...whl (PEP 427 names)
+];
+
+/** The Cache-Control of the site file at `relative` (site-relative, "/"-separated). */
+export function cacheControlOf(relative) {
+  return VERSIONED.some((pattern) => pattern.test(relative)) ? IMMUTABLE : REVALIDATE;
+}
+
+/** A file's validator: its size and modification time [ms], in hex, as a strong ETag. */
+export function etagOf(stat) {
+  return `"${stat.size.toString(16)}-${Math.floor(stat.mtimeMs).toString(16)}"`;
+}
+
+/** Whether the request's validators (If-None-Match, else If-Modified-Since) say its copy is current. */
+function notModified(request, etag, stat) {
+  const match = request.headers["if-none-match"];
+  if (match !== undefined) {
+    const strip = (tag) => tag.trim().replace(/^W\//, "");
+    return match.trim() === "*" || match.split(",").some((tag) => strip(tag) === etag);
+  }
+  const since = Date.parse(request.headers["if-modified-since"] || "");
+  // HTTP dates have whole seconds
+  return !Number.isNaN(since) && Math.floor(stat.mtimeMs / 1000) * 1000 <= since;
+}
+
+/** Whether `file` (an absolute, resolved path) is `root` or inside it. */
+function inside(root, file) {
+  return file === root || file.startsWith(root.endsWith(path.sep) ? root : root + path.sep);
+}
+
+function refuse(response, status, text) {
+  response.writeHead(status, { "Content-Type": "text/plain; charset=utf-8", "Cache-Control": "no-store" }).end(text);
+}
+
+/**
+ * The real path of the file a decoded URL path names, inside the folder whose real path is `realRoot`
+ * (a folder gives its index.html); {file, stat} or {status, text} saying why not.
+ */
+async function locate(realRoot, relative) {
+  if (relative.includes("\0") || relative.includes("\\")) return { status: 400, text: "bad request: NUL or backslash in the path" };
+  const wanted = path.resolve(realRoot, "." + path.posix.sep + relative);
+  if (!inside(realRoot, wanted)) return { status: 403, text: "forbidden: outside the site folder" };
+  let file;
+  let stat;
+  try {
+    file = await fs.promises.realpath(wanted);
+    if (!inside(realRoot, file)) return { status: 403, text: "forbidden: a link out of the site folder" };
+    stat = await fs.promises.stat(file);
+    if (stat.isDirectory()) {
+      file = await fs.promises.realpath(path.join(file, "index.html"));
+      if (!inside(realRoot, file)) return { status: 403, text: "forbidden: a link out of the site folder" };
+      stat = await fs.promises.stat(file);
+    }
+  } catch (error) {
+    return { status: 404 };
+  }
+  if (!stat.isFile()) return { status: 404 };
+  return { file, stat };
+}
+
 /** A server of the folder `dir`, mounted at the URL path `prefix` ("/" or "/course/lab/"). */
 export function createServer(dir, { prefix = "/" } = {}) {
   const root = path.resolve(dir);
-  return http.createServer((request, response) => {
-    let pathname;
+  let realRoot = null; // the folder's real path, once (the folder may be created after the server)
+  return http.createServer(async (request, response) => {
     try {
-      pathname = decodeURIComponent(new URL(request.url, "http://localhost").pathname);
-    } catch (error) {
-      response.writeHead(400).end("bad request");
-      return;
-    }
-    if (!pathname.startsWith(prefix)) {
-      response.writeHead(404, { "Content-Type": "text/plain; charset=utf-8" }).end(`not found: ${pathname} (the site is at ${prefix})`);
-      return;
-    }
-    let file = path.join(root, pathname.slice(prefix.length - 1));
-    if (!file.startsWith(root)) {
-      response.writeHead(403).end("forbidden");
-      return;
-    }
-    if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, "index.html");
-    fs.stat(file, (error, stat) => {
-      if (error || !stat.isFile()) {
-        response.writeHead(404, { "Content-Type": "text/plain; charset=utf-8" }).end(`not found: ${pathname}`);
+      if (request.method !== "GET" && request.method !== "HEAD") {
+        response.setHeader("Allow", "GET, HEAD");
+        refuse(response, 405, `method ${request.method} not allowed`);
+        return;
+      }
+      let pathname;
+      try {
+        // an origin-form target ("/a/b") is a path even when it starts with "//" (never a host)
+        const target = request.url.startsWith("/") ? `http://localhost${request.url}` : request.url;
+        pathname = decodeURIComponent(new URL(target).pathname);
+      } catch (error) {
+        refuse(response, 400, "bad request: the path is not a valid URL path");
+        return;
+      }
+      if (!pathname.startsWith(prefix)) {
+        refuse(response, 404, `not found: ${pathname} (the site is at ${prefix})`);
+        return;
+      }
+      if (!realRoot) realRoot = await fs.promises.realpath(root);
+      const found = await locate(realRoot, pathname.slice(prefix.length));
+      if (!found.file) {
+        refuse(response, found.status, found.text || `not found: ${pathname}`);
+        return;
+      }
+      const { file, stat } = found;
+      const relative = path.relative(realRoot, file).split(path.sep).join("/");
+      const etag = etagOf(stat);
+      const validators = { "ETag": etag, "Last-Modified": stat.mtime.toUTCString(), "Cache-Control": cacheControlOf(relative) };
+      if (notModified(request, etag, stat)) {
+        response.writeHead(304, validators).end();
         return;
       }
       response.writeHead(200, {
         "Content-Type": TYPES[path.extname(file)] || "application/octet-stream",
         "Content-Length": stat.size,
-        "Cache-Control": "no-cache",
+        ...validators,
       });
       if (request.method === "HEAD") response.end();
-      else fs.createReadStream(file).pipe(response);
-    });
+      else fs.createReadStream(file).on("error", () => response.destroy()).pipe(response);
+    } catch (error) {
+      if (!response.headersSent) refuse(response, 500, "server error");
+      else response.destroy();
+      console.error(`serve: ${request.url}: ${error.message}`);
+    }
   });
 }
 

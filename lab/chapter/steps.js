@@ -2,6 +2,14 @@
 // marker, deep links (#<step-id>, #step-<n>, or the id of an element inside a step, such as an
 // anchored heading: its step is shown and the element scrolled to), and the steps visited so far
 // remembered per chapter and content version.  Without JavaScript every step shows, in order.
+// The visited steps are stored as a JSON list of step ids; a stored value that is not one (edited by
+// hand, left by another version, cut short) is dropped and removed, never fatal: ids that are not
+// this chapter's steps are ignored.
+
+import { pageStorage, readStored } from "../dom.js";
+
+// the longest stored list [characters]: this chapter's step ids as JSON, with room to spare
+const STORED_IDS_MARGIN = 1000;
 
 export class ChapterSteps {
   constructor(article) {
@@ -12,6 +20,7 @@ export class ChapterSteps {
     this.bar = article.querySelector(".step-progress progress");
     this.showAll = article.querySelector(".show-all");
     this.storageKey = `mmlab:visited:${article.dataset.chapter}:${article.dataset.version}`;
+    this.storage = pageStorage();
     this.visited = new Set(this.load());
     article.classList.add("stepwise");
     window.addEventListener("hashchange", () => this.go(this.fromHash()));
@@ -25,17 +34,20 @@ export class ChapterSteps {
     this.go(this.fromHash(), { scroll: false });
   }
 
+  /** The ids of the steps visited before (this chapter's steps only); a stored value that is not a list of ids is removed. */
   load() {
-    try {
-      return JSON.parse(localStorage.getItem(this.storageKey) || "[]");
-    } catch (error) {
-      return [];
-    }
+    const ids = new Set(this.steps.map((step) => step.id));
+    const maxChars = JSON.stringify([...ids]).length + STORED_IDS_MARGIN;
+    const clean = (value) => (Array.isArray(value) && value.every((id) => typeof id === "string")
+      ? value.filter((id) => ids.has(id)) : null);
+    const { value, problem } = readStored(this.storage, this.storageKey, clean, { maxChars });
+    if (problem) console.info(`mmlab: ${problem}`);
+    return value || [];
   }
 
   save() {
     try {
-      localStorage.setItem(this.storageKey, JSON.stringify([...this.visited]));
+      this.storage.setItem(this.storageKey, JSON.stringify([...this.visited]));
     } catch (error) {
       // storage may be full or disabled; progress marks are a convenience
     }
