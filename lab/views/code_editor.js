@@ -8,8 +8,25 @@
 import { defaultKeymap, history, historyKeymap, indentWithTab } from "@codemirror/commands";
 import { python } from "@codemirror/lang-python";
 import { bracketMatching, defaultHighlightStyle, indentOnInput, indentUnit, syntaxHighlighting } from "@codemirror/language";
-import { EditorState } from "@codemirror/state";
-import { drawSelection, EditorView, highlightActiveLine, highlightActiveLineGutter, keymap, lineNumbers } from "@codemirror/view";
+import { EditorState, RangeSet, StateEffect, StateField } from "@codemirror/state";
+import { Decoration, drawSelection, EditorView, GutterMarker, gutterLineClass, highlightActiveLine, highlightActiveLineGutter,
+  keymap, lineNumbers } from "@codemirror/view";
+
+// The line a check reported (a syntax error), marked by a line class and a gutter class until the text changes.
+const markLine = StateEffect.define();
+const ERROR_LINE = Decoration.line({ class: "cm-error-line", attributes: { "data-error-line": "true" } });
+const ERROR_GUTTER = new (class extends GutterMarker { constructor() { super(); this.elementClass = "cm-error-gutter"; } })();
+const markedLine = StateField.define({
+  create: () => null, // {line, title} or null
+  update(value, transaction) {
+    for (const effect of transaction.effects) if (effect.is(markLine)) value = effect.value;
+    return transaction.docChanged ? null : value;
+  },
+  provide: (field) => [
+    EditorView.decorations.from(field, (value) => (value ? Decoration.set([ERROR_LINE.range(value.from)]) : Decoration.none)),
+    gutterLineClass.from(field, (value) => (value ? RangeSet.of([ERROR_GUTTER.range(value.from)]) : RangeSet.empty)),
+  ],
+});
 
 export class CodeEditor {
   /**
@@ -24,6 +41,11 @@ export class CodeEditor {
         doc,
         extensions: [
           lineNumbers(),
+          markedLine,
+          EditorView.baseTheme({
+            ".cm-error-line": { backgroundColor: "rgba(220, 40, 40, 0.14)", boxShadow: "inset 3px 0 0 #c62828" },
+            ".cm-gutterElement.cm-error-gutter": { color: "#b71c1c", fontWeight: "bold" },
+          }),
           highlightActiveLineGutter(),
           highlightActiveLine(),
           history(),
@@ -55,6 +77,23 @@ export class CodeEditor {
       selection: { anchor: 0 },
       scrollIntoView: true,
     });
+  }
+
+  /** Mark line ``line`` (from 1; null clears) until the next edit; the view scrolls to it. */
+  markLine(line) {
+    const doc = this.view.state.doc;
+    if (line === null || line === undefined) {
+      this.view.dispatch({ effects: markLine.of(null) });
+      return;
+    }
+    const at = doc.line(Math.min(Math.max(1, line), doc.lines));
+    this.view.dispatch({ effects: [markLine.of({ line: at.number, from: at.from }), EditorView.scrollIntoView(at.from, { y: "center" })] });
+  }
+
+  /** The line marked by markLine (from 1), or null. */
+  get markedLine() {
+    const value = this.view.state.field(markedLine);
+    return value ? value.line : null;
   }
 
   focus() {

@@ -9,12 +9,16 @@
 // reset to.  A Check has a time limit, the sum of its checks' limits plus a margin; past it the
 // worker is terminated (the editor keeps the code) and the next Check restarts Python.
 
-import { escapeHtml } from "../dom.js";
+import { escapeHtml, isPlainObject, ownField, pageStorage, readStored } from "../dom.js";
 import { CodeEditor } from "../views/code_editor.js";
 
 export const STORAGE_PREFIX = "mmlab:exercise:";
 export const CHECK_MARGIN_MS = 3000; // compiling the checks and loading the student's file, on top of the checks' limits
 const SAVE_DELAY_MS = 400;
+// the longest code saved or read back [characters]: the longest starter has 2,428 (exercises/*/starter.py, wc -m),
+// so this is over 80 times that, and a small part of the 5 MB Chromium gives a site's localStorage
+export const MAX_SAVED_CODE_CHARS = 200000;
+const MAX_SAVED_CHARS = MAX_SAVED_CODE_CHARS * 2 + 1000; // the stored JSON (code escaped, version, date)
 
 function formatPoints(value) {
   return Number.isInteger(value) ? String(value) : String(Number(value.toFixed(2)));
@@ -35,16 +39,31 @@ export function splitHint(output) {
   return at < 0 ? { message: output, hint: "" } : { message: output.slice(0, at), hint: output.slice(at + 7) };
 }
 
-/** A saved copy as stored, or null when there is none or it is not one of ours. */
+/**
+ * A saved copy ({code, version, savedAt?}: code a string of at most MAX_SAVED_CODE_CHARS characters, version a
+ * non-empty string of at most 200, savedAt an ISO date string, dropped when it is not one) built afresh from a
+ * parsed stored value, or null when the value is not one of ours.  Only own fields are read.
+ */
+export function cleanSaved(value) {
+  if (!isPlainObject(value)) return null;
+  const code = ownField(value, "code");
+  const version = ownField(value, "version");
+  const savedAt = ownField(value, "savedAt");
+  if (typeof code !== "string" || code.length > MAX_SAVED_CODE_CHARS) return null;
+  if (typeof version !== "string" || !version || version.length > 200) return null;
+  const saved = { code, version };
+  if (typeof savedAt === "string" && savedAt.length <= 64 && !Number.isNaN(Date.parse(savedAt))) saved.savedAt = savedAt;
+  return saved;
+}
+
+/** A saved copy as stored (the text), or null when there is none or it is not one of ours. */
 export function parseSaved(text) {
-  if (!text) return null;
+  if (typeof text !== "string" || !text || text.length > MAX_SAVED_CHARS) return null;
   try {
-    const saved = JSON.parse(text);
-    if (saved && typeof saved.code === "string" && typeof saved.version === "string") return saved;
+    return cleanSaved(JSON.parse(text));
   } catch (error) {
-    // not JSON: not ours
+    return null; // not JSON: not ours
   }
-  return null;
 }
 
 /** What a page opening should show, from the saved copy and the current starter. */
@@ -54,18 +73,8 @@ export function initialWork(saved, starter, version) {
   return { code: saved.code, baseVersion: starterChanged ? saved.version : version, starterChanged, savedAt: saved.savedAt };
 }
 
-/** localStorage, or a stand-in that throws its error on use (a browser may refuse storage to the page). */
-function browserStorage() {
-  try {
-    return window.localStorage;
-  } catch (error) {
-    const refuse = () => { throw error; };
-    return { getItem: refuse, setItem: refuse, removeItem: refuse };
-  }
-}
-
 export class ExerciseWidget {
-  constructor(root, { runtime, storage = browserStorage() }) {
+  constructor(root, { runtime, storage = pageStorage() }) {
     this.root = root;
     this.runtime = runtime;
     this.storage = storage;
@@ -85,6 +94,7 @@ export class ExerciseWidget {
     this.baseVersion = work.baseVersion;
     this.build(work);
     if (work.starterChanged) this.showStarterChanged(work.savedAt);
+    if (this.storageProblem) this.el.saveState.textContent = this.storageProblem;
     this.runtime.addEventListener("state", () => this.showRuntime());
     this.runtime.addEventListener("progress", (event) => {
       if (!this.checking) this.setStatus(`Python: ${event.detail.stage}…`);
@@ -110,6 +120,7 @@ export class ExerciseWidget {
         </div>
         <pre class="new-starter" hidden><code></code></pre>
       </div>
+      <p class="exercise-python"></p>
       <div class="exercise-editor"></div>
       <p class="exercise-keys">Tab indents, Shift-Tab dedents; Esc then Tab leaves the editor. Ctrl-Z undoes, also a reset.
         Your code is saved in this browser as you type.</p>
@@ -136,7 +147,7 @@ export class ExerciseWidget {
       changed: $(".exercise-changed"), changedText: $(".exercise-changed-text"), newStarter: $(".new-starter"),
       showStarter: $(".show-starter"), check: $(".check"), stop: $(".stop-check"), status: $(".exercise-status"),
       error: $(".exercise-error"), results: $(".exercise-results"), score: $(".exercise-score"), list: $(".check-list"),
-      saveState: $(".save-state"),
+      saveState: $(".save-state"), python: $(".exercise-python"),
     };
     this.editor = new CodeEditor($(".exercise-editor"), {
       doc: work.code,
@@ -159,13 +170,12 @@ export class ExerciseWidget {
 
   // --- saved work -------------------------------------------------------------------------
 
+  /** The saved copy, or null; a stored value that is not one (or too long) is removed, and storageProblem says so. */
   readSaved() {
-    try {
-      return parseSaved(this.storage.getItem(this.storageKey));
-    } catch (error) {
-      this.storageProblem = `your browser does not let this page read saved work (${error.message})`;
-      return null;
-    }
+    const { value, problem, dropped } = readStored(this.storage, this.storageKey, cleanSaved, { maxChars: MAX_SAVED_CHARS });
+    if (dropped) this.storageProblem = `A saved copy of this exercise could not be used (${dropped}) and was removed; the starter is shown.`;
+    else if (problem) this.storageProblem = problem;
+    return value;
   }
 
   edited() {
@@ -180,6 +190,12 @@ export class ExerciseWidget {
     clearTimeout(this.saveTimer);
     this.saveTimer = null;
     const code = this.editor.text;
+    if (code.length > MAX_SAVED_CODE_CHARS) {
+      this.el.saveState.textContent = `not saved: the code has ${code.length} characters, more than the ${MAX_SAVED_CODE_CHARS} ` +
+        "this page keeps in the browser; download your file to keep it";
+      this.el.saveState.classList.add("problem");
+      return false;
+    }
     try {
       if (code === this.exercise.starter && this.baseVersion === this.exercise.version) {
         this.storage.removeItem(this.storageKey); // nothing of the student's to keep
@@ -199,7 +215,7 @@ export class ExerciseWidget {
   }
 
   showStarterChanged(savedAt) {
-    const when = savedAt && !Number.isNaN(Date.parse(savedAt)) ? ` on ${new Date(savedAt).toLocaleString()}` : "";
+    const when = typeof savedAt === "string" && !Number.isNaN(Date.parse(savedAt)) ? ` on ${new Date(savedAt).toLocaleString()}` : "";
     this.el.changedText.textContent = `The starter code of this exercise has changed since your copy was saved${when}. ` +
       "Your code is kept in the editor; compare it with the new starter, or reset to it.";
     this.el.newStarter.querySelector("code").textContent = this.exercise.starter;
@@ -251,7 +267,22 @@ export class ExerciseWidget {
     this.el.error.innerHTML = text ? `<p>${escapeHtml(text)}</p>${detail ? `<details><summary>Details</summary><pre>${escapeHtml(detail)}</pre></details>` : ""}` : "";
   }
 
+  /** The editor's header: which Python runs the code here (from the runtime once it has loaded). */
+  showPython() {
+    const { info, versions = {}, requested } = this.runtime;
+    const floor = "the checks accept Python 3.8 syntax, here and in the course's grader";
+    if (info) {
+      const python = String(info.python).split(".").slice(0, 2).join(".");
+      this.el.python.textContent = `Python ${python} (Pyodide ${info.distribution || info.pyodide}) runs your code in this page; ${floor}.`;
+    } else if (requested === "bundled" && versions.bundled) {
+      this.el.python.textContent = `Pyodide ${versions.bundled} will run your code in this page; ${floor}.`;
+    } else {
+      this.el.python.textContent = `The Python that runs your code in this page is named once it has loaded; ${floor}.`;
+    }
+  }
+
   showRuntime() {
+    this.showPython();
     if (this.checking) return;
     const { state, info, error } = this.runtime;
     if (state === "ready") this.setStatus(`Python is ready (Pyodide ${info.distribution || info.pyodide}, Python ${info.python}); Check runs ${this.exercise.checks.length} checks, time limit ${formatSeconds(this.timeLimitMs)} s.`);
@@ -309,6 +340,12 @@ export class ExerciseWidget {
   }
 
   showResults(results, elapsedMs) {
+    const refused = results.load_error || null;
+    const syntax = refused && refused.syntax;
+    this.editor.markLine(syntax ? syntax.line : null);
+    this.root.dataset.errorLine = syntax ? String(syntax.line) : "";
+    // a file that does not load is one error for the whole file, said once, above the checks
+    if (refused) this.setError(refused.message);
     const passed = results.tests.filter((t) => t.status === "passed").length;
     this.el.results.classList.remove("stale");
     this.el.score.innerHTML = `<strong>${formatPoints(results.score)} / ${formatPoints(results.max_score)} points</strong>, ` +

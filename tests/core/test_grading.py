@@ -148,7 +148,7 @@ def test_the_page_entry_grades_the_editor_text_as_data():
     reply = json.loads(check_request(json.dumps({"exercise": "track_rates", "checks_source": exercise.checks_source,
                                                  "code": "def body_velocity(:\n"})))
     assert reply["ok"] and reply["results"]["score"] == 0
-    assert "syntax error at line 1" in reply["results"]["tests"][0]["output"]
+    assert "syntax error at line 1" in reply["results"]["load_error"]["message"]
 
 
 # --- the command line

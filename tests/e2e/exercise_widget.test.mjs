@@ -269,6 +269,37 @@ async function errorsShown() {
   await page.context().close();
 }
 
+async function syntaxOnce() {
+  // a correct solution but for a match statement (Python 3.10): the page's Python 3.8 refuses it, once, and marks its line
+  const { page, root } = await openExercisePage(TRACK);
+  const header = await root.locator(".exercise-python").textContent();
+  const info = await page.evaluate(() => window.mmlabRuntime.info);
+  assert.match(header, new RegExp(`^Python ${info.python.split(".").slice(0, 2).join("\\.")} \\(Pyodide ${info.distribution.replace(/\./g, "\\.")}\\) runs your code in this page`));
+  assert.match(header, /^Python 3\.8 \(Pyodide 0\.17\.1\) runs your code in this page/);
+  const solution = exerciseFile(TRACK.exercise, "solution.py");
+  const source = solution.replace("    theta = pose[2]\n", "    match pose:\n        case [_, _, theta]:\n            pass\n");
+  const line = source.split("\n").findIndex((l) => l.includes("match pose:")) + 1;
+  await setEditorText(root, source);
+  const outcome = await runCheck(root);
+  assert.equal(outcome.state, "checked");
+  assert.equal(outcome.score, 0);
+  const message = `your file has a syntax error at line ${line}, column 5: a match statement needs Python 3.10`;
+  const shown = await root.locator(".exercise-work").textContent();
+  assert.equal(shown.split(message).length - 1, 1, `the syntax error is not shown once: ${shown}`);
+  assert.match(await root.locator(".exercise-error").textContent(), new RegExp(message.replace(/[().]/g, "\\$&")));
+  assert.equal(await root.getAttribute("data-error-line"), String(line));
+  const marked = root.locator(".cm-line.cm-error-line");
+  assert.equal(await marked.count(), 1);
+  assert.equal(await marked.textContent(), "    match pose:");
+  assert.equal(await root.locator(".cm-gutterElement.cm-error-gutter").textContent(), String(line));
+  // an edit clears the mark
+  await root.locator(".cm-content").click();
+  await page.keyboard.type(" ");
+  assert.equal(await root.locator(".cm-error-line").count(), 0);
+  assert.deepEqual(page.problems, []);
+  await page.context().close();
+}
+
 // The endless loop waits out its time limit (half a minute); the other tests run meanwhile.
 describe("exercise widgets", { concurrency: true }, () => {
   test("an endless loop is stopped at the time limit; the page stays responsive and the editor keeps the code", endlessLoop);
@@ -278,5 +309,6 @@ describe("exercise widgets", { concurrency: true }, () => {
     await t.test("work is saved as it is typed, survives a reload, resets to the starter, and a changed starter is announced", savedWork);
     await t.test("the editor works from the keyboard: Python highlighting, a visible focus, Tab indents, Esc then Tab leaves", keyboard);
     await t.test("a runtime that does not load, and checks that cannot run, are shown as errors", errorsShown);
+    await t.test("syntax the page's Python 3.8 cannot parse is reported once, its line marked; the header names the Python", syntaxOnce);
   });
 });

@@ -39,7 +39,9 @@ class StudentError(Exception):
 
     kind: ``missing`` (no such function), ``not_written`` (raised NotImplementedError),
     ``raised``, ``unreadable`` (returned something that is not data), ``timeout``, ``crashed``
-    (the process ended), ``load`` (the file failed to load).  message: the grader's words;
+    (the process ended), ``load`` (the file failed to load), ``syntax`` (it does not parse under
+    the page's Python 3.8: :mod:`mmlab.grading.syntax`), ``not_loaded`` (a check not run because the
+    file did not load; the reason is reported once, for the whole file).  message: the grader's words;
     detail: the student's own text (an exception's message, a traceback), shown quoted line by
     line so that it can never pass for the grader's.
     """

@@ -79,12 +79,15 @@ def grade_file(exercise, submission_path, limits=None, confinement=None, on_upda
         output = "{}: {}".format(exercise.title, summary_line(shown))
         if not complete:
             output = "INCOMPLETE: {}\n{}".format(note or "grading was still running when this was written", output)
+        refused = student._load_problem()
+        if refused is not None:
+            output += "\n\n" + str(refused)
         printed = student._output_of(None)
         if printed:
             output += "\n\nYour code printed while it loaded:\n" + printed
         line, sandbox = describe_sandbox(confinement, student)
         output += "\n\n(" + line + ")"
-        record = results_json(shown, time.perf_counter() - started, output)
+        record = results_json(shown, time.perf_counter() - started, output, student._load_problem())
         record.update({"exercise": exercise.name, "complete": complete, "sandbox": sandbox})
         return record
 

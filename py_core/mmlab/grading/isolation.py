@@ -33,7 +33,7 @@ import threading
 import numpy as np
 
 GRADING_DIR = os.path.dirname(os.path.abspath(__file__))
-CHILD_FILES = ("_child.py", "_confine.py", "checks.py", "protocol.py", "student.py", "text.py")  # what the child loads
+CHILD_FILES = ("_child.py", "_confine.py", "checks.py", "protocol.py", "student.py", "syntax.py", "text.py")  # what the child loads
 MODES = ("namespaces", "filters")
 NOBODY = 65534
 SCRATCH_BYTES = 64 << 20  # each private tmpfs (/scratch, /tmp, /dev/shm): far above what an exercise writes

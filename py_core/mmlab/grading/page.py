@@ -19,8 +19,9 @@ def check_source(checks_source, code, label="checks.py"):
     """Gradescope-style results of the public checks in ``checks_source`` on the student's ``code``."""
     started = time.perf_counter()
     _, checks = checks_module(checks_source, label)
-    results = run_checks(checks, LocalStudent(code))
-    return results_json(results, time.perf_counter() - started, summary_line(results))
+    student = LocalStudent(code)
+    results = run_checks(checks, student)
+    return results_json(results, time.perf_counter() - started, summary_line(results), student._load_problem())
 
 
 def check_request(request_json):

@@ -16,6 +16,7 @@ from .checks import CheckFailed, StudentError
 from .text import printable
 
 STATUS_PASSED, STATUS_FAILED = "passed", "failed"
+NOT_LOADED = "not run: your file did not load (the reason is given once, above the checks)"
 OUTPUT_FORMAT = "text"
 MESSAGE_CHARS = 12000  # one check's feedback: the verdict, a quoted student message and output
 
@@ -38,7 +39,7 @@ class CheckResult(object):
     def output(self):
         """The text the student reads: the verdict, the hint when it failed, what the code printed."""
         text = self.message
-        if not self.passed and self.hint:
+        if not self.passed and self.hint and self.kind != "not_loaded":  # no hint for a check that did not run
             text += "\nHint: " + self.hint
         if self.printed:
             text += "\nYour code printed during this check:\n" + self.printed
@@ -79,6 +80,11 @@ def run_checks(checks, student, progress=None, results=None):
     keeps the results so far when grading is stopped part way).
     """
     results = [] if results is None else results
+    refused = student._load_problem()
+    if refused is not None:  # one reason for the whole file, reported once by the caller; each check scores 0
+        student._close()
+        results.extend(CheckResult(check, False, NOT_LOADED, 0.0, "not_loaded") for check in checks)
+        return results
     try:
         for index, check in enumerate(checks):
             if progress is not None:
@@ -89,11 +95,21 @@ def run_checks(checks, student, progress=None, results=None):
     return results
 
 
-def results_json(results, seconds, output=""):
-    """Gradescope's results.json for one submission."""
-    return {"score": sum(r.score for r in results), "max_score": sum(r.points for r in results),
-            "execution_time": round(seconds, 3), "output": printable(output), "output_format": OUTPUT_FORMAT,
-            "tests": [r.as_test() for r in results]}
+def results_json(results, seconds, output="", load_error=None):
+    """Gradescope's results.json for one submission.
+
+    load_error: the StudentError that kept the file from loading (:meth:`Student._load_problem`);
+    the record then has ``load_error``: ``{"kind", "message"}`` and, for a syntax error, ``syntax``
+    (line, column, construct, since, message) for the page to mark the line.
+    """
+    record = {"score": sum(r.score for r in results), "max_score": sum(r.points for r in results),
+              "execution_time": round(seconds, 3), "output": printable(output), "output_format": OUTPUT_FORMAT,
+              "tests": [r.as_test() for r in results]}
+    if load_error is not None:
+        record["load_error"] = {"kind": load_error.kind, "message": printable(str(load_error))}
+        if getattr(load_error, "syntax", None):
+            record["load_error"]["syntax"] = dict(load_error.syntax)
+    return record
 
 
 def summary_line(results):

@@ -40,7 +40,7 @@ import numpy.random  # noqa: F401  (imported now, never lazily after a submissio
 from . import isolation
 from .checks import StudentError
 from .protocol import Unreadable, decode, encode
-from .student import Student
+from .student import Student, syntax_error
 from .text import quoted
 
 CHILD = os.path.join(isolation.GRADING_DIR, "_child.py")
@@ -154,6 +154,9 @@ class SandboxedStudent(Student):
             self._source = read_source(submission_path)
         except StudentError as error:
             self._source, self._load_error = None, error
+        if self._load_error is None:  # refused here, in the page's words, before a child starts
+            self._load_error = syntax_error(self._source)
+        self._known_load_error = self._load_error
         if self._load_error is None and self._confinement.namespaces:
             reason = isolation.namespace_support()
             if reason:

@@ -15,6 +15,7 @@ import warnings
 
 from .checks import StudentError
 from .protocol import Unreadable, round_trip
+from .syntax import syntax_problem
 
 SUBMISSION_FILE = "submission.py"
 MESSAGE_CHARS = 4000  # what is kept of an exception's message
@@ -37,6 +38,10 @@ class Student(object):
 
     def _close(self):
         """Release what the student holds (a process)."""
+
+    def _load_problem(self):
+        """The StudentError that stops the file loading when it is known before any check (else None)."""
+        return getattr(self, "_known_load_error", None)
 
     def _output_of(self, phase):
         """What the student's code printed while loading (phase None) or during the named check."""
@@ -68,14 +73,31 @@ def describe_raise(name, error, file_name=SUBMISSION_FILE):
     return "raised", "{} raised {}:\n{}".format(name, type(error).__name__, student_traceback(error, file_name))
 
 
+def syntax_error(source, file_name=SUBMISSION_FILE):
+    """StudentError(syntax) when ``source`` does not parse under the page's Python 3.8, else None.
+
+    The error's ``syntax`` is where and what (:meth:`mmlab.grading.syntax.SyntaxProblem.as_dict`),
+    for the page to mark the line in the editor.
+    """
+    problem = syntax_problem(source, file_name)
+    if problem is None:
+        return None
+    error = StudentError("syntax", problem.message)
+    error.syntax = problem.as_dict()
+    return error
+
+
 def load_source(source, file_name=SUBMISSION_FILE):
     """The student's file as a fresh module, or StudentError(load) saying what went wrong where."""
     module = types.ModuleType("submission")
     module.__file__ = file_name
+    refused = syntax_error(source, file_name)
+    if refused is not None:
+        raise refused
     try:
         code = compile(source, file_name, "exec")
-    except SyntaxError as error:
-        raise StudentError("load", "your file has a syntax error at line {}: {}".format(error.lineno, error.msg))
+    except (SyntaxError, ValueError) as error:  # syntax_problem compiled it already: not expected here
+        raise StudentError("load", "your file does not compile: {}".format(error))
     try:
         exec(code, module.__dict__)
     except BaseException as error:  # SystemExit and KeyboardInterrupt too: the file must load
@@ -111,6 +133,7 @@ class LocalStudent(Student):
             self._module, self._load_error = load_source(source, file_name), None
         except StudentError as error:
             self._module, self._load_error = None, error
+        self._known_load_error = self._load_error
 
     def _call(self, name, args, kwargs):
         if self._load_error is not None:
