@@ -20,7 +20,8 @@ function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap
 <link rel="stylesheet" href="assets/static/lab.css">
 <link rel="icon" href="assets/static/favicon.svg" type="image/svg+xml">
 <script type="application/json" id="mmlab-config">${JSON.stringify(config)}</script>
-${importMapScript(importMap)}${withMeshcat ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script type="module" src="assets/lab/page.js"></script>
+${importMapScript(importMap)}${withMeshcat ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script src="assets/lab/chapter/file_notice.js"></script>
+<script type="module" src="assets/lab/page.js"></script>
 </head>`;
 }
 
@@ -31,6 +32,25 @@ function siteHeader(withWidgets) {
 </header>`;
 }
 
+// A table in a step (a Markdown table, an exercise statement's, the measured results and claims) scrolls sideways
+// inside its own box when it is wider than the column: a region a keyboard can focus (tabindex) and a screen
+// reader names after the heading it comes under.  The results and claims widgets are already such a box; a bare
+// table gets one around it.
+const TABLE_OR_HEADING = /<h[2-6] id="([^"]+)"|(<div class="(?:results|claims)-table"[^>]*)>(<table>[\s\S]*?<\/table>)|<table>[\s\S]*?<\/table>/g;
+
+export function scrollableTables(html, headingId) {
+  let under = headingId;
+  return html.replace(TABLE_OR_HEADING, (match, heading, widgetDiv, widgetTable) => {
+    if (heading) {
+      under = heading;
+      return match;
+    }
+    const region = `role="region" tabindex="0" aria-labelledby="${under}"`;
+    if (widgetDiv) return `${widgetDiv} ${region}>${widgetTable}`;
+    return `<div class="table-scroll" ${region}>${match}</div>`;
+  });
+}
+
 export function chapterPage({ chapter, index, chapters, config, importMap }) {
   const steps = chapter.htmlSteps;
   const previous = chapters[index - 1];
@@ -39,7 +59,7 @@ export function chapterPage({ chapter, index, chapters, config, importMap }) {
   const sections = steps.map((s, i) => `
     <section class="step" id="${s.id}" data-step="${s.number}" aria-labelledby="${s.id}-title">
       <h2 id="${s.id}-title"><a class="anchor" href="#${s.id}" title="Link to this step">${s.number}.</a> ${s.titleHtml}</h2>
-      ${s.html}
+      ${scrollableTables(s.html, `${s.id}-title`)}
       <nav class="step-nav">
         ${i > 0 ? `<a class="prev" href="#${steps[i - 1].id}" rel="prev">← ${steps[i - 1].number}. ${steps[i - 1].titleHtml}</a>` : "<span></span>"}
         ${i < steps.length - 1 ? `<a class="next" href="#${steps[i + 1].id}" rel="next">${steps[i + 1].number}. ${steps[i + 1].titleHtml} →</a>` : (next ? `<a class="next" href="${next.slug}.html">Next chapter: ${next.titleHtml} →</a>` : "<span></span>")}

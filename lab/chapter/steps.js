@@ -94,6 +94,8 @@ export class ChapterSteps {
     const target = event.target;
     if (target && (target.isContentEditable || /^(INPUT|SELECT|TEXTAREA|BUTTON)$/.test(target.tagName))) return;
     if (event.altKey || event.ctrlKey || event.metaKey) return;
+    // inside a region that scrolls (a wide table, a view's canvas) the arrow keys are the region's
+    if (target && target.closest && target.closest("[role=region], canvas, [data-keys]")) return;
     if (event.key === "ArrowRight" && this.index < this.steps.length - 1) location.hash = this.steps[this.index + 1].id;
     if (event.key === "ArrowLeft" && this.index > 0) location.hash = this.steps[this.index - 1].id;
   }

@@ -40,8 +40,12 @@ function polyline(u, seriesIndex) {
   return { stroke, fill: null, clip: null, band: null, gaps: null, flags: 0 };
 }
 
+// A plot is as wide as its container (the widget's column: the whole widget on a phone); a container not laid
+// out yet (a hidden step) gets a provisional 240 px until the ResizeObserver sees its width.
+const HIDDEN_WIDTH = 240;
+
 function sizeOf(container, aspect) {
-  const width = Math.max(container.clientWidth, 240);
+  const width = container.clientWidth > 0 ? container.clientWidth : HIDDEN_WIDTH;
   return { width, height: Math.round(width * aspect) };
 }
 

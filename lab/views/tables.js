@@ -16,7 +16,10 @@ export function unitText(unit) {
   return String(unit || "").replace(/\^2/g, "²").replace(/\^3/g, "³");
 }
 
-/** spec: {title, rows, row_labels, col_labels, unit, caption}. */
+/**
+ * spec: {title, rows, row_labels, col_labels, unit, caption}.  The table sits in its own scroll region (a keyboard
+ * can focus it, a screen reader names it after the title): a wide matrix scrolls there, not the page.
+ */
 export class MatrixView {
   constructor(container) {
     this.container = container;
@@ -27,7 +30,7 @@ export class MatrixView {
     const body = spec.rows.map((row, i) => `<tr><th scope="row">${escapeHtml(spec.row_labels[i])}</th>${
       row.map((v) => `<td>${formatNumber(v)}</td>`).join("")}</tr>`).join("");
     this.container.innerHTML = `<figcaption class="view-title">${escapeHtml(spec.title)}${spec.unit ? ` <span class="unit">[${escapeHtml(unitText(spec.unit))}]</span>` : ""}</figcaption>
-      <table class="matrix">${head}${body}</table>${spec.caption ? `<p class="view-caption">${escapeHtml(unitText(spec.caption))}</p>` : ""}`;
+      <div class="table-scroll" role="region" tabindex="0" aria-label="${escapeHtml(spec.title)}"><table class="matrix">${head}${body}</table></div>${spec.caption ? `<p class="view-caption">${escapeHtml(unitText(spec.caption))}</p>` : ""}`;
   }
 }
 
