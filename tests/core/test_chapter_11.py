@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, SCENARIOS, claim_runs, pymunk_world_class
+from page_text import NUMBER, ChapterText, find, item, says, shown
 from mmlab.control import adaptation, consensus
 from mmlab.control import team_transport as law
 from mmlab.control.delay import DelayLine
@@ -34,65 +35,8 @@ CONSENSUS, PINNED, TURNING, SIX = ("team_transport_consensus.yaml", "team_transp
 
 # --- reading the page -----------------------------------------------------------------------------------------
 
-def find(pattern, text):
-    """re.search with every space of ``pattern`` standing for any run of white space (the page's line breaks)."""
-    found = re.search(pattern.replace(" ", r"\s+"), text, re.S)
-    assert found, "the page no longer says: " + pattern
-    return found
-
-
-NUMBER = r"([−-]?\d+(?:\.\d+)?(?:e[−-]?\d+)?)"  # a number as the page prints it: 0.117, −1.48, 8.9e-6
-
-
-def shown(value, text):
-    """Whether ``text`` (a number as the page prints it: '0.117', '−1.48', '8.9e-6') is ``value`` rounded to the
-    digits printed (for '8.9e-6': to 0.05e-6)."""
-    text = text.replace("−", "-")
-    mantissa, _, exponent = text.partition("e")
-    digits = len(mantissa.split(".")[1]) if "." in mantissa else 0
-    scale = 10.0 ** int(exponent) if exponent else 1.0
-    return abs(value - float(text)) <= (0.5 * 10 ** -digits + 1e-9) * scale
-
-
-def says(phrase, text):
-    """Whether ``text`` contains ``phrase``, any run of white space standing for each of its spaces."""
-    return re.search(r"\s+".join(re.escape(word) for word in phrase.split(" ")), text) is not None
-
-
-def step(heading):
-    """The text of chapter 11's step ``## heading`` (to the next ## heading)."""
-    start = CH11.index("## " + heading + "\n")
-    end = CH11.find("\n## ", start + 3)
-    return CH11[start:] if end < 0 else CH11[start:end]
-
-
-def things_to_try(widget_id):
-    """The "Things to try" list after the widget ``widget_id`` (to the next ## heading or widget)."""
-    start = CH11.index("id: " + widget_id + "\n")
-    start = CH11.index("Things to try", start)
-    end = min(i for i in (CH11.find("\n## ", start), CH11.find("```widget", start), len(CH11)) if i >= 0)
-    return CH11[start:end]
-
-
-def item(text, control, nth=1):
-    """The ``nth`` "Things to try" item that begins with ``- **control**``."""
-    start = -1
-    for _ in range(nth):
-        start = text.index("- **" + control + "**", start + 1)
-    end = text.find("\n- **", start + 3)
-    return text[start:] if end < 0 else text[start:end]
-
-
-def widgets():
-    """The page's scenario widgets: {id: {"scenario", "views", "controls"}}."""
-    out = {}
-    for block in re.findall(r"```widget\n(.*?)```", CH11, re.S):
-        fields = dict(re.findall(r"^(\w+): (.*)$", block, re.M))
-        if fields["type"] == "scenario":
-            out[fields["id"]] = {"scenario": fields["scenario"],
-                                 "views": [v.strip() for v in fields["views"].strip("[]").split(",")],
-                                 "controls": [v.strip() for v in fields["controls"].strip("[]").split(",")]}
-    return out
+PAGE = ChapterText(CH11)
+step, things_to_try, widgets = PAGE.step, PAGE.things_to_try, PAGE.widgets
 
 
 def sources_item(anchor):
