@@ -98,7 +98,11 @@ def world_config(values):
 
 
 def make_world(values, engine):
-    cfg = world_config(values)
+    return world_for(world_config(values), engine)
+
+
+def world_for(cfg, engine):
+    """The world of ``engine`` (lab or pymunk) for the world description ``cfg``."""
     if engine == "pymunk":
         return PymunkPairWorld(cfg)
     if engine == "lab":

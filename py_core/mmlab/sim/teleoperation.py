@@ -37,6 +37,7 @@ from ..control import estimation
 from ..control import team_transport as law
 from ..control import teleoperation as tele
 from ..control.delay import DelayLine
+from ..model import master_arm
 from ..params import master_preset
 from ..scenarios.fields import Problem
 from ..scenarios.teleoperation import MAX_DELAY
@@ -44,8 +45,7 @@ from ..scenarios.team_transport import grasp_points
 from . import _kernel
 from . import team_transport as team
 from .master_arm import MasterPlant
-from .pymunk_world import PymunkMissing, PymunkPairWorld, payload_environment
-from .pair_lab_engine import LabPairWorld
+from .pymunk_world import PymunkMissing, payload_environment
 from .trace import Trace
 
 ENGINE_NAMES = team.ENGINE_NAMES
@@ -80,12 +80,7 @@ def world_config(values):
 
 
 def make_world(values, engine):
-    cfg = world_config(values)
-    if engine == "pymunk":
-        return PymunkPairWorld(cfg)
-    if engine == "lab":
-        return LabPairWorld(cfg)
-    raise ValueError("simulation.engine: {!r} is not lab or pymunk".format(engine))
+    return team.world_for(world_config(values), engine)
 
 
 def master_start(values):
@@ -93,8 +88,7 @@ def master_start(values):
     m = values["master"]
     params = master_preset(m["preset"])
     q0 = (float(m["start"]["q1"]), float(m["start"]["q2"]))
-    plant = MasterPlant(params, q0, 1.0)
-    return params, q0, tuple(plant.end_effector()[0])
+    return params, q0, tuple(master_arm.forward_kinematics(q0, params))
 
 
 def _master_controller(values, params):
