@@ -16,12 +16,19 @@
 //   names carry their version) never change under that path: they are cached for a year
 //   without asking again (`immutable`).  Pages and the lab's own modules change on a rebuild:
 //   `no-cache`, so the browser asks each time and gets 304 while they have not changed.
+// - live events (npm start's dev server only, `createServer(dir, {live})`; lab/build/watch.mjs): GET
+//   <prefix>__mmlab/events is a Server-Sent Events stream of the builds' state (LiveEvents), and every page is sent
+//   with `Server-Timing: mmlab-live;desc="<build id>"`, which the page reads from its navigation timing entry
+//   (lab/chapter/live_reload.js): a page served by any other host has no such entry and asks for nothing.  Pages
+//   are then `no-store`, so a reload always gets the last good build and its id.  Nothing is written into the
+//   site's files.
 
 import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
 
 import { integerOption, OptionError, parseOptions } from "./options.mjs";
+import { sitePolicy } from "./csp.mjs";
 
 const TYPES = {
   ".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8", ".mjs": "text/javascript; charset=utf-8",
@@ -48,6 +55,51 @@ export function cacheControlOf(relative) {
 /** A file's validator: its size and modification time [ms], in hex, as a strong ETag. */
 export function etagOf(stat) {
   return `"${stat.size.toString(16)}-${Math.floor(stat.mtimeMs).toString(16)}"`;
+}
+
+export const EVENTS_PATH = "__mmlab/events";
+
+/**
+ * The dev server's build state and the pages listening to it (Server-Sent Events).  The state is {build: the id of
+ * the site being served, ok: whether the last build succeeded, error: its {message, details} when it failed,
+ * building: whether a build runs}; each listener gets it when it connects and after every update.
+ */
+export class LiveEvents {
+  constructor() {
+    this.count = 0;
+    this.clients = new Set();
+    this.state = { build: this.newBuildId(), ok: true, error: null, building: false };
+    this.heartbeat = setInterval(() => this.clients.forEach((c) => c.write(": keep-alive\n\n")), 15000);
+    this.heartbeat.unref();
+  }
+
+  /** A new build's id: unique for this server's life (its start time and a count). */
+  newBuildId() {
+    this.count += 1;
+    this.started = this.started || Date.now().toString(36);
+    return `${this.started}-${this.count}`;
+  }
+
+  update(patch) {
+    Object.assign(this.state, patch);
+    const message = `event: state\ndata: ${JSON.stringify(this.state)}\n\n`;
+    for (const client of this.clients) client.write(message);
+  }
+
+  /** Answer GET <prefix>__mmlab/events: the stream, which starts with the current state. */
+  handle(request, response) {
+    response.writeHead(200, { "Content-Type": "text/event-stream; charset=utf-8", "Cache-Control": "no-store", "Connection": "keep-alive" });
+    response.write(`retry: 1000\nevent: state\ndata: ${JSON.stringify(this.state)}\n\n`);
+    this.clients.add(response);
+    request.on("close", () => this.clients.delete(response));
+  }
+
+  /** End every stream (before the server closes, which waits for open connections). */
+  close() {
+    clearInterval(this.heartbeat);
+    for (const client of this.clients) client.end();
+    this.clients.clear();
+  }
 }
 
 /** Whether the request's validators (If-None-Match, else If-Modified-Since) say its copy is current. */
@@ -97,8 +149,11 @@ async function locate(realRoot, relative) {
   return { file, stat };
 }
 
-/** A server of the folder `dir`, mounted at the URL path `prefix` ("/" or "/course/lab/"). */
-export function createServer(dir, { prefix = "/" } = {}) {
+/**
+ * A server of the folder `dir`, mounted at the URL path `prefix` ("/" or "/course/lab/"); with `live` (a LiveEvents,
+ * npm start's dev server), also the build events and the header that tells a page about them.
+ */
+export function createServer(dir, { prefix = "/", live = null } = {}) {
   const root = path.resolve(dir);
   let realRoot = null; // the folder's real path, once (the folder may be created after the server)
   return http.createServer(async (request, response) => {
@@ -121,6 +176,10 @@ export function createServer(dir, { prefix = "/" } = {}) {
         refuse(response, 404, `not found: ${pathname} (the site is at ${prefix})`);
         return;
       }
+      if (live && pathname === prefix + EVENTS_PATH) {
+        live.handle(request, response);
+        return;
+      }
       if (!realRoot) realRoot = await fs.promises.realpath(root);
       const found = await locate(realRoot, pathname.slice(prefix.length));
       if (!found.file) {
@@ -131,7 +190,16 @@ export function createServer(dir, { prefix = "/" } = {}) {
       const relative = path.relative(realRoot, file).split(path.sep).join("/");
       const etag = etagOf(stat);
       const validators = { "ETag": etag, "Last-Modified": stat.mtime.toUTCString(), "Cache-Control": cacheControlOf(relative) };
-      if (notModified(request, etag, stat)) {
+      if (sitePolicy(realRoot)) validators["Content-Security-Policy"] = sitePolicy(realRoot, relative); // lab/build/csp.mjs
+      const livePage = Boolean(live) && path.extname(file) === ".html";
+      if (livePage) {
+        // the page learns of the dev server's builds from its navigation entry (lab/chapter/live_reload.js)
+        validators["Server-Timing"] = `mmlab-live;desc="${live.state.build}"`;
+        validators["Cache-Control"] = "no-store";
+        delete validators.ETag;
+        delete validators["Last-Modified"];
+      }
+      if (!livePage && notModified(request, etag, stat)) {
         response.writeHead(304, validators).end();
         return;
       }
