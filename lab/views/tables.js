@@ -12,8 +12,13 @@ export function formatNumber(value) {
   return magnitude >= 0.01 && magnitude < 1e4 ? value.toFixed(magnitude < 1 ? 4 : 2) : value.toExponential(3);
 }
 
+// Greek letters that units and captions spell out ("m per unit of nu"), as the page's math writes them
+const GREEK = { nu: "ν", omega: "ω", theta: "θ", tau: "τ", mu: "μ", Lambda: "Λ" };
+
+/** A unit (or a caption) as text to show: squares and cubes raised, spelled-out Greek letters as letters ("m per unit of ν"). */
 export function unitText(unit) {
-  return String(unit || "").replace(/\^2/g, "²").replace(/\^3/g, "³");
+  return String(unit || "").replace(/\^2/g, "²").replace(/\^3/g, "³")
+    .replace(/\b(nu|omega|theta|tau|mu|Lambda)\b/g, (name) => GREEK[name]);
 }
 
 /**
@@ -26,7 +31,7 @@ export class MatrixView {
   }
 
   update(spec) {
-    const head = `<tr><th></th>${spec.col_labels.map((c) => `<th scope="col">${escapeHtml(c)}</th>`).join("")}</tr>`;
+    const head = `<tr><td></td>${spec.col_labels.map((c) => `<th scope="col">${escapeHtml(c)}</th>`).join("")}</tr>`;
     const body = spec.rows.map((row, i) => `<tr><th scope="row">${escapeHtml(spec.row_labels[i])}</th>${
       row.map((v) => `<td>${formatNumber(v)}</td>`).join("")}</tr>`).join("");
     this.container.innerHTML = `<figcaption class="view-title">${escapeHtml(spec.title)}${spec.unit ? ` <span class="unit">[${escapeHtml(unitText(spec.unit))}]</span>` : ""}</figcaption>

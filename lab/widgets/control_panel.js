@@ -2,24 +2,76 @@
 // Units, ranges and labels come from the scenario schema; defaults and provenance from the
 // scenario file (both packed by mmlab.worker.control_specs).  A value outside the range
 // is refused here, with the allowed range shown, and never sent to Python.
+//
+// A number control's slider spans its teaching range (spec.range, the widget block's `ranges:`, checked by Python
+// when the site is built) on spec.step; the number box takes anything the schema allows (spec.minimum ...
+// spec.maximum, exclusive ends, whole numbers for an integer field: the same test as Python's
+// Quantity.check_number), so a typed value may lie beyond the slider, which then pins at its end.  Values from the
+// slider are put on its step's grid and written with the step's decimals; typed ones are kept to 12 significant
+// digits, so no float noise (-0.001592653589793) ever shows.  A label with math (spec.label_html, typeset by the
+// build with KaTeX) is shown as such; the input's accessible name stays the plain spec.label.
 
 import { escapeHtml } from "../dom.js";
 import { unitText } from "../views/tables.js";
 
 const short = (x) => String(Number(x.toPrecision(6)));
+const given = (x) => x !== null && x !== undefined;
 
-function rangeText(spec) {
-  const parts = [];
-  if (spec.minimum !== null && spec.minimum !== undefined) parts.push(`${spec.exclusive_minimum ? ">" : "≥"} ${short(spec.minimum)}`);
-  if (spec.maximum !== null && spec.maximum !== undefined) parts.push(`${spec.exclusive_maximum ? "<" : "≤"} ${short(spec.maximum)}`);
-  return `${parts.join(" and ")} ${unitText(spec.unit)}`.trim();
+/** What the schema allows, in words: Python's own (spec.allowed, Quantity.limits_text) with ≥ and ≤, and the unit. */
+export function rangeText(spec) {
+  let text = spec.allowed;
+  if (typeof text === "string") {
+    text = text.replace(/>=/g, "≥").replace(/<=/g, "≤");
+  } else {
+    const parts = [];
+    if (given(spec.minimum)) parts.push(`${spec.exclusive_minimum ? ">" : "≥"} ${short(spec.minimum)}`);
+    if (given(spec.maximum)) parts.push(`${spec.exclusive_maximum ? "<" : "≤"} ${short(spec.maximum)}`);
+    text = `${spec.integer ? "a whole number " : ""}${parts.join(" and ") || "any finite number"}`;
+  }
+  return `${text} ${unitText(spec.unit)}`.trim();
 }
 
+/** null when Python would accept `value` for this field (Quantity.check_number), otherwise why not and what is allowed. */
 export function checkValue(spec, value) {
   if (!Number.isFinite(value)) return `not a number; allowed: ${rangeText(spec)}`;
-  const low = spec.minimum !== null && (spec.exclusive_minimum ? value <= spec.minimum : value < spec.minimum);
-  const high = spec.maximum !== null && (spec.exclusive_maximum ? value >= spec.maximum : value > spec.maximum);
-  return low || high ? `${value} is outside the allowed range: ${rangeText(spec)}` : null;
+  const low = given(spec.minimum) && (spec.exclusive_minimum ? value <= spec.minimum : value < spec.minimum);
+  const high = given(spec.maximum) && (spec.exclusive_maximum ? value >= spec.maximum : value > spec.maximum);
+  if (low || high) return `${value} is outside the allowed range: ${rangeText(spec)}`;
+  return spec.integer && !Number.isInteger(value) ? `${value} is not a whole number; allowed: ${rangeText(spec)}` : null;
+}
+
+/** Decimal places of a number's shortest text: "0.005" 3, "2.5e-7" 8, "250" 0. */
+export function decimals(x) {
+  const [mantissa, exponent] = String(x).toLowerCase().split("e");
+  return Math.max(0, (mantissa.split(".")[1] || "").length - Number(exponent || 0));
+}
+
+/** `value` on the slider's grid, low + k step, written with no more decimals than low and step have. */
+export function onStep(value, low, step) {
+  const k = Math.round((value - low) / step);
+  return Number((low + k * step).toFixed(Math.min(15, Math.max(decimals(step), decimals(low)))));
+}
+
+/** A typed value kept to 12 significant digits: what a person types, without float noise such as 0.30000000000000004. */
+export function tidy(value) {
+  return Number.isFinite(value) ? Number(value.toPrecision(12)) : value;
+}
+
+/**
+ * The slider of a number control: {low, high, step}.  The teaching range and step when the build gave them
+ * (spec.range); otherwise the schema's limits (an exclusive end one step in) on the schema's step or a hundredth.
+ */
+export function sliderSpan(spec) {
+  if (Array.isArray(spec.range)) return { low: spec.range[0], high: spec.range[1], step: spec.step };
+  const low = given(spec.minimum) ? spec.minimum : Math.min(0, spec.value) - 1;
+  const high = given(spec.maximum) ? spec.maximum : Math.max(0, spec.value) + 1;
+  const step = spec.step || (high - low) / 100;
+  return { low: spec.exclusive_minimum ? low + step : low, high: spec.exclusive_maximum ? high - step : high, step };
+}
+
+/** A control's visible label: the build's typeset one (math), or the plain label. */
+function labelHtml(spec) {
+  return typeof spec.label_html === "string" ? spec.label_html : escapeHtml(spec.label);
 }
 
 function provenanceText(p) {
@@ -87,17 +139,15 @@ export class ControlPanel {
     if (spec.type === "choice" || spec.type === "flag") return this.addChoiceRow(spec);
     if (spec.type === "vector" || spec.type === "matrix") return this.addListRow(spec);
     const id = `ctl-${spec.path.replace(/\W/g, "-")}-${Math.random().toString(36).slice(2, 7)}`;
-    const step = spec.step || (spec.maximum - spec.minimum) / 100;
-    const sliderMin = spec.exclusive_minimum ? spec.minimum + step : spec.minimum;
-    const sliderMax = spec.exclusive_maximum ? spec.maximum - step : spec.maximum;
+    const { low, high, step } = sliderSpan(spec);
     const row = document.createElement("div");
     row.className = "control";
     row.dataset.path = spec.path;
     row.innerHTML = `
-      <label for="${id}" title="${escapeHtml(spec.doc)}">${escapeHtml(spec.label)}</label>
-      <input id="${id}" class="number" type="number" step="${step}" value="${spec.value}" aria-describedby="${id}-range">
+      <label for="${id}" title="${escapeHtml(spec.doc)}">${labelHtml(spec)}</label>
+      <input id="${id}" class="number" type="number" step="${step}" value="${tidy(spec.value)}" aria-label="${escapeHtml(spec.label)}" aria-describedby="${id}-range">
       <span class="unit">${escapeHtml(unitText(spec.unit))}</span>
-      <input class="slider" type="range" min="${sliderMin}" max="${sliderMax}" step="${step}" value="${spec.value}" aria-label="${escapeHtml(spec.label)} slider" tabindex="-1">
+      <input class="slider" type="range" min="${low}" max="${high}" step="${step}" value="${spec.value}" aria-label="${escapeHtml(spec.label)} slider" tabindex="-1">
       <span class="range" id="${id}-range">allowed ${escapeHtml(rangeText(spec))}</span>
       <span class="provenance source-${escapeHtml(spec.provenance.source)}" title="${escapeHtml(provenanceText(spec.provenance))}">${escapeHtml(provenanceText(spec.provenance))}</span>
       <span class="problem" role="alert" hidden></span>`;
@@ -106,14 +156,15 @@ export class ControlPanel {
     const slider = row.querySelector(".slider");
     const problem = row.querySelector(".problem");
     const accept = (raw, from) => {
-      const value = Number(raw);
+      // the slider's value on its grid; a typed (or stored) one as typed, to 12 significant digits
+      const value = from === slider ? onStep(Number(raw), low, step) : tidy(Number(raw));
       const complaint = raw === "" ? `empty; allowed: ${rangeText(spec)}` : checkValue(spec, value);
       row.classList.toggle("refused", Boolean(complaint));
       problem.hidden = !complaint;
       problem.textContent = complaint ? `Refused: ${complaint}` : "";
       if (complaint) return;
-      if (from !== number) number.value = String(value);
-      if (from !== slider) slider.value = String(value);
+      if (from !== number || String(value) !== number.value) number.value = String(value);
+      if (from !== slider) slider.value = String(value); // beyond the teaching range the slider pins at its end
       row.classList.toggle("changed", value !== spec.value);
       if (this.values[spec.path] === value) return;
       this.values[spec.path] = value;
@@ -136,8 +187,8 @@ export class ControlPanel {
       ? (spec.min_length === spec.max_length ? `${spec.min_length} numbers` : `${spec.min_length} to ${spec.max_length} numbers`)
       : `a square matrix of ${spec.min_size} to ${spec.max_size} rows, rows separated by ";"`;
     row.innerHTML = `
-      <label for="${id}" title="${escapeHtml(spec.doc)}">${escapeHtml(spec.label)}</label>
-      <input id="${id}" class="list-text" type="text" spellcheck="false" value="${escapeHtml(listText(spec.value))}" aria-describedby="${id}-range">
+      <label for="${id}" title="${escapeHtml(spec.doc)}">${labelHtml(spec)}</label>
+      <input id="${id}" class="list-text" type="text" spellcheck="false" value="${escapeHtml(listText(spec.value))}" aria-label="${escapeHtml(spec.label)}" aria-describedby="${id}-range">
       <span class="unit">${escapeHtml(unitText(spec.unit))}</span>
       <span class="range" id="${id}-range">${escapeHtml(shape)}, each ${escapeHtml(rangeText(spec))}</span>
       <span class="provenance source-${escapeHtml(spec.provenance.source)}" title="${escapeHtml(provenanceText(spec.provenance))}">${escapeHtml(provenanceText(spec.provenance))}</span>
@@ -208,5 +259,53 @@ export class ControlPanel {
       const type = row.spec.type;
       row.accept(type === "number" || !type ? String(row.spec.value) : type === "vector" || type === "matrix" ? listText(row.spec.value) : row.spec.value, null);
     }
+  }
+
+  /**
+   * Set controls as if typed (a stored state, a link; lab/widgets/widget_state.js): `values` maps a field path to
+   * a value or its text (a number or "2.5", a list or "1, 1, 3" / "0, 1; 1, 0", a choice's option, a flag's
+   * true/false or "true"/"false").  Each value goes through its row's own check, as a typed one does; a choice
+   * outside the options or a flag that is neither is refused here.  onChange is called once at the end, when the
+   * changed controls differ from before.  Returns {applied: [paths accepted], refused: [{path, label, complaint}]},
+   * complaint the row's own refusal text (without "Refused: ").
+   */
+  setValues(values) {
+    const before = JSON.stringify(this.overrides());
+    const notify = this.onChange;
+    this.onChange = () => {};
+    const applied = [];
+    const refused = [];
+    const exactText = (raw) => (Array.isArray(raw)
+      ? raw.map((entry) => (Array.isArray(entry) ? entry.map(String).join(", ") : String(entry))).join(Array.isArray(raw[0]) ? "; " : ", ")
+      : String(raw));
+    try {
+      for (const [path, raw] of Object.entries(values)) {
+        const row = this.rows.find((r) => r.spec.path === path);
+        if (!row) {
+          refused.push({ path, label: path, complaint: "no such control on this widget" });
+          continue;
+        }
+        const { spec } = row;
+        let complaint = null;
+        if (spec.type === "choice" && !spec.options.map(String).includes(String(raw))) {
+          complaint = `"${raw}" is not one of the options: ${spec.options.join(", ")}`;
+        } else if (spec.type === "flag" && ![true, false, "true", "false"].includes(raw)) {
+          complaint = `"${raw}" is neither true nor false`;
+        } else {
+          row.accept(spec.type === "choice" || spec.type === "flag" ? raw : exactText(raw), null);
+          const element = row.number.closest(".control");
+          if (element && element.classList.contains("refused")) {
+            complaint = element.querySelector(".problem").textContent.replace(/^Refused: /, "");
+          }
+        }
+        if (complaint) refused.push({ path, label: spec.label, complaint });
+        else applied.push(path);
+      }
+    } finally {
+      this.onChange = notify;
+    }
+    const overrides = this.overrides();
+    if (JSON.stringify(overrides) !== before) notify(overrides);
+    return { applied, refused };
   }
 }

@@ -214,11 +214,13 @@ def cmd_bake(args):
     from .worker import widget_payload
 
     scenario = load_file(args.scenario)
-    payload = widget_payload(scenario, args.control, args.view or None)
+    ranges = getattr(args, "ranges", None)  # bake-batch's requests carry their widget's teaching ranges
+    payload = widget_payload(scenario, args.control, args.view or None, ranges=ranges,
+                             labels_html=getattr(args, "labels_html", None))  # and its typeset labels
     for warning in payload["scenario"]["warnings"]:
         print("warning: {}: {}: {}".format(scenario.source, warning["path"], warning["message"]), file=sys.stderr)
     payload["request"] = {"scenario": scenario.raw, "source": scenario.source, "controls": args.control,
-                          "views": payload["view_order"]}
+                          "views": payload["view_order"], "ranges": ranges or {}}
     _write_json(args.out, payload)
     return 0
 
@@ -227,8 +229,11 @@ def cmd_bake_batch(args):
     """``bake`` for each request of a JSON list, in this one process (the site build's widgets).
 
     A request is {"scenario": FILE, "out": FILE, "controls": [PATH, ...], "views": [NAME, ...],
-    "label": TEXT}; controls, views and label may be left out.  One line per widget goes to stderr.
-    The first request that fails stops the batch, with bake's exit code.
+    "ranges": {PATH: [LOW, HIGH] or [LOW, HIGH, STEP], ...}, "labels_html": {TEX: HTML, ...}, "label": TEXT};
+    all but scenario and out may be left out (labels_html: the build's KaTeX of the controls' TeX labels).  One line per widget goes to stderr.  Every request's teaching ranges are checked before the first
+    bake (:func:`mmlab.worker.control_specs`): a bad one stops the batch at once with exit code 2, naming the
+    request's label (the build's page and widget) and the control.  The first request that fails stops the batch,
+    with bake's exit code.
     """
     import time
 
@@ -242,7 +247,7 @@ def cmd_bake_batch(args):
         print("mmlab bake-batch: {}: not JSON: {}".format(args.requests, error), file=sys.stderr)
         return EXIT_INVALID
     fields = {"scenario": "text", "out": "text", "controls": "a list of text", "views": "a list of text",
-              "label": "text"}
+              "ranges": "a mapping", "labels_html": "a mapping", "label": "text"}
 
     def problem(number, request):
         if not isinstance(request, dict):
@@ -253,8 +258,8 @@ def cmd_bake_batch(args):
         for key, value in request.items():
             if key not in fields:
                 return 'request {}: unknown field "{}"; allowed: {}'.format(number, key, ", ".join(fields))
-            ok = isinstance(value, str) if fields[key] == "text" else (
-                isinstance(value, list) and all(isinstance(v, str) for v in value))
+            ok = isinstance(value, str) if fields[key] == "text" else isinstance(value, dict) \
+                if fields[key] == "a mapping" else (isinstance(value, list) and all(isinstance(v, str) for v in value))
             if not ok:
                 return 'request {}: "{}" must be {}'.format(number, key, fields[key])
         return None
@@ -264,11 +269,27 @@ def cmd_bake_batch(args):
     if problems:
         print("mmlab bake-batch: {}: {}".format(args.requests, problems[0]), file=sys.stderr)
         return EXIT_INVALID
+    from .worker import ControlRangeError, control_specs
+
+    for index, request in enumerate(requests):  # the teaching ranges first: a mistake there costs no bake
+        if not request.get("ranges"):
+            continue
+        label = request.get("label") or request["scenario"]
+        try:
+            scenario = load_file(request["scenario"])
+        except ScenarioError:
+            continue  # its bake reports the scenario's problems
+        try:
+            control_specs(scenario, list(request.get("controls", [])), request["ranges"])
+        except ControlRangeError as error:
+            print("mmlab bake-batch: {}: {}".format(label, error), file=sys.stderr)
+            return EXIT_INVALID
     for index, request in enumerate(requests):
         label = request.get("label") or "{} -> {}".format(request["scenario"], request["out"])
         started = time.perf_counter()
         bake = argparse.Namespace(scenario=request["scenario"], out=request["out"],
-                                  control=list(request.get("controls", [])), view=list(request.get("views", [])))
+                                  control=list(request.get("controls", [])), view=list(request.get("views", [])),
+                                  ranges=request.get("ranges") or None, labels_html=request.get("labels_html"))
         try:
             cmd_bake(bake)
         except Exception:

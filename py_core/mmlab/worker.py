@@ -39,8 +39,29 @@ from .sim import run
 from .viz.registry import payload_builder
 
 
-def control_specs(scenario, paths):
-    """For each dotted path: label, unit, range and step from the schema; value and provenance from the scenario."""
+class ControlRangeError(ValueError):
+    """A widget's teaching range that cannot be: which control, why, and what is allowed."""
+
+
+def control_specs(scenario, paths, ranges=None, labels_html=None):
+    """For each dotted path: label, unit, range and step from the schema; value and provenance from the scenario.
+
+    ``ranges`` (a widget block's ``ranges:``) maps a number control's path to its teaching range, [low, high] or
+    [low, high, step]: the span of its slider, inside the schema's limits and holding the scenario's value
+    (:meth:`mmlab.scenarios.fields.Quantity.teaching_range`).  A number control's spec then has ``range`` =
+    [low, high] and that ``step``; without one, ``range`` is None and the page's slider spans the schema's limits.
+    A range that cannot be, or one for a path that is not a number control of the list, is a ControlRangeError
+    naming the control.  The number box still takes anything the schema allows (``minimum`` ... ``maximum``, in
+    words ``allowed``).  ``labels_html`` ({tex: html}, the build's KaTeX of the TeX labels) gives a control whose
+    field has a ``tex`` label its ``label_html``.
+    """
+    ranges = {} if ranges is None else ranges
+    if not isinstance(ranges, dict):
+        raise ControlRangeError("ranges: must be a mapping of control paths to [low, high] (or [low, high, step])")
+    for path in ranges:
+        if path not in paths:
+            raise ControlRangeError("ranges: {}: not one of the widget's controls; allowed: {}".format(
+                path, ", ".join(paths) or "(no controls)"))
     specs = []
     for path in paths:
         field = scenario.schema_field(path)
@@ -48,7 +69,8 @@ def control_specs(scenario, paths):
             # a list field is edited as text on the page: "vector" (numbers), "matrix" (rows separated by ";")
             kind = "vector" if isinstance(field, Vector) else "matrix" if isinstance(field, Matrix) else "number"
             spec = dict(field.control_spec(), type=kind)
-            spec.update({"path": path, "value": scenario.get(path), "provenance": scenario.provenance[path]})
+            spec.update({"path": path, "value": scenario.get(path), "provenance": scenario.provenance[path],
+                         "range": None})
         elif isinstance(field, (Choice, Flag)):
             spec = {"type": "choice" if isinstance(field, Choice) else "flag", "path": path, "doc": field.doc,
                     "label": path.rsplit(".", 1)[-1].replace("_", " "), "value": scenario.get(path),
@@ -56,10 +78,29 @@ def control_specs(scenario, paths):
         else:
             raise ValueError("control {}: not a number, choice or flag field of a {} scenario".format(
                 path, scenario.kind))
+        if path in ranges:
+            if spec["type"] != "number":
+                raise ControlRangeError("control {}: ranges: a {} control has no slider; a teaching range is for "
+                                        "number controls".format(path, spec["type"]))
+            try:
+                low, high, step = field.teaching_range(ranges[path], spec["value"])
+            except ValueError as error:
+                raise ControlRangeError("control {}: ranges: {}: {}".format(path, _range_shown(ranges[path]), error))
+            spec.update({"range": [low, high], "step": step})
         if spec["label"] is None:
             spec["label"] = path.rsplit(".", 1)[-1]
+        html = (labels_html or {}).get(spec.get("tex"))
+        if isinstance(html, str):
+            spec["label_html"] = html
         specs.append(spec)
     return specs
+
+
+def _range_shown(given):
+    try:
+        return json.dumps(given)
+    except (TypeError, ValueError):
+        return repr(given)[:80]
 
 
 def runtime_info():
@@ -68,13 +109,15 @@ def runtime_info():
             "implementation": "pyodide" if sys.platform == "emscripten" else platform.python_implementation()}
 
 
-def widget_payload(scenario, controls=(), views=None, progress=None):
+def widget_payload(scenario, controls=(), views=None, progress=None, ranges=None, labels_html=None):
     """Run or evaluate ``scenario`` and return everything its widget shows (a JSON-ready dict).
 
     ``views`` names the views to show, in order (default: the kind's own choice); an unknown
     name is a ValueError that lists the kind's views.  ``progress(fraction)`` is handed to the run
-    (:func:`mmlab.sim.run`: the kinds that report progress call it).
+    (:func:`mmlab.sim.run`: the kinds that report progress call it).  ``ranges``: the controls' teaching
+    ranges (:func:`control_specs`), checked before the run; ``labels_html`` their typeset labels.
     """
+    specs = control_specs(scenario, controls, ranges, labels_html)
     started = time.perf_counter()
     trace = run(scenario, progress)
     payload = payload_builder(scenario.kind)(scenario, trace)
@@ -87,7 +130,7 @@ def widget_payload(scenario, controls=(), views=None, progress=None):
     payload.update({
         "scenario": {"title": scenario.values["title"], "kind": scenario.kind, "source": scenario.source,
                      "overrides": scenario.overrides, "warnings": [w.as_dict() for w in trace.warnings]},
-        "controls": control_specs(scenario, controls),
+        "controls": specs,
         "view_order": chosen,
         "runtime": runtime_info(),
         "timing": {"compute_s": computed - started},

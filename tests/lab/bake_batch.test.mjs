@@ -57,7 +57,7 @@ test("bake-batch names the request that fails and exits as bake does", () => {
     assert.match(missing.stderr, /no_such_file\.yaml/);
     const malformed = mmlab(["bake-batch", "-"], JSON.stringify([{ scenario: "scenarios/arm_explorer.yaml", out: bad.out, control: ["x"] }]));
     assert.equal(malformed.status, 2);
-    assert.match(malformed.stderr, /request 1: unknown field "control"; allowed: scenario, out, controls, views, label/);
+    assert.match(malformed.stderr, /request 1: unknown field "control"; allowed: scenario, out, controls, views, ranges, labels_html, label/);
   } finally {
     fs.rmSync(dir, { recursive: true, force: true });
   }

@@ -12,7 +12,7 @@ import math
 
 from ..params import FIELDS as PARAM_FIELDS
 from ..params import PRESETS
-from .fields import Choice, Flag, Problem, Quantity, Section, Text
+from .fields import SYMBOL_TEX, Choice, Flag, Problem, Quantity, Section, Text, symbol_label
 
 MAX_STEPS = 200000  # fixed steps per run; keeps a run (and its trace) to a few seconds and megabytes
 
@@ -41,11 +41,11 @@ def header(kind, doc, robot=None):
 
 KANAYAMA_GAINS = Section({
     "K1": Quantity("1/s", "Gain on the along-track error e1.", 0.0, 20.0, exclusive_minimum=True,
-                   label="K1", step=0.1),
+                   label="K1", tex="$K_1$", step=0.1),
     "K2": Quantity("1/m^2", "Gain on the lateral error e2 (scaled by v_r).", 0.0, 100.0,
-                   exclusive_minimum=True, label="K2", step=0.1),
+                   exclusive_minimum=True, label="K2", tex="$K_2$", step=0.1),
     "K3": Quantity("1/m", "Gain on the heading error e3 (scaled by v_r).", 0.0, 40.0,
-                   exclusive_minimum=True, label="K3", step=0.1),
+                   exclusive_minimum=True, label="K3", tex="$K_3$", step=0.1),
 }, "Backstepping gains, all > 0 (thesis eq. 7.7).")
 
 
@@ -80,7 +80,7 @@ def joint_section(doc, units, low, high, label):
     for name, unit in zip(names, units):
         bounds = (-math.pi, math.pi) if unit == "rad" else (low, high)
         fields[name] = Quantity(unit, "{} {}.".format(doc, name), bounds[0], bounds[1], label="{} {}".format(label, name),
-                                step=0.01)
+                                tex=symbol_label(label, name), step=0.01)
     return Section(fields, doc + ".")
 
 
@@ -97,8 +97,14 @@ ANGLE = dict(minimum=-math.pi, maximum=math.pi, step=0.01)
 
 def arm_angles(docs, labels, doc):
     """A section of the three joint angles q1, q2, q3 [rad], each within +-pi."""
-    return Section({name: Quantity("rad", text, label=label, **ANGLE)
+    return Section({name: Quantity("rad", text, label=label, tex=_angle_tex(name, label), **ANGLE)
                     for name, text, label in zip(("q1", "q2", "q3"), docs, labels)}, doc)
+
+
+def _angle_tex(name, label):
+    """The TeX of a joint's label that starts with the joint's name ("q1 waist" -> "$q_1$ waist"), else None."""
+    first, _, rest = label.partition(" ")
+    return "${}$ {}".format(SYMBOL_TEX[name], rest).strip() if first == name else None
 
 
 def control_simulation(error, smallest_dt):
@@ -112,10 +118,15 @@ def control_simulation(error, smallest_dt):
     }, "How the run is simulated.")
 
 
-def pair(doc, names_units, low, high, label, exclusive=False, step=None):
-    """A section of one quantity per channel, e.g. {v: (m/s), omega: (rad/s)}."""
+def pair(doc, names_units, low, high, label, exclusive=False, step=None, tex=None):
+    """A section of one quantity per channel, e.g. {v: (m/s), omega: (rad/s)}.
+
+    ``tex`` (optional): the label's math with ``{}`` for the channel's symbol, e.g. ``K_{{s,{}}}`` gives
+    ``$K_{s,v}$`` and ``$K_{s,\\omega}$``.
+    """
     return Section({name: Quantity(unit, "{}: {} channel.".format(doc, name), low, high, exclusive_minimum=exclusive,
-                                   label="{} {}".format(label, name), step=step)
+                                   label="{} {}".format(label, name), step=step,
+                                   tex="$" + tex.format(SYMBOL_TEX[name]) + "$" if tex and name in SYMBOL_TEX else None)
                     for name, unit in names_units}, doc + ".")
 
 
@@ -151,14 +162,14 @@ def cmac_section(what):
         optional=("pretraining_epochs",))
 
 
-def channels(doc, units, low, high, label, exclusive=False, step=None):
+def channels(doc, units, low, high, label, exclusive=False, step=None, tex=None):
     return pair(doc, tuple(zip(("distance", "heading", "q1", "q2", "q3"), units)), low, high, label,
-                 exclusive=exclusive, step=step)
+                 exclusive=exclusive, step=step, tex=tex)
 
 
 def vector3(doc, label, low, high, step=0.01):
     return Section({axis: Quantity("m", "{}: {}.".format(doc, axis), low, high, label="{} {}".format(label, axis),
-                                   step=step) for axis in ("x", "y", "z")}, doc + ".")
+                                   tex=symbol_label(label, axis), step=step) for axis in ("x", "y", "z")}, doc + ".")
 
 
 ACTUATORS = {"tau_R": "the right sprocket", "tau_L": "the left sprocket", "tau1": "the waist joint (q1)",
@@ -178,10 +189,12 @@ def disturbance_section(names, doc):
                                                "(tau_d,i = a_i sin(w t + phi_i)).", 0.0, 100.0,
                                       label="disturbance frequency", step=0.01),
         "amplitude": Section({name: Quantity("N m", "Amplitude a_i of the sinusoidal torque on {} ({}).".format(
-            ACTUATORS[name], name), 0.0, 100.0, label="disturbance amplitude {}".format(name), step=0.01)
+            ACTUATORS[name], name), 0.0, 100.0, label="disturbance amplitude {}".format(name),
+            tex=symbol_label("disturbance amplitude", name), step=0.01)
             for name in names}, "Each channel's amplitude a_i (0: no disturbance there)."),
         "phase": Section({name: Quantity("rad", "Phase phi_i of the sinusoidal torque on {} ({}).".format(
-            ACTUATORS[name], name), label="disturbance phase {}".format(name), **ANGLE)
+            ACTUATORS[name], name), label="disturbance phase {}".format(name),
+            tex=symbol_label("disturbance phase", name), **ANGLE)
             for name in names}, "Each channel's phase phi_i at t = 0."),
     }, doc)
 

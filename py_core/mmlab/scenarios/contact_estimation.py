@@ -50,9 +50,9 @@ SCHEMA = Section(dict(header(
     "environment": Section({
         "damping": Vector("N s/m", "B_e = [B1, B2], the environment's damping on each axis (B < 0: an active "
                                    "environment, which feeds energy in).", -LIMIT, LIMIT, length=2,
-                          label="damping B_e"),
+                          label="damping B_e", tex="damping $B_e$"),
         "stiffness": Vector("N/m", "K_e = [K1, K2], the environment's stiffness on each axis.", -LIMIT, LIMIT,
-                            length=2, label="stiffness K_e"),
+                            length=2, label="stiffness K_e", tex="stiffness $K_e$"),
         "offset": Vector("N", "C_e = [C1, C2], the environment's constant force on each axis.", -LIMIT, LIMIT,
                          length=2, label="constant force C_e"),
     }, "The true environment (paper 2 eq. 3): F_e,j = B_j x_j' + K_j x_j + C_j, the force the payload exerts on it."),
@@ -76,9 +76,10 @@ SCHEMA = Section(dict(header(
                                      "order.", -LIMIT, LIMIT, length=6, label="estimate upper bounds"),
         "covariance0": Quantity("", "c of Gamma(0) = c I on each axis (the covariance's start; its units are those "
                                     "of theta per newton, squared, entry by entry).", 0.0, 1.0e6,
-                                exclusive_minimum=True, label="covariance start c", step=1.0),
+                                exclusive_minimum=True, label="covariance start c", tex="covariance start $c$", step=1.0),
         "forgetting": Quantity("1/s", "alpha, the forgetting factor: Gamma' = alpha Gamma - Gamma phi phi^T Gamma / n "
-                                      "(0: no forgetting).", 0.0, 10.0, label="forgetting alpha", step=0.01),
+                                      "(0: no forgetting).", 0.0, 10.0, label="forgetting alpha", tex=r"forgetting $\alpha$",
+                                step=0.01),
         "nu": Quantity("", "nu of the normalisation n = 1 + nu phi^T Gamma phi (0: none).", 0.0, 100.0,
                        label="normalisation nu", step=0.01),
         "cap": Quantity("", "zeta_M: Gamma stops changing while its largest eigenvalue is above this (the guard "

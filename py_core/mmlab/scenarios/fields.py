@@ -145,11 +145,27 @@ def _is_number(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+# The TeX of the symbols that field names and labels use (a name as the files spell it -> its math), for the labels
+# the helpers build from names ("disturbance amplitude tau_R" -> "disturbance amplitude $\tau_R$").
+SYMBOL_TEX = {"tau_R": r"\tau_R", "tau_L": r"\tau_L", "tau1": r"\tau_1", "tau2": r"\tau_2", "tau3": r"\tau_3",
+              "x": "x", "y": "y", "z": "z", "theta": r"\theta", "q1": "q_1", "q2": "q_2", "q3": "q_3",
+              "v": "v", "omega": r"\omega", "dq1": r"\dot q_1", "dq2": r"\dot q_2", "dq3": r"\dot q_3"}
+
+
+def symbol_label(words, name):
+    """The TeX label "words $symbol$" of a field named after a symbol of SYMBOL_TEX, or None for another name.
+
+    >>> symbol_label("initial", "dq1")
+    'initial $\\\\dot q_1$'
+    """
+    return "{} ${}$".format(words, SYMBOL_TEX[name]).strip() if name in SYMBOL_TEX else None
+
+
 class Quantity(object):
-    """A physical number: unit, allowed range, and a label for controls."""
+    """A physical number: unit, allowed range, and a label for controls (plain ``label``; ``tex`` with math)."""
 
     def __init__(self, unit, doc, minimum=None, maximum=None, exclusive_minimum=False,
-                 exclusive_maximum=False, label=None, step=None, integer=False):
+                 exclusive_maximum=False, label=None, step=None, integer=False, tex=None):
         self.unit = unit
         self.integer = integer
         self.doc = doc
@@ -157,11 +173,12 @@ class Quantity(object):
         self.maximum = maximum
         self.exclusive_minimum = exclusive_minimum
         self.exclusive_maximum = exclusive_maximum
-        self.label = label
+        self.label = label  # plain text: the control's accessible name, and what chapter prose calls it
+        self.tex = tex  # the label as the page shows it, math in $...$ (rendered by the build with KaTeX)
         self.step = step
 
-    def range_text(self):
-        """The allowed range in words, e.g. ``> 0 and <= 20 1/s``."""
+    def limits_text(self):
+        """The allowed range in words without the unit, e.g. ``> 0 and <= 20``."""
         parts = []
         if self.minimum is not None:
             parts.append("{} {}".format(">" if self.exclusive_minimum else ">=", _num(self.minimum)))
@@ -170,7 +187,53 @@ class Quantity(object):
         text = " and ".join(parts) if parts else "any finite number"
         if self.integer:
             text = "a whole number " + text
-        return "{} {}".format(text, self.unit).strip()
+        return text
+
+    def range_text(self):
+        """The allowed range in words, e.g. ``> 0 and <= 20 1/s``."""
+        return "{} {}".format(self.limits_text(), self.unit).strip()
+
+    def teaching_range(self, given, value):
+        """A page slider's span for this field: ``(low, high, step)`` from ``given`` = [low, high] or [low, high, step].
+
+        The span is where a lesson's values lie, inside what the field allows (its ends allowed values, exclusive
+        bounds respected, whole numbers for an integer field), low < high, holding the scenario's ``value``.  The
+        step is the given one, else the schema's (1 for an integer field), else about a hundredth of the span
+        rounded to 1, 2 or 5 times a power of ten (:func:`nice_step`); the ends are whole multiples of it, so every
+        slider position is a short decimal.  Raises ValueError saying why and what is allowed.
+
+        >>> Quantity("1/s", "a gain", 0.0, 100.0, exclusive_minimum=True).teaching_range([1, 20], 2.0)
+        (1.0, 20.0, 0.2)
+        """
+        allowed = "[low, high] or [low, high, step]: numbers with low < high, each {}, holding the scenario's " \
+                  "value {}".format(self.range_text(), _num(value))
+        if not isinstance(given, (list, tuple)) or len(given) not in (2, 3) or not all(_is_number(x) for x in given):
+            raise ValueError("not a list of two or three numbers; allowed: {}".format(allowed))
+        low, high = given[0], given[1]
+        for end, number in (("low", low), ("high", high)):
+            complaint = self.check_number(number)
+            if complaint:
+                raise ValueError("its {} end {} is outside what the field accepts ({}); allowed: {}".format(
+                    end, _num(number), complaint, allowed))
+        if not low < high:
+            raise ValueError("low {} is not below high {}; allowed: {}".format(_num(low), _num(high), allowed))
+        if not low <= value <= high:
+            raise ValueError("the scenario's value {} is outside it, so the slider could not show it; allowed: {}"
+                             .format(_num(value), allowed))
+        if len(given) == 3:
+            step = given[2]
+            if not 0 < step <= high - low or (self.integer and step != int(step)):
+                raise ValueError("step {} must be > 0 and at most high - low = {}{}".format(
+                    _num(step), _num(high - low), ", a whole number" if self.integer else ""))
+        elif self.step is not None:
+            step = self.step
+        else:
+            step = 1 if self.integer else nice_step(high - low)
+        for end, number in (("low", low), ("high", high)):
+            if not _on_grid(number, step):
+                raise ValueError("its {} end {} is not a whole multiple of the step {}; allowed: ends on the "
+                                 "step's grid (or give a step as the third number)".format(end, _num(number), _num(step)))
+        return (self.cast(low), self.cast(high), int(step) if self.integer else float(step))
 
     def check_number(self, number):
         """None when ``number`` is allowed, otherwise what is allowed."""
@@ -252,6 +315,7 @@ class Quantity(object):
             "description": self.doc,
             "x-unit": self.unit,
             "x-label": self.label,
+            **({"x-label-tex": self.tex} if self.tex else {}),
             "type": "object",
             "properties": {
                 "value": value,
@@ -269,10 +333,11 @@ class Quantity(object):
         }
 
     def control_spec(self):
-        """What a page control needs: unit, range, label, doc and step."""
-        return {"unit": self.unit, "label": self.label, "doc": self.doc,
+        """What a page control needs: unit, range (and its words, ``allowed``), label (and ``tex``), doc and step."""
+        return {"unit": self.unit, "label": self.label, "tex": self.tex, "doc": self.doc,
                 "minimum": self.minimum, "maximum": self.maximum,
                 "exclusive_minimum": self.exclusive_minimum, "exclusive_maximum": self.exclusive_maximum,
+                "integer": self.integer, "allowed": self.limits_text(),
                 "step": 1 if self.integer else self.step}
 
 
@@ -285,9 +350,9 @@ class Vector(Quantity):
     """
 
     def __init__(self, unit, doc, minimum=None, maximum=None, length=(1, 6), exclusive_minimum=False,
-                 exclusive_maximum=False, label=None, step=None, integer=False):
+                 exclusive_maximum=False, label=None, step=None, integer=False, tex=None):
         Quantity.__init__(self, unit, doc, minimum, maximum, exclusive_minimum, exclusive_maximum, label, step,
-                          integer)
+                          integer, tex)
         self.length = (length, length) if isinstance(length, int) else tuple(length)
 
     def length_text(self):
@@ -336,8 +401,8 @@ class Matrix(Quantity):
     ``size`` (fewest, most) rows.
     """
 
-    def __init__(self, unit, doc, minimum=None, maximum=None, size=(1, 6), label=None):
-        Quantity.__init__(self, unit, doc, minimum, maximum, label=label)
+    def __init__(self, unit, doc, minimum=None, maximum=None, size=(1, 6), label=None, tex=None):
+        Quantity.__init__(self, unit, doc, minimum, maximum, label=label, tex=tex)
         self.size = tuple(size)
 
     def check_number(self, value):
@@ -381,6 +446,26 @@ class Matrix(Quantity):
 
 def _nonempty_text(value):
     return isinstance(value, str) and value.strip() != ""
+
+
+def nice_step(span):
+    """A slider step for ``span``: about a hundredth of it, rounded to 1, 2 or 5 times a power of ten.
+
+    >>> nice_step(1.6), nice_step(950.0), nice_step(0.04)
+    (0.02, 10.0, 0.0005)
+    """
+    raw = span / 100.0
+    exponent = int(math.floor(math.log10(raw)))
+    mantissa = raw / 10.0 ** exponent
+    # the nearest of 1, 2, 5, 10 on a log scale (geometric midpoints)
+    choice = 1 if mantissa < math.sqrt(2.0) else 2 if mantissa < math.sqrt(10.0) else 5 if mantissa < math.sqrt(50.0) else 10
+    return float("{}e{}".format(choice, exponent))  # from its decimal text: no binary noise
+
+
+def _on_grid(number, step):
+    """Whether ``number`` is a whole multiple of ``step`` (to a billionth of a step)."""
+    ratio = number / step
+    return abs(ratio - round(ratio)) < 1e-9 * max(1.0, abs(ratio))
 
 
 def _num(x):

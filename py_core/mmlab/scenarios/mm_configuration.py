@@ -13,9 +13,9 @@ SCHEMA = Section(dict(header(
         "x": Quantity("m", "Axle midpoint x.", -10.0, 10.0, label="x", step=0.01),
         "y": Quantity("m", "Axle midpoint y.", -10.0, 10.0, label="y", step=0.01),
         "theta": Quantity("rad", "Heading.", label="theta heading", **ANGLE),
-        "q1": Quantity("rad", "Waist angle.", label="q1 waist", **ANGLE),
-        "q2": Quantity("rad", "Shoulder angle.", label="q2 shoulder", **ANGLE),
-        "q3": Quantity("rad", "Elbow angle.", label="q3 elbow", **ANGLE),
+        "q1": Quantity("rad", "Waist angle.", label="q1 waist", tex="$q_1$ waist", **ANGLE),
+        "q2": Quantity("rad", "Shoulder angle.", label="q2 shoulder", tex="$q_2$ shoulder", **ANGLE),
+        "q3": Quantity("rad", "Elbow angle.", label="q3 elbow", tex="$q_3$ elbow", **ANGLE),
     }, "The configuration q."),
     "null_motion": Section({
         "direction": Choice(["drive", "turn"], "Which redundant motion to follow: the base drives and the arm "

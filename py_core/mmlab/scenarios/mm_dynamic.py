@@ -5,7 +5,7 @@ Run by :mod:`mmlab.sim.mm_dynamic`, shown by :mod:`mmlab.viz.mm_dynamic`.
 from __future__ import annotations
 
 from .common import ROBOT_PRESET, header, joint_section, robot_problems, step_count, zeta_section
-from .fields import Choice, Flag, Problem, Quantity, Section
+from .fields import Choice, Flag, Problem, Quantity, Section, symbol_label
 
 PROFILES = ("constant", "pulse", "sine")  # the open-loop torque profiles (mmlab.control.open_loop; a test holds them equal)
 
@@ -26,7 +26,7 @@ SCHEMA = Section(dict(header(
         "frequency": Quantity("Hz", "Open loop, sine: its frequency.", 0.0, 50.0, exclusive_minimum=True,
                               label="frequency", step=0.01),
         "amplitude": Section({name: Quantity("N m", "Open loop: torque amplitude at {}.".format(name), -500.0, 500.0,
-                                             label=name, step=0.1)
+                                             label=name, tex=symbol_label("", name), step=0.1)
                               for name in ("tau_R", "tau_L", "tau1", "tau2", "tau3")},
                              "Open loop: the torque amplitude at each actuator."),
         "setpoint": zeta_section("PD setpoint", ("m", "rad", "rad", "rad", "rad"), -100.0, 100.0),

@@ -65,7 +65,7 @@ SCHEMA = Section(dict(header(
                                 "The base channels' references: the integrated rates (section 7.3), or Variant B "
                                 "(sources.html#variant-b): Kanayama's law tracking the base's share as a pose."),
         "ee_gain": Quantity("1/s", "K_p of the end-effector position correction.", 0.0, 100.0, label="K_p",
-                            step=0.1),
+                            tex="$K_p$", step=0.1),
         "damping": Quantity("m", "Damping mu_d of the least-squares inverse.", 0.0, 1.0, label="DLS damping",
                             step=0.001),
         "max_ee_speed": Quantity("m/s", "The position correction K_p (p_d - p_e) is held to +-this on each axis.",
@@ -75,11 +75,11 @@ SCHEMA = Section(dict(header(
         "null_gain": Quantity("1/(m^3 s)", "Pseudo-inverse: gain k_m of the null-space motion up the manipulability "
                                            "gradient (0: none).", 0.0, 1.0e4, label="null-space gain", step=1.0),
         "gains": KANAYAMA_GAINS,
-        "slope": channels("Surface slope Lambda", ("1/s",) * 5, 0.0, 100.0, "Lambda", step=0.1),
+        "slope": channels("Surface slope Lambda", ("1/s",) * 5, 0.0, 100.0, "Lambda", step=0.1, tex=r"\Lambda_{}"),
         "feedback_gain": channels("Sliding gain K_s", ("N s/m", "N m s/rad", "N m s/rad", "N m s/rad", "N m s/rad"),
-                                   0.0, 1.0e5, "K_s", exclusive=True, step=0.1),
+                                   0.0, 1.0e5, "K_s", exclusive=True, step=0.1, tex="K_{{s,{}}}"),
         "d_max": Quantity("N or N m", "Robust term's bound on the unlearned dynamics and disturbance.", 0.0, 1.0e4,
-                          label="d_max", step=0.1),
+                          label="d_max", tex=r"$d_{\max}$", step=0.1),
         "boundary_layer": Quantity("", "Boundary layer delta of the robust term (0: discontinuous).", 0.0, 10.0,
                                    label="boundary layer", step=0.001),
         "feedforward": Choice(["cmac", "none", "exact_model"],

@@ -44,7 +44,7 @@ SCHEMA = Section(dict(header(
                      "Every robot of the team (all alike)."),
     "team": Section({
         "count": Quantity("", "How many robots carry the payload (N).", 2, MAX_ROBOTS, integer=True,
-                          label="robots N"),
+                          label="robots N", tex="robots $N$"),
         "grasp_radius": Quantity("m", "Radius of the circle, about the payload's centre, on which the grasps lie.",
                                  0.0, 5.0, exclusive_minimum=True, label="grasp radius", step=0.01),
         "first_angle": Quantity("rad", "Where robot 0 grasps, as an angle from the payload's x axis; the others "
@@ -112,9 +112,9 @@ SCHEMA = Section(dict(header(
                                             "pushes the whole force command."),
         "weights": Vector("", "The weight w_k of each robot in Q, one per robot (a larger weight carries less), or one "
                               "value for every robot.", 0.0, 1000.0, length=(1, MAX_ROBOTS), exclusive_minimum=True,
-                          label="weights Q"),
+                          label="weights Q", tex="weights $Q$"),
         "squeeze": Quantity("N", "The squeeze f_d: each grasp pushed towards the grasps' centroid (< 0 stretches).",
-                            -1000.0, 1000.0, label="squeeze f_d", step=1.0),
+                            -1000.0, 1000.0, label="squeeze f_d", tex="squeeze $f_d$", step=1.0),
     }, "How the object-level wrench is shared among the robots."),
     "bases": Section({
         "law": Choice(list(BASE_LAWS), "tracking (eq. 60), consensus (eq. 61), pinned (consensus plus a pin to the "
@@ -139,7 +139,7 @@ SCHEMA = Section(dict(header(
                                 "custom (with another topology it is not used, and the run says so when it differs).",
                             0.0, 100.0, size=(2, MAX_ROBOTS), label="adjacency (topology custom)"),
         "delay": Quantity("s", "T_d: how old a neighbour's velocity is when it arrives.", 0.0, 5.0,
-                          label="delay T_d", step=0.05),
+                          label="delay T_d", tex="delay $T_d$", step=0.05),
     }, "The bases' communication graph and its delay.", optional=("adjacency",)),
     "simulation": Section({
         "duration": Quantity("s", "Simulated time.", 0.0, 600.0, exclusive_minimum=True, label="duration"),

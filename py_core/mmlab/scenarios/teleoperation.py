@@ -23,9 +23,9 @@ ESTIMATE_NAMES = ("B1", "B2", "K1", "K2", "C1", "C2")  # paper 2's order of thet
 MASTER_NAMES = ("a1", "a2", "a3", "a4")
 
 
-def _pair(unit, doc, low, high, label, positive=False):
+def _pair(unit, doc, low, high, label, positive=False, tex=None):
     return Vector(unit, doc + " (one value per axis: x, y).", low, high, length=2, exclusive_minimum=positive,
-                  label=label)
+                  label=label, tex=tex)
 
 
 SCHEMA = Section(dict(header(
@@ -79,7 +79,7 @@ SCHEMA = Section(dict(header(
     }, "The operator's force on the master's hand."),
     "channel": Section({
         "delay": Quantity("s", "T: each way's delay between the master and the slaves.", 0.0, MAX_DELAY,
-                          label="delay T", step=0.05),
+                          label="delay T", tex="delay $T$", step=0.05),
         "feedback": Choice(list(FEEDBACK), "prediction: the slaves send the environment's estimate and the master "
                                            "predicts the force (eq. 35); reflection: the slaves send the measured "
                                            "force, which the master feels T late."),
@@ -92,8 +92,9 @@ SCHEMA = Section(dict(header(
     }, "The channels between the master and the slaves, and the scalings."),
     "environment": Section({
         "damping": _pair("N s/m", "B_e: F_e = B_e x' + K_e x + C_e (negative: an active environment)", -1000.0,
-                         1000.0, "environment B_e"),
-        "stiffness": _pair("N/m", "K_e of the environment (a spring: >= 0)", 0.0, 1.0e4, "environment K_e"),
+                         1000.0, "environment B_e", tex="environment $B_e$"),
+        "stiffness": _pair("N/m", "K_e of the environment (a spring: >= 0)", 0.0, 1.0e4, "environment K_e",
+                           tex="environment $K_e$"),
         "offset": _pair("N", "C_e of the environment", -1000.0, 1000.0, "environment C_e"),
     }, "The environment the payload touches, at rest where the payload starts (paper 2 eq. 4)."),
     "estimator": Section({
@@ -106,7 +107,7 @@ SCHEMA = Section(dict(header(
         "covariance": Quantity("", "Gamma_e(0) = c I on each axis.", 0.0, 1.0e6, exclusive_minimum=True,
                                label="Gamma_e(0)", step=1.0),
         "forgetting": Quantity("1/s", "alpha, the forgetting factor of eq. 32.", 0.0, 10.0,
-                               label="forgetting alpha", step=0.01),
+                               label="forgetting alpha", tex=r"forgetting $\alpha$", step=0.01),
         "normalisation": Quantity("", "nu of eqs. 32-33.", 0.0, 100.0, label="nu", step=0.01),
         "cap": Quantity("", "zeta_M: Gamma_e stops growing when its largest eigenvalue passes it.", 0.0, 1.0e7,
                         exclusive_minimum=True, label="cap zeta_M", step=10.0),
