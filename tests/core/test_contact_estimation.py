@@ -252,7 +252,7 @@ def test_the_payload_draws_each_estimate_against_its_truth_and_thins_a_long_run(
         view = payload["views"][name]
         for line in view.get("series", []):
             assert len(series[line["key"]]) == len(series["t"]), (name, line["key"])
-    assert payload["views"]["covariance"]["log"] and "stops at 5 s" in payload["views"]["covariance"]["title"]
+    assert payload["views"]["covariance"]["log"] and "stops at 5 s" in payload["views"]["covariance"]["caption"]
     assert series["B1_true"][0] == 50.0 and series["B2_true"][-1] == -30.0
     assert payload["metrics"]["covariance_cap_time"][0] == _run(POOR).metrics["covariance_cap_time"][0]
     assert [c["path"] for c in payload["controls"]] == request["controls"]

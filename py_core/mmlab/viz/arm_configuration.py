@@ -36,12 +36,16 @@ def payload(scenario, trace):
             value_item("w_ratio", "w / w_max (w_max = {:.5f} m^3)".format(w_max), m["w_ratio"]),
             value_item("elbow_margin", "elbow singularity margin |sin q3|", m["elbow_margin"]),
             value_item("shoulder_margin", "shoulder singularity margin |l2 c2 + l3 c23|", m["shoulder_margin"], "m")]},
-        "sweep_q3": line_view("Manipulability as q3 varies (q1, q2 as set)", [
+        "sweep_q3": line_view("Manipulability over q3", [
             curve("w_q3", "|det J| (correct)", "m^3"), curve("printed_q3", "thesis's printed formula", "m^3")],
-            x="sweep", x_label="q3", x_unit="rad", marker=float(q[5])),
-        "sweep_q2": line_view("Manipulability as q2 varies (q1, q3 as set)", [
+            x="sweep", x_label="q3", x_unit="rad", marker=float(q[5]),
+            caption="w = |det J| as the elbow q3 sweeps (q1, q2 as set), beside the thesis's printed formula; the "
+                    "line marks the q3 set."),
+        "sweep_q2": line_view("Manipulability over q2", [
             curve("w_q2", "|det J| (correct)", "m^3"), curve("printed_q2", "thesis's printed formula", "m^3")],
-            x="sweep", x_label="q2", x_unit="rad", marker=float(q[4])),
+            x="sweep", x_label="q2", x_unit="rad", marker=float(q[4]),
+            caption="w = |det J| as the shoulder q2 sweeps (q1, q3 as set), beside the thesis's printed formula; the "
+                    "line marks the q2 set."),
     }
     return {"series": series, "units": {"sweep": "rad"}, "metrics": m, "status": trace.status,
             "meshcat": scene_to_meshcat(scene), "views": views,

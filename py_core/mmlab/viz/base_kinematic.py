@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from .meshcat import scene_to_meshcat
 from .scene import base_drive_scene, base_tracking_scene
-from .views import SERIES_DECIMALS, curve, line_view, value_item
+from .views import SERIES_DECIMALS, curve, line_view, path, path_view, value_item
 
 METRIC_LABELS = {
     "turning_radius_predicted": ("turning radius predicted from the rates", "m"),
@@ -25,11 +25,13 @@ def payload(scenario, trace):
     views = {
         "3d": {"type": "meshcat", "caption": "The base (grey body, dark tracks, orange nose) and the reference robot "
                                              "(red outline) on the reference path (red); the base's path in teal."},
-        "errors": line_view("Tracking errors (robot frame, eq. 7.6)", [
-            curve("e1", "e1 along", "m"), curve("e2", "e2 lateral", "m"), curve("e3", "e3 heading", "rad", "right")]),
-        "path": {"type": "path", "title": "Path, top view", "paths": [
-            {"x": "x_r", "y": "y_r", "label": "reference", "color": "#d1495b", "dash": [6, 4]},
-            {"x": "x", "y": "y", "label": "base", "color": "#00798c"}]},
+        "errors": line_view("Tracking errors", [
+            curve("e1", "e1 along", "m"), curve("e2", "e2 lateral", "m"), curve("e3", "e3 heading", "rad", "right")],
+            caption="The errors in the robot's frame, eq. (7.6): e1 along the heading, e2 to the left, e3 the "
+                    "heading error (right axis)."),
+        "path": path_view("Path, top view", [path("x_r", "y_r", "reference", "reference"),
+                                             path("x", "y", "base", "robot")],
+                          caption="The base's path (x, y) and the reference path (dashed) seen from above."),
         "metrics": {"type": "values", "title": "Result", "items": [
             value_item("tracking_error_final", "final position error", m["tracking_error_final"], "m"),
             value_item("heading_error_final", "final heading error", m["heading_error_final"], "rad"),
@@ -61,9 +63,10 @@ def drive_payload(scenario, trace):
     views = {
         "3d": {"type": "meshcat", "caption": "The base (grey body, dark tracks, orange nose) driven by constant "
                                              "sprocket rates from the origin, heading along +x; its path in teal."},
-        "path": {"type": "path", "title": "Path of the axle midpoint, top view", "paths": [
-            {"x": "x", "y": "y", "label": "base", "color": "#00798c"}]},
-        "pose": line_view("Pose", [curve("x", "x", "m"), curve("y", "y", "m"), curve("theta", "θ", "rad", "right")]),
+        "path": path_view("Path, top view", [path("x", "y", "base", "robot")],
+                          caption="The path of the axle midpoint (x, y) seen from above."),
+        "pose": line_view("Pose", [curve("x", "x", "m"), curve("y", "y", "m"), curve("theta", "θ", "rad", "right")],
+                          caption="The position x, y and the heading θ (right axis) over time."),
         "metrics": {"type": "values", "title": "Predicted and measured", "items": [
             value_item("v", "v = r (φ̇_R + φ̇_L) / 2", m["v"], "m/s"),
             value_item("omega", "ω = r (φ̇_R − φ̇_L) / W", m["omega"], "rad/s"),

@@ -41,20 +41,16 @@ def thinned(count):
     return index
 
 
-def _true_curve(key, label, unit):
-    spec = curve(key, label, unit)
-    spec["dash"] = TRUE_DASH  # drawn dashed where the line plot supports it
-    return spec
-
-
 def _estimate_view(letter):
     unit = UNITS[letter]
     series = []
     for j in ("1", "2"):
-        series += [curve("{}{}_hat".format(letter, j), "{}_{} estimate".format(letter, j), unit),
-                   _true_curve("{}{}_true".format(letter, j), "{}_{} true".format(letter, j), unit)]
-    return line_view("The {} estimates {}_1, {}_2 and their true values (dashed)".format(NAMES[letter], letter,
-                                                                                         letter), series, marker=None)
+        estimate = "{}{}_hat".format(letter, j)
+        series += [curve(estimate, "{}_{} estimate".format(letter, j), unit),
+                   curve("{}{}_true".format(letter, j), "{}_{} true".format(letter, j), unit, reference_for=estimate)]
+    return line_view("{} estimates".format(NAMES[letter].capitalize()), series, marker=None,
+                     caption="The {} estimates {}_1, {}_2 on the two axes against their true values (dashed, same "
+                             "colour).".format(NAMES[letter], letter, letter))
 
 
 def _number(value):
@@ -76,24 +72,30 @@ def payload(scenario, trace):
     for j in ("1", "2"):  # lambda_max spans decades: significant digits, not decimals
         series["lambda_max_" + j] = [float("{:.6g}".format(v)) for v in np.asarray(flat["lambda_max_" + j])[index]]
     stop = d["stop_time"]
-    stopped = " (the motion stops at {:g} s)".format(stop) if stop < m["duration"] else ""
+    stopped = "; the motion stops at {:g} s".format(stop) if stop < m["duration"] else ""
     views = {
         "damping": _estimate_view("B"),
         "stiffness": _estimate_view("K"),
         "constant": _estimate_view("C"),
-        "covariance": line_view("How large the covariance is: lambda_max(Gamma) on each axis, and the cap zeta_M" +
-                                stopped, [curve("lambda_max_1", "lambda_max(Gamma_1)", ""),
-                                          curve("lambda_max_2", "lambda_max(Gamma_2)", ""),
-                                          _true_curve("cap", "cap zeta_M", "")], marker=None, log=True),
-        "excitation": line_view("The prescribed motion x_j(t) (displacement from the rest point)" + stopped, [
-            curve("x_1", "x_1", "m"), curve("x_2", "x_2", "m")], marker=None),
-        "velocity": line_view("The prescribed velocity x_j'(t)" + stopped, [
-            curve("v_1", "x_1'", "m/s"), curve("v_2", "x_2'", "m/s")], marker=None),
-        "prediction_error": line_view("The prediction error eps_j = phi_f^T theta_hat_j - F_f,j", [
-            curve("eps_1", "eps_1", "N"), curve("eps_2", "eps_2", "N")], marker=None),
-        "force": line_view("The measured force F_j and the filtered force F_f,j the estimator uses", [
+        "covariance": line_view("Covariance size", [curve("lambda_max_1", "λ_max(Γ_1)", ""),
+                                                    curve("lambda_max_2", "λ_max(Γ_2)", ""),
+                                                    curve("cap", "cap ζ_M", "", dash=TRUE_DASH)],
+                                marker=None, log=True,
+                                caption="How large the covariance is: λ_max(Γ) on each axis against the cap ζ_M "
+                                        "(dashed), on a log scale{}.".format(stopped)),
+        "excitation": line_view("Prescribed motion", [
+            curve("x_1", "x_1", "m"), curve("x_2", "x_2", "m")], marker=None,
+            caption="The prescribed motion x_j(t), the displacement from the rest point{}.".format(stopped)),
+        "velocity": line_view("Prescribed velocity", [
+            curve("v_1", "ẋ_1", "m/s"), curve("v_2", "ẋ_2", "m/s")], marker=None,
+            caption="The prescribed velocity ẋ_j(t){}.".format(stopped)),
+        "prediction_error": line_view("Prediction error", [
+            curve("eps_1", "ε_1", "N"), curve("eps_2", "ε_2", "N")], marker=None,
+            caption="The prediction error ε_j = φ_fᵀ θ̂_j − F_f,j on each axis."),
+        "force": line_view("Measured and filtered force", [
             curve("F_1", "F_1 measured", "N"), curve("F_f_1", "F_f,1 filtered", "N"),
-            curve("F_2", "F_2 measured", "N"), curve("F_f_2", "F_f,2 filtered", "N")], marker=None),
+            curve("F_2", "F_2 measured", "N"), curve("F_f_2", "F_f,2 filtered", "N")], marker=None,
+            caption="The measured force F_j and the filtered force F_f,j the estimator uses."),
     }
     items = []
     for k, name in enumerate(m["parameters"]):

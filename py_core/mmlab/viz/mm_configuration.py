@@ -33,11 +33,15 @@ def payload(scenario, trace):
                        "rows": np.round(basis, 4).tolist(), "row_labels": names,
                        "col_labels": ["n{}".format(k + 1) for k in range(basis.shape[1])],
                        "caption": "J_v S n = 0 for every column: {} redundant directions".format(basis.shape[1])},
-        "motion": line_view("Along the null motion: the configuration", [
-            curve("theta", "theta", "rad"), curve("q1", "q1", "rad"), curve("q2", "q2", "rad"),
-            curve("q3", "q3", "rad")], x="s", x_label="s", x_unit=unit),
-        "drift": line_view("End-effector drift (integration error only)", [curve("ee_drift", "|p_e after the motion - p_e at its start|", "m")],
-                           x="s", x_label="s", x_unit=unit, log=True),
+        "motion": line_view("Configuration along the null motion", [
+            curve("theta", "θ", "rad"), curve("q1", "q1", "rad"), curve("q2", "q2", "rad"),
+            curve("q3", "q3", "rad")], x="s", x_label="s", x_unit=unit,
+            caption="The heading θ and the joints q1, q2, q3 as the robot moves a distance s along the null "
+                    "direction."),
+        "drift": line_view("End-effector drift", [curve("ee_drift", "|p_e(s) − p_e(0)|", "m")],
+                           x="s", x_label="s", x_unit=unit, log=True,
+                           caption="How far the end effector moves during the null motion, on a log scale: the "
+                                   "integration error only (exactly zero in theory)."),
         "values": {"type": "values", "title": "Redundancy", "items": [
             value_item("rank", "rank of J_v S", m["rank"]),
             value_item("null_dimension", "dimension of the null space", m["null_dimension"]),

@@ -5,7 +5,8 @@ import numpy as np
 
 from .meshcat import scene_to_meshcat
 from .scene import EE_PATH_COLOR, PATH_COLOR, REFERENCE_COLOR, frame_indices, mobile_manipulator_scene, path_line
-from .views import BASE_PATH_COLORS, SERIES_DECIMALS, curve, feedforward_view, line_view, run_notes, value_item
+from .views import (SERIES_DECIMALS, TORQUE_LABELS, curve, feedforward_view, line_view, path, path_view, run_notes,
+                    value_item)
 
 METRIC_LABELS = {
     "ee_error_rms": ("RMS end-effector error", "m"),
@@ -38,40 +39,54 @@ def payload(scenario, trace):
     scene = mobile_manipulator_scene(params, s["t"], s["q"], [ee_path, reference,
                                                                 path_line("base_path", s["q"][keep, :2], PATH_COLOR)])
     learned = scenario.values["controller"]["feedforward"] == "cmac"
-    ref_color, ee_color = BASE_PATH_COLORS["reference"], "#8f2d56"
 
-    def plane(title, a, b):
-        return {"type": "path", "title": title, "paths": [
-            {"x": a + "_d", "y": b + "_d", "label": "reference", "color": ref_color, "dash": [6, 4]},
-            {"x": a + "_e", "y": b + "_e", "label": "end effector", "color": ee_color}]}
+    def plane(title, a, b, figure):
+        return path_view(title, [path(a + "_d", b + "_d", "reference", "reference"),
+                                 path(a + "_e", b + "_e", "end effector", "end_effector")],
+                         caption="The end effector's path and its reference (dashed) in the {}-{} plane; thesis "
+                                 "Fig. {}.".format(a, b, figure))
 
     views = {
         "3d": {"type": "meshcat", "caption": "The robot; the end-effector reference in red, the end effector's path in "
                                              "purple, the base's in teal."},
-        "ee": line_view("End effector against the reference (thesis Figs. 8.10, 8.17)", [
-            curve("x_e", "x", "m"), curve("x_d", "x_d", "m"), curve("y_e", "y", "m"), curve("y_d", "y_d", "m"),
-            curve("z_e", "z", "m"), curve("z_d", "z_d", "m")]),
-        "ee_error": line_view("End-effector error p_d - p_e", [
-            curve("ex", "e_x", "m"), curve("ey", "e_y", "m"), curve("ez", "e_z", "m")]),
-        "ee_error_log": line_view("End-effector error |p_d - p_e| (log scale)", [
-            curve("ee_error_norm", "|e|", "m")], log=True),
-        "top": plane("Top view, x-y (thesis Fig. 8.13)", "x", "y"),
-        "side": plane("Side view, x-z (thesis Fig. 8.14)", "x", "z"),
-        "front": plane("Front view, y-z (thesis Fig. 8.15)", "y", "z"),
-        "joints": line_view("Joint positions (thesis Figs. 8.11, 8.18)", [
-            curve("q1", "q1", "rad"), curve("q2", "q2", "rad"), curve("q3", "q3", "rad")]),
-        "joint_rates": line_view("Joint velocities (thesis Figs. 8.12, 8.19)", [
-            curve("dq1", "dq1", "rad/s"), curve("dq2", "dq2", "rad/s"), curve("dq3", "dq3", "rad/s")]),
-        "base": line_view("Base velocities: reference and actual", [
-            curve("v_ref", "v_ref", "m/s"), curve("v", "v", "m/s"),
-            curve("omega_ref", "omega_ref", "rad/s", "right"), curve("omega", "omega", "rad/s", "right")]),
-        "manipulability": line_view("Arm manipulability w and the share mu = w / w_max", [
-            curve("manipulability", "w", "m^3"), curve("mu", "mu", "", "right")]),
-        "surface": line_view("Sliding variables s (7.36)", [curve("s_" + k, "s_" + k, "") for k in
-                                                            ("distance", "heading", "q1", "q2", "q3")]),
-        "lyapunov": line_view("Lyapunov: V_s = s^T Mbar s / 2", [curve("lyapunov_surface", "V_s", "J")], log=True),
-        "torques": line_view("Actuator torques", [curve(k, k, "N m") for k in ("tau_R", "tau_L", "tau1", "tau2",
-                                                                                "tau3")]),
+        "ee": line_view("End effector and reference", [
+            curve("x_e", "x", "m"), curve("x_d", "x_d", "m", reference_for="x_e"), curve("y_e", "y", "m"),
+            curve("y_d", "y_d", "m", reference_for="y_e"), curve("z_e", "z", "m"),
+            curve("z_d", "z_d", "m", reference_for="z_e")],
+            caption="The end effector's x, y, z against the reference p_d = (x_d, y_d, z_d) (dashed, same colour); "
+                    "thesis Figs. 8.10 and 8.17."),
+        "ee_error": line_view("End-effector error", [
+            curve("ex", "e_x", "m"), curve("ey", "e_y", "m"), curve("ez", "e_z", "m")],
+            caption="The components of e = p_d − p_e, the reference minus the end effector's position."),
+        "ee_error_log": line_view("End-effector error, log scale", [
+            curve("ee_error_norm", "|e|", "m")], log=True,
+            caption="The size |e| = |p_d − p_e| of the end-effector error on a log scale."),
+        "top": plane("Top view, x-y", "x", "y", "8.13"),
+        "side": plane("Side view, x-z", "x", "z", "8.14"),
+        "front": plane("Front view, y-z", "y", "z", "8.15"),
+        "joints": line_view("Joint positions", [
+            curve("q1", "q1", "rad"), curve("q2", "q2", "rad"), curve("q3", "q3", "rad")],
+            caption="The waist q1, shoulder q2 and elbow q3 angles; thesis Figs. 8.11 and 8.18."),
+        "joint_rates": line_view("Joint velocities", [
+            curve("dq1", "q̇1", "rad/s"), curve("dq2", "q̇2", "rad/s"), curve("dq3", "q̇3", "rad/s")],
+            caption="The joint rates q̇1, q̇2, q̇3; thesis Figs. 8.12 and 8.19."),
+        "base": line_view("Base velocities", [
+            curve("v", "v", "m/s"), curve("v_ref", "v_ref", "m/s", reference_for="v"),
+            curve("omega", "ω", "rad/s", "right"), curve("omega_ref", "ω_ref", "rad/s", "right", reference_for="omega")],
+            caption="The base's v and ω (right axis) against their references v_ref, ω_ref (dashed, same "
+                    "colour)."),
+        "manipulability": line_view("Arm manipulability", [
+            curve("manipulability", "w", "m^3"), curve("mu", "μ", "", "right")],
+            caption="The arm's manipulability w and its share μ = w / w_max (right axis)."),
+        "surface": line_view("Sliding variables s", [curve("s_" + k, "s_" + k, "") for k in
+                                                     ("distance", "heading", "q1", "q2", "q3")],
+                             caption="The sliding variables of eq. (7.36), one per channel: distance, heading and "
+                                     "the three joints."),
+        "lyapunov": line_view("Lyapunov function V_s", [curve("lyapunov_surface", "V_s", "J")], log=True,
+                              caption="V_s = sᵀ M̄ s / 2 on a log scale."),
+        "torques": line_view("Actuator torques", [curve(k, TORQUE_LABELS[k], "N m") for k in
+                                                  ("tau_R", "tau_L", "tau1", "tau2", "tau3")],
+                             caption="The sprocket torques τ_R, τ_L and the joint torques τ1, τ2, τ3."),
         "feedforward": feedforward_view("Shoulder", "q2", "N m"),
     }
     items = [value_item("ee_error_rms", "RMS end-effector error", m["ee_error_rms"], "m"),
@@ -84,7 +99,8 @@ def payload(scenario, trace):
              value_item("joint_rate_roughness", "joint-rate roughness (0 smooth, about 4 chattering)",
                         m["joint_rate_roughness"])]
     if learned:
-        views["weights"] = line_view("CMAC weight norm ||W||", [curve("weight_norm", "||W||", "")])
+        views["weights"] = line_view("CMAC weight norm", [curve("weight_norm", "‖W‖", "")],
+                                     caption="The norm ‖W‖ of the CMAC's weights as it learns.")
         items += [value_item("cmac_error_rms", "RMS of f - f_hat", m["cmac_error_rms"], "N, N m"),
                   value_item("cmac_clipped_share", "share of CMAC inputs clipped", m["cmac_clipped_share"])]
     else:

@@ -79,7 +79,9 @@ def payload(scenario, trace):
         units.update({"dF_norm_compare": "N", "dF_norm_own": "N", "t_compare": "s"})
         views["compare"] = line_view("The follower's |dF| in both engines", [
             curve("dF_norm_own", "|dF|, {} (this run)".format(name), "N"),
-            curve("dF_norm_compare", "|dF|, {} (the comparison)".format(other), "N")], x="t_compare")
+            curve("dF_norm_compare", "|dF|, {} (the comparison)".format(other), "N")], x="t_compare",
+            caption="The follower's force change |dF| in this run ({}) and in the comparison run ({}).".format(
+                name, other))
     else:  # a page may list the view for its baked run: a re-run without a comparison says why there is none
         views["compare"] = {"type": "values", "title": "The follower's |dF| in both engines", "items": [value_item(
             "no_compare", "no second engine in this run (simulation.compare_engine: {}; drawn by the {})".format(
@@ -99,25 +101,37 @@ def payload(scenario, trace):
     scene = planar_pair_scene(params, s["t"], [s["q_leader"], s["q_follower"]], s["beam"], beam["length"],
                               beam["width"], extras=paths)
     views["3d"] = {"type": "meshcat", "caption": "The two robots and the beam ({}).".format(name)}
+    by = "drawn by the {}".format(name)
     views.update({
-        "dF": line_view("The follower's dF = F - F0 (wrist frame; {})".format(name), [
-            curve("dFx", "dF_x", "N"), curve("dFy", "dF_y", "N"), curve("dMz", "dM_z", "N m", "right")]),
-        "forces": line_view("Grasp forces: the leader's pull and the follower's |dF| ({})".format(name), [
-            curve("pull_norm", "|F| leader", "N"), curve("dF_norm", "|dF| follower", "N")]),
-        "mu": line_view("The follower's share mu = w / w_max and its speeds ({})".format(name), [
-            curve("mu", "mu", ""), curve("arm_speed", "arm speed", "m/s", "right"),
-            curve("base_speed", "base speed", "m/s", "right")]),
-        "wrenches": line_view("Wrist readings (wrist frame; {})".format(name), [
+        "dF": line_view("The follower's dF", [
+            curve("dFx", "dF_x", "N"), curve("dFy", "dF_y", "N"), curve("dMz", "dM_z", "N m", "right")],
+            caption="dF = F − F0, the follower's wrist reading minus its value at the grasp, in the wrist frame "
+                    "(the moment dM_z on the right axis); {}.".format(by)),
+        "forces": line_view("Grasp forces", [
+            curve("pull_norm", "|F| leader", "N"), curve("dF_norm", "|dF| follower", "N")],
+            caption="The leader's pull |F| and the follower's |dF|; {}.".format(by)),
+        "mu": line_view("The follower's share μ", [
+            curve("mu", "μ", ""), curve("arm_speed", "arm speed", "m/s", "right"),
+            curve("base_speed", "base speed", "m/s", "right")],
+            caption="The follower's manipulability share μ = w / w_max, its arm's and its base's speeds (right "
+                    "axis); {}.".format(by)),
+        "wrenches": line_view("Wrist readings", [
             curve("Fx_L", "Fx leader", "N"), curve("Fy_L", "Fy leader", "N"), curve("Fx_F", "Fx follower", "N"),
-            curve("Fy_F", "Fy follower", "N")]),
-        "headings": line_view("Headings ({})".format(name), [
-            curve("theta_L", "theta leader", "rad"), curve("theta_F", "theta follower", "rad")]),
-        "base": line_view("The follower's base: reference and actual ({})".format(name), [
-            curve("v_ref_F", "v_ref", "m/s"), curve("v_F", "v", "m/s"),
-            curve("omega_ref_F", "omega_ref", "rad/s", "right"), curve("omega_F", "omega", "rad/s", "right")]),
-        "torques": line_view("Actuator torques ({})".format(name), [
-            curve(k, k, "N m") for k in ("tauR_L", "tauL_L", "tau1_L", "tau2_L", "tauR_F", "tauL_F", "tau1_F",
-                                         "tau2_F")]),
+            curve("Fy_F", "Fy follower", "N")],
+            caption="The forces each wrist measures, in its wrist frame; {}.".format(by)),
+        "headings": line_view("Headings", [
+            curve("theta_L", "θ leader", "rad"), curve("theta_F", "θ follower", "rad")],
+            caption="The headings θ of the leader's and the follower's bases; {}.".format(by)),
+        "base": line_view("The follower's base", [
+            curve("v_F", "v", "m/s"), curve("v_ref_F", "v_ref", "m/s", reference_for="v_F"),
+            curve("omega_F", "ω", "rad/s", "right"),
+            curve("omega_ref_F", "ω_ref", "rad/s", "right", reference_for="omega_F")],
+            caption="The follower's base velocities v and ω (right axis) against their references (dashed, same "
+                    "colour); {}.".format(by)),
+        "torques": line_view("Actuator torques", [
+            curve(k, k.replace("tau", "τ"), "N m") for k in ("tauR_L", "tauL_L", "tau1_L", "tau2_L", "tauR_F",
+                                                            "tauL_F", "tau1_F", "tau2_F")],
+            caption="Every actuator's torque, the leader's (_L) and the follower's (_F); {}.".format(by)),
     })
 
     def item(key, label, unit=""):

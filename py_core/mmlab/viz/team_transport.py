@@ -94,8 +94,9 @@ def payload(scenario, trace):
         series["t_compare"] = np.round(compare["t"][:k], SERIES_DECIMALS).tolist()
         series["payload_difference"] = [float("{:.6g}".format(v)) for v in diff]
         units.update({"t_compare": "s", "payload_difference": "m"})
-        views["compare"] = line_view("How far the two engines' payloads part ({} against {})".format(name, other), [
-            curve("payload_difference", "|payload position difference|", "m")], x="t_compare", log=True)
+        views["compare"] = line_view("The two engines' payloads", [
+            curve("payload_difference", "|payload position difference|", "m")], x="t_compare", log=True,
+            caption="How far the payload of the {} and that of the {} part, on a log scale.".format(name, other))
     else:
         views["compare"] = {"type": "values", "title": "The payload in both engines", "items": [value_item(
             "no_compare", "no second engine in this run (simulation.compare_engine: none; drawn by the {})".format(
@@ -112,23 +113,33 @@ def payload(scenario, trace):
     scene = planar_pair_scene(params, s["t"], [s["q_{}".format(k)] for k in range(n)], s["payload"], pay["side"],
                               pay["side"], names=["robot{}".format(k) for k in range(n)])
     views["3d"] = {"type": "meshcat", "caption": "The team and its payload ({}).".format(name)}
+    by = "drawn by the {}".format(name)
     views.update({
-        "forces": line_view("Each robot's commanded force |u_k| ({})".format(name), [
-            curve("force_norm_{}".format(k), "|u_{}|".format(k), "N") for k in range(n)]),
-        "forces_x": line_view("Each robot's commanded force along x ({})".format(name), [
-            curve("ux_{}".format(k), "u_x robot {}".format(k), "N") for k in range(n)]),
-        "internal": line_view("Internal forces: the commanded part that does not move the payload ({})".format(name), [
-            curve("internal_norm_{}".format(k), "|F_int,{}|".format(k), "N") for k in range(n)]),
-        "grasp_forces": line_view("Forces at the grasps, measured by the engine ({})".format(name), [
-            curve("grasp_force_norm_{}".format(k), "|f_{}|".format(k), "N") for k in range(n)]),
-        "error": line_view("The payload's tracking error ({})".format(name), [
-            curve("error_norm", "|e| position", "m"), curve("e_phi", "e heading", "rad", "right")]),
-        "velocities": line_view("The bases' look-ahead velocities along x ({})".format(name), [
-            curve("Vpx_{}".format(k), "V_x robot {}".format(k), "m/s") for k in range(n)]),
-        "consensus": line_view("How far the bases are from agreeing: max_k |V_k - mean V| ({})".format(name), [
-            curve("disagreement", "disagreement", "m/s")], log=True),
-        "estimate": line_view("The payload estimates ({})".format(name), [
-            curve("m_o_hat", "m_o estimate", "kg"), curve("I_o_hat", "I_o estimate", "kg m^2", "right")]),
+        "forces": line_view("Commanded forces |u_k|", [
+            curve("force_norm_{}".format(k), "|u_{}|".format(k), "N") for k in range(n)],
+            caption="The size of each robot's commanded force on the plate; {}.".format(by)),
+        "forces_x": line_view("Commanded forces along x", [
+            curve("ux_{}".format(k), "u_x robot {}".format(k), "N") for k in range(n)],
+            caption="Each robot's commanded force along x; {}.".format(by)),
+        "internal": line_view("Internal forces", [
+            curve("internal_norm_{}".format(k), "|F_int,{}|".format(k), "N") for k in range(n)],
+            caption="The part of each robot's commanded force that does not move the payload (it squeezes or "
+                    "stretches it); {}.".format(by)),
+        "grasp_forces": line_view("Grasp forces", [
+            curve("grasp_force_norm_{}".format(k), "|f_{}|".format(k), "N") for k in range(n)],
+            caption="The forces at the grasps as the engine measures them; {}.".format(by)),
+        "error": line_view("Payload tracking error", [
+            curve("error_norm", "|e| position", "m"), curve("e_phi", "e heading", "rad", "right")],
+            caption="The payload's position error |e| and heading error (right axis); {}.".format(by)),
+        "velocities": line_view("Look-ahead velocities", [
+            curve("Vpx_{}".format(k), "V_x robot {}".format(k), "m/s") for k in range(n)],
+            caption="Each base's look-ahead velocity along x; {}.".format(by)),
+        "consensus": line_view("Consensus of the bases", [
+            curve("disagreement", "disagreement", "m/s")], log=True,
+            caption="How far the bases are from agreeing, max_k |V_k − mean V|, on a log scale; {}.".format(by)),
+        "estimate": line_view("Payload estimates", [
+            curve("m_o_hat", "m_o estimate", "kg"), curve("I_o_hat", "I_o estimate", "kg m^2", "right")],
+            caption="The estimates of the payload's mass m_o and inertia I_o (right axis); {}.".format(by)),
     })
 
     def item(key, label, unit=""):

@@ -20,7 +20,6 @@ from .views import SERIES_DECIMALS, curve, line_view, run_notes, significant, va
 
 ENGINE_LABELS = team_view.ENGINE_LABELS
 REFERENCE_COLOR = team_view.REFERENCE_COLOR
-TRUE_DASH = (6, 4)  # px: the true values are drawn dashed beside their estimates
 ESTIMATES = (("B1", "N s/m"), ("B2", "N s/m"), ("K1", "N/m"), ("K2", "N/m"), ("C1", "N"), ("C2", "N"))
 METRIC_LABELS = {
     "master_error_max": ("largest master tracking error |e_m|", "m"),
@@ -101,26 +100,39 @@ def payload(scenario, trace):
             curves.append(curve("Fe_hat_{}".format(axis), "F_e predicted at the master", "N"))
         curves.append(curve("Ffelt_{}".format(axis), "felt by the operator (k_f times)", "N", "right"))
         views["force_{}".format(axis)] = line_view(
-            "Axis {}: the environment's force and what the master {} (delay {:g} s)".format(
-                axis, "predicts" if predicting else "receives", delay), curves)
-    views["estimates_B"] = line_view("The damping estimates against the true values", [
-        curve("B1_hat", "B_1 estimate", "N s/m"), curve("B1_true", "B_1 true", "N s/m", dash=TRUE_DASH),
-        curve("B2_hat", "B_2 estimate", "N s/m"), curve("B2_true", "B_2 true", "N s/m", dash=TRUE_DASH)])
-    views["estimates_K"] = line_view("The stiffness estimates against the true values", [
-        curve("K1_hat", "K_1 estimate", "N/m"), curve("K1_true", "K_1 true", "N/m", dash=TRUE_DASH),
-        curve("K2_hat", "K_2 estimate", "N/m"), curve("K2_true", "K_2 true", "N/m", dash=TRUE_DASH)])
-    views["errors"] = line_view("Tracking errors: the master's hand and the payload", [
-        curve("master_error_norm", "|e_m| master", "m"), curve("object_error_norm", "|e| payload", "m")], log=True)
-    views["master_path"] = line_view("The master's hand against its target", [
-        curve("xm_1", "x_m axis 1", "m"), curve("xmd_1", "x_md axis 1", "m"),
-        curve("xm_2", "x_m axis 2", "m", "right"), curve("xmd_2", "x_md axis 2", "m", "right")])
-    views["object_path"] = line_view("The payload against its reference (the master's hand, T late)", [
-        curve("x_o", "x_o", "m"), curve("x_od", "x_od", "m"), curve("y_o", "y_o", "m", "right"),
-        curve("y_od", "y_od", "m", "right")])
-    views["covariance"] = line_view("The estimator's gain: the largest eigenvalue of Gamma_e per axis", [
-        curve("lambda_max_1", "axis 1", ""), curve("lambda_max_2", "axis 2", "")], log=True)
-    views["forces"] = line_view("Each robot's commanded force |u_k| ({})".format(name), [
-        curve("force_norm_{}".format(k), "|u_{}|".format(k), "N") for k in range(n)])
+            "Environment force, axis {}".format(axis), curves,
+            caption="The environment's force F_e at the slaves, {}, and the force the operator feels (right "
+                    "axis); the channel's delay is {:g} s.".format(
+                        "the force the master predicts (running T ahead)" if predicting
+                        else "as the master receives it", delay))
+    views["estimates_B"] = line_view("Damping estimates", [
+        curve("B1_hat", "B_1 estimate", "N s/m"), curve("B1_true", "B_1 true", "N s/m", reference_for="B1_hat"),
+        curve("B2_hat", "B_2 estimate", "N s/m"), curve("B2_true", "B_2 true", "N s/m", reference_for="B2_hat")],
+        caption="The estimates of the environment's damping B_1, B_2 against their true values (dashed, same "
+                "colour).")
+    views["estimates_K"] = line_view("Stiffness estimates", [
+        curve("K1_hat", "K_1 estimate", "N/m"), curve("K1_true", "K_1 true", "N/m", reference_for="K1_hat"),
+        curve("K2_hat", "K_2 estimate", "N/m"), curve("K2_true", "K_2 true", "N/m", reference_for="K2_hat")],
+        caption="The estimates of the environment's stiffness K_1, K_2 against their true values (dashed, same "
+                "colour).")
+    views["errors"] = line_view("Tracking errors", [
+        curve("master_error_norm", "|e_m| master", "m"), curve("object_error_norm", "|e| payload", "m")], log=True,
+        caption="The master's hand error |e_m| and the payload's error |e|, on a log scale.")
+    views["master_path"] = line_view("Master's hand and target", [
+        curve("xm_1", "x_m axis 1", "m"), curve("xmd_1", "x_md axis 1", "m", reference_for="xm_1"),
+        curve("xm_2", "x_m axis 2", "m", "right"), curve("xmd_2", "x_md axis 2", "m", "right", reference_for="xm_2")],
+        caption="The master's hand x_m against its target x_md (dashed, same colour); axis 2 on the right axis.")
+    views["object_path"] = line_view("Payload and reference", [
+        curve("x_o", "x_o", "m"), curve("x_od", "x_od", "m", reference_for="x_o"), curve("y_o", "y_o", "m", "right"),
+        curve("y_od", "y_od", "m", "right", reference_for="y_o")],
+        caption="The payload's position against its reference, the master's hand T late (dashed, same colour); "
+                "y on the right axis.")
+    views["covariance"] = line_view("Estimator gain", [
+        curve("lambda_max_1", "axis 1", ""), curve("lambda_max_2", "axis 2", "")], log=True,
+        caption="The largest eigenvalue of the estimator's gain Γ_e on each axis, on a log scale.")
+    views["forces"] = line_view("Commanded forces |u_k|", [
+        curve("force_norm_{}".format(k), "|u_{}|".format(k), "N") for k in range(n)],
+        caption="The size of each robot's commanded force; drawn by the {}.".format(name))
 
     def item(key, label, unit=""):
         return value_item(key, "{} ({})".format(label, name), m.get(key), unit)
