@@ -8,6 +8,8 @@ turns a row into the 4x4 matrix of ``set_transform`` when it shows that frame.
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 ROOT = "/meshcat"
@@ -64,28 +66,64 @@ def object_command(obj):
                        "geometries": [geometry], "materials": [material], "object": three_object}}
 
 
-def camera_commands(camera):
-    """Commands that aim meshcat's default camera: orbit about ``target`` from ``position``.
+def _robot_name(prefix):
+    """A robot's name in the text: "" (the only robot), "leader", "robot0" -> "robot 0" (the top-down view's)."""
+    return re.sub(r"^robot(\d+)$", r"robot \1", prefix)
 
-    meshcat's camera sits at /Cameras/default/rotated/<object>, a node turned
-    +90 deg about x (three.js is y-up); its orbit centre is the origin of
-    /Cameras/default.  A world offset (dx, dy, dz) is (dx, dz, -dy) there.
+
+def describe_nodes(scene):
+    """Which moving nodes the 3D view's text alternative reads out, by the scene's node names (:mod:`.scene`).
+
+    {"robots": [{"name", "base": meshcat path, "hand": {"node": meshcat path, "offset": [x, y, z] m in that
+    node's frame} or None}], "reference": meshcat path of the reference robot's "ghost" or None, "payload":
+    meshcat path of the carried beam or plate or None, "follow": the node "Follow the robot" keeps in the middle
+    (the payload of a team, else the first robot's base)}.  A base node is ``base`` or ``<name>_base``; the hand
+    is the end effector: frame 3's origin (node ``link3``) of the mobile manipulator, the gripper object's origin
+    on ``<name>_link_b`` of a planar one.
+
+    >>> scene = {"objects": [{"path": "leader_link_b/gripper", "origin": [0.4, 0.0, 0.0]}],
+    ...          "frames": {"poses": {"leader_base": [], "leader_link_b": [], "beam": []}}}
+    >>> d = describe_nodes(scene)
+    >>> d["robots"], d["follow"]
+    ([{'name': 'leader', 'base': '/meshcat/leader_base', 'hand': {'node': '/meshcat/leader_link_b', \
+'offset': [0.4, 0.0, 0.0]}}], '/meshcat/beam')
     """
-    target = np.asarray(camera["target"], dtype=float)
-    offset = np.asarray(camera["position"], dtype=float) - target
-    return [
-        {"type": "set_transform", "path": "/Cameras/default", "matrix": _matrix_column_major(target)},
-        {"type": "set_property", "path": "/Cameras/default/rotated/<object>", "property": "position",
-         "value": [float(offset[0]), float(offset[2]), float(-offset[1])]},
-    ]
+    nodes = list(scene["frames"]["poses"])
+    grippers = {obj["path"].rsplit("/", 1)[0]: obj for obj in scene["objects"]
+                if obj["path"].endswith("/gripper")}
+    robots = []
+    for node in nodes:
+        if node != "base" and not node.endswith("_base"):
+            continue
+        prefix = "" if node == "base" else node[:-len("_base")]
+        hand = None
+        if prefix == "" and "link3" in nodes:
+            hand = {"node": ROOT + "/link3", "offset": [0.0, 0.0, 0.0]}
+        elif prefix + "_link_b" in grippers and prefix + "_link_b" in nodes:
+            origin = grippers[prefix + "_link_b"].get("origin", [0.0, 0.0, 0.0])
+            hand = {"node": ROOT + "/" + prefix + "_link_b", "offset": [float(v) for v in origin]}
+        robots.append({"name": _robot_name(prefix), "base": ROOT + "/" + node, "hand": hand})
+    payload = ROOT + "/beam" if "beam" in nodes else None
+    reference = ROOT + "/reference_robot" if "reference_robot" in nodes else None
+    follow = payload or (robots[0]["base"] if robots else None)
+    return {"robots": robots, "reference": reference, "payload": payload, "follow": follow}
 
 
 def scene_to_meshcat(scene):
-    """{"setup": [commands], "camera": [commands], "frames": {"t", "paths": {meshcat path: rows}}}."""
+    """{"setup": [commands], "view": the scene's camera {"target", "position"} [m], "describe":
+    :func:`describe_nodes`, "frames": {"t", "paths": {meshcat path: rows}}}.
+
+    The page aims the camera itself (lab/views/meshcat_view.js): it fits the scene's bounds over the whole run,
+    seen along the scene's camera direction (from ``view["target"]`` towards ``view["position"]``).  meshcat's
+    orbit controls look at their target as a three.js world point, so moving the camera's parent node
+    (/Cameras/default) to the target, as a set_transform command would, leaves them looking at the origin.
+    """
     frames = scene["frames"]
     return {
         "setup": [object_command(obj) for obj in scene["objects"]],
-        "camera": camera_commands(scene["camera"]),
+        "view": {"target": [float(v) for v in scene["camera"]["target"]],
+                 "position": [float(v) for v in scene["camera"]["position"]]},
+        "describe": describe_nodes(scene),
         "frames": {"t": frames["t"], "label": frames.get("label", "t"), "unit": frames.get("unit", "s"),
                    "paths": {ROOT + "/" + node: rows for node, rows in frames["poses"].items()}},
     }
