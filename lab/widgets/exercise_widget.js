@@ -4,12 +4,16 @@
 // message.  Everything judged is judged in Python; this module only shows it.
 //
 // The student's work is saved in localStorage under the exercise's name, as {code, version,
-// savedAt}: `version` is the starter's version the code grew from.  When the starter has
+// savedAt, check?}: `version` is the starter's version the code grew from; `check` the last Check's
+// results (score and each check's line), when it ran, against which exercise version, and a hash of
+// the code it judged.  After a reload they are shown as "last checked <time>" until the next Check,
+// marked as older than the code when it has been edited since; results of another exercise version
+// (its checks may differ) are dropped.  When the starter has
 // changed since, the code is kept and a notice says so, with the new starter to look at or
 // reset to.  A Check has a time limit, the sum of its checks' limits plus a margin; past it the
 // worker is terminated (the editor keeps the code) and the next Check restarts Python.
 
-import { escapeHtml, isPlainObject, ownField, pageStorage, readStored } from "../dom.js";
+import { download, escapeHtml, isPlainObject, ownField, pageStorage, readStored } from "../dom.js";
 import { CodeEditor } from "../views/code_editor.js";
 
 export const STORAGE_PREFIX = "mmlab:exercise:";
@@ -18,7 +22,12 @@ const SAVE_DELAY_MS = 400;
 // the longest code saved or read back [characters]: the longest starter has 2,428 (exercises/*/starter.py, wc -m),
 // so this is over 80 times that, and a small part of the 5 MB Chromium gives a site's localStorage
 export const MAX_SAVED_CODE_CHARS = 200000;
-const MAX_SAVED_CHARS = MAX_SAVED_CODE_CHARS * 2 + 1000; // the stored JSON (code escaped, version, date)
+// the longest stored Check result [characters]: a check's output is cut to MAX_SAVED_OUTPUT_CHARS (a failed
+// check's message and hint run to a few hundred), and an exercise has at most 12 checks (exercises/*/checks.py)
+export const MAX_SAVED_OUTPUT_CHARS = 4000;
+const MAX_SAVED_CHECKS = 100;
+const MAX_SAVED_CHECK_CHARS = MAX_SAVED_CHECKS * (MAX_SAVED_OUTPUT_CHARS * 2 + 600) + 2 * MAX_SAVED_OUTPUT_CHARS;
+const MAX_SAVED_CHARS = MAX_SAVED_CODE_CHARS * 2 + 1000 + MAX_SAVED_CHECK_CHARS; // the stored JSON (code escaped, version, date, check)
 
 function formatPoints(value) {
   return Number.isInteger(value) ? String(value) : String(Number(value.toFixed(2)));
@@ -39,10 +48,79 @@ export function splitHint(output) {
   return at < 0 ? { message: output, hint: "" } : { message: output.slice(0, at), hint: output.slice(at + 7) };
 }
 
+/** A 32-bit FNV-1a hash of `text` (its UTF-16 code units) as 8 hex digits: which code a saved Check judged. */
+export function codeHash(text) {
+  let hash = 0x811c9dc5;
+  for (let i = 0; i < text.length; i++) {
+    hash ^= text.charCodeAt(i);
+    hash = Math.imul(hash, 0x01000193) >>> 0;
+  }
+  return hash.toString(16).padStart(8, "0");
+}
+
+const isText = (value, max) => typeof value === "string" && value.length <= max;
+const isNumber = (value) => typeof value === "number" && Number.isFinite(value);
+const isDate = (value) => isText(value, 64) && !Number.isNaN(Date.parse(value));
+
 /**
- * A saved copy ({code, version, savedAt?}: code a string of at most MAX_SAVED_CODE_CHARS characters, version a
- * non-empty string of at most 200, savedAt an ISO date string, dropped when it is not one) built afresh from a
- * parsed stored value, or null when the value is not one of ours.  Only own fields are read.
+ * A Check's results as the page shows them (score, max_score, execution_time, output, tests [{name, status,
+ * score, max_score, output}], load_error? {message, syntax? {line}}), built afresh from a parsed value; null when
+ * the value is not such results.  Outputs longer than MAX_SAVED_OUTPUT_CHARS are refused (the page cuts them
+ * before saving).
+ */
+export function cleanResults(value) {
+  if (!isPlainObject(value)) return null;
+  const field = (name) => ownField(value, name);
+  const tests = field("tests");
+  if (!isNumber(field("score")) || !isNumber(field("max_score")) || !isNumber(field("execution_time"))) return null;
+  if (!isText(field("output"), MAX_SAVED_OUTPUT_CHARS) || !Array.isArray(tests) || tests.length > MAX_SAVED_CHECKS) return null;
+  const clean = { score: field("score"), max_score: field("max_score"), execution_time: field("execution_time"), output: field("output"), tests: [] };
+  for (const test of tests) {
+    if (!isPlainObject(test)) return null;
+    const [name, status, score, maxScore, output] = ["name", "status", "score", "max_score", "output"].map((k) => ownField(test, k));
+    if (!isText(name, 500) || (status !== "passed" && status !== "failed") || !isNumber(score) || !isNumber(maxScore)
+      || !isText(output, MAX_SAVED_OUTPUT_CHARS)) return null;
+    clean.tests.push({ name, status, score, max_score: maxScore, output });
+  }
+  const loadError = field("load_error");
+  if (loadError !== undefined && loadError !== null) {
+    if (!isPlainObject(loadError) || !isText(ownField(loadError, "message"), MAX_SAVED_OUTPUT_CHARS)) return null;
+    clean.load_error = { message: ownField(loadError, "message") };
+    const syntax = ownField(loadError, "syntax");
+    if (isPlainObject(syntax) && Number.isInteger(ownField(syntax, "line")) && ownField(syntax, "line") > 0) {
+      clean.load_error.syntax = { line: ownField(syntax, "line") };
+    }
+  }
+  return clean;
+}
+
+/** A saved Check ({results, checkedAt, codeHash, exerciseVersion}) built afresh, or null when it is not one. */
+export function cleanCheck(value) {
+  if (!isPlainObject(value)) return null;
+  const results = cleanResults(ownField(value, "results"));
+  const [checkedAt, hash, exerciseVersion] = ["checkedAt", "codeHash", "exerciseVersion"].map((k) => ownField(value, k));
+  if (!results || !isDate(checkedAt) || !isText(hash, 16) || !isText(exerciseVersion, 200)) return null;
+  return { results, checkedAt, codeHash: hash, exerciseVersion };
+}
+
+/** A Check's results cut to what is saved: each output at most MAX_SAVED_OUTPUT_CHARS characters. */
+export function resultsToSave(results) {
+  const cut = (text) => (String(text).length > MAX_SAVED_OUTPUT_CHARS ? `${String(text).slice(0, MAX_SAVED_OUTPUT_CHARS - 1)}…` : String(text));
+  const saved = { score: results.score, max_score: results.max_score, execution_time: results.execution_time, output: cut(results.output),
+    tests: results.tests.slice(0, MAX_SAVED_CHECKS).map((t) => ({ name: cut(t.name).slice(0, 500), status: t.status, score: t.score,
+      max_score: t.max_score, output: cut(t.output) })) };
+  if (results.load_error) {
+    saved.load_error = { message: cut(results.load_error.message) };
+    if (results.load_error.syntax) saved.load_error.syntax = { line: results.load_error.syntax.line };
+  }
+  return saved;
+}
+
+/**
+ * A saved copy ({code, version, savedAt?, check?}: code a string of at most MAX_SAVED_CODE_CHARS characters, version a
+ * non-empty string of at most 200, savedAt an ISO date string, dropped when it is not one; check the last Check,
+ * dropped when it is not one) built afresh from a parsed stored value, or null when the value is not one of ours.
+ * Only own fields are read.
  */
 export function cleanSaved(value) {
   if (!isPlainObject(value)) return null;
@@ -53,6 +131,9 @@ export function cleanSaved(value) {
   if (typeof version !== "string" || !version || version.length > 200) return null;
   const saved = { code, version };
   if (typeof savedAt === "string" && savedAt.length <= 64 && !Number.isNaN(Date.parse(savedAt))) saved.savedAt = savedAt;
+  const check = cleanCheck(ownField(value, "check"));
+  if (check) saved.check = check;
+  else if (ownField(value, "check") !== undefined) saved.checkDropped = true;
   return saved;
 }
 
@@ -90,10 +171,12 @@ export class ExerciseWidget {
     this.exercise = await reply.json();
     this.storageKey = STORAGE_PREFIX + this.exercise.name;
     this.timeLimitMs = checkTimeLimitMs(this.exercise.checks);
-    const work = initialWork(this.readSaved(), this.exercise.starter, this.exercise.version);
+    const saved = this.readSaved();
+    const work = initialWork(saved, this.exercise.starter, this.exercise.version);
     this.baseVersion = work.baseVersion;
     this.build(work);
     if (work.starterChanged) this.showStarterChanged(work.savedAt);
+    this.restoreCheck(saved, work.code);
     if (this.storageProblem) this.el.saveState.textContent = this.storageProblem;
     this.runtime.addEventListener("state", () => this.showRuntime());
     this.runtime.addEventListener("progress", (event) => {
@@ -133,7 +216,7 @@ export class ExerciseWidget {
       </div>
       <p class="exercise-status" role="status" aria-live="polite"></p>
       <div class="exercise-error" role="alert" hidden></div>
-      <section class="exercise-results" aria-label="Results of the checks">
+      <section class="exercise-results" aria-label="Results of the checks of ${escapeHtml(name)}.py">
         <p class="exercise-score">Not checked yet: ${checks.length} checks, ${formatPoints(checks.reduce((s, c) => s + c.points, 0))} points.</p>
         <ol class="check-list">${checks.map((c) => `
           <li class="check-result" data-status="pending">
@@ -178,6 +261,31 @@ export class ExerciseWidget {
     return value;
   }
 
+  /**
+   * The last Check saved with the code, shown as "last checked <time>" (marked as older than the code when it has
+   * been edited since); one of another exercise version, or not one at all, is dropped with a console warning.
+   */
+  restoreCheck(saved, code) {
+    this.lastCheck = null;
+    if (!saved) return;
+    let dropped = saved.checkDropped ? "it is not in the form this page saves" : "";
+    const check = saved.check;
+    if (check) {
+      const names = this.exercise.checks.map((c) => c.name);
+      if (check.exerciseVersion !== this.exercise.version) dropped = "it was checked against another version of this exercise";
+      else if (check.results.tests.length !== names.length || check.results.tests.some((t, i) => t.name !== names[i])) {
+        dropped = "its checks are not this exercise's checks";
+      } else {
+        this.lastCheck = check;
+        this.showResults(check.results, null, { checkedAt: check.checkedAt, stale: check.codeHash !== codeHash(code) });
+      }
+    }
+    if (dropped) {
+      console.warn(`mmlab: the saved Check result of exercise "${this.exercise.name}" was dropped: ${dropped}`);
+      this.saveNow({ quiet: true });
+    }
+  }
+
   edited() {
     this.el.saveState.textContent = "unsaved changes…";
     if (this.root.dataset.score !== undefined) this.el.results.classList.add("stale"); // the results shown are of older code
@@ -185,8 +293,8 @@ export class ExerciseWidget {
     this.saveTimer = setTimeout(() => this.saveNow(), SAVE_DELAY_MS);
   }
 
-  /** Save the editor's code now (a pending debounced save included); false when the browser refused. */
-  saveNow() {
+  /** Save the editor's code (and the last Check) now, a pending debounced save included; false when the browser refused. */
+  saveNow({ quiet = false } = {}) {
     clearTimeout(this.saveTimer);
     this.saveTimer = null;
     const code = this.editor.text;
@@ -197,13 +305,15 @@ export class ExerciseWidget {
       return false;
     }
     try {
-      if (code === this.exercise.starter && this.baseVersion === this.exercise.version) {
+      if (code === this.exercise.starter && this.baseVersion === this.exercise.version && !this.lastCheck) {
         this.storage.removeItem(this.storageKey); // nothing of the student's to keep
-        this.el.saveState.textContent = "the starter code (nothing to save)";
+        if (!quiet) this.el.saveState.textContent = "the starter code (nothing to save)";
       } else {
         const savedAt = new Date().toISOString();
-        this.storage.setItem(this.storageKey, JSON.stringify({ code, version: this.baseVersion, savedAt }));
-        this.el.saveState.textContent = `saved in this browser at ${new Date(savedAt).toLocaleTimeString()}`;
+        const record = { code, version: this.baseVersion, savedAt };
+        if (this.lastCheck) record.check = this.lastCheck;
+        this.storage.setItem(this.storageKey, JSON.stringify(record));
+        if (!quiet) this.el.saveState.textContent = `saved in this browser at ${new Date(savedAt).toLocaleTimeString()}`;
       }
       this.el.saveState.classList.remove("problem");
       return true;
@@ -245,15 +355,7 @@ export class ExerciseWidget {
   }
 
   download() {
-    const blob = new Blob([this.editor.text], { type: "text/x-python" });
-    const url = URL.createObjectURL(blob);
-    const link = document.createElement("a");
-    link.href = url;
-    link.download = `${this.exercise.name}.py`;
-    document.body.appendChild(link);
-    link.click();
-    link.remove();
-    setTimeout(() => URL.revokeObjectURL(url), 1000);
+    download(new Blob([this.editor.text], { type: "text/x-python" }), `${this.exercise.name}.py`);
   }
 
   // --- status -----------------------------------------------------------------------------
@@ -311,6 +413,10 @@ export class ExerciseWidget {
       if (response.ok) {
         this.showResults(response.results, elapsedMs);
         outcome = "checked";
+        // kept with the code it judged, and shown after a reload as the last Check
+        this.lastCheck = { results: resultsToSave(response.results), checkedAt: new Date().toISOString(), codeHash: codeHash(code),
+          exerciseVersion: this.exercise.version };
+        this.saveNow();
       } else {
         this.setError(`The checks could not run (${response.error.kind}): ${response.error.message}`, response.error.traceback || "");
         this.setStatus("No result: see the message above.");
@@ -339,18 +445,24 @@ export class ExerciseWidget {
     }
   }
 
-  showResults(results, elapsedMs) {
+  /**
+   * Show a Check's results: those of a Check just run (elapsedMs), or the last one saved (checkedAt, the ISO time it
+   * ran; stale when the code has been edited since).
+   */
+  showResults(results, elapsedMs, { checkedAt = null, stale = false } = {}) {
     const refused = results.load_error || null;
     const syntax = refused && refused.syntax;
-    this.editor.markLine(syntax ? syntax.line : null);
+    this.editor.markLine(syntax && !stale ? syntax.line : null);
     this.root.dataset.errorLine = syntax ? String(syntax.line) : "";
     // a file that does not load is one error for the whole file, said once, above the checks
     if (refused) this.setError(refused.message);
     const passed = results.tests.filter((t) => t.status === "passed").length;
-    this.el.results.classList.remove("stale");
+    this.el.results.classList.toggle("stale", stale);
+    const when = checkedAt ? new Date(checkedAt) : null;
+    const last = when ? ` <span class="last-checked">— last checked ${escapeHtml(when.toLocaleString())}</span>` : "";
     this.el.score.innerHTML = `<strong>${formatPoints(results.score)} / ${formatPoints(results.max_score)} points</strong>, ` +
       `${passed} of ${results.tests.length} checks passed <span class="check-time">(${results.execution_time.toFixed(2)} s in Python)</span>` +
-      "<span class=\"stale-note\"> — checked before your last edit</span>";
+      `${last}<span class="stale-note"> — checked before your last edit</span>`;
     this.el.list.innerHTML = results.tests.map((test) => {
       const ok = test.status === "passed";
       const { message, hint } = ok ? { message: test.output, hint: "" } : splitHint(test.output);
@@ -362,6 +474,7 @@ export class ExerciseWidget {
     }).join("");
     this.root.dataset.score = String(results.score);
     this.root.dataset.maxScore = String(results.max_score);
-    this.setStatus(`Checked in ${formatSeconds(elapsedMs)} s: ${results.output}.`);
+    this.root.dataset.lastChecked = checkedAt || "";
+    if (!checkedAt) this.setStatus(`Checked in ${formatSeconds(elapsedMs)} s: ${results.output}.`);
   }
 }
