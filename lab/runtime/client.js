@@ -16,6 +16,10 @@
 // mmlab.worker runs the lab engine instead and says so in the run's notes.  A run that loads it first
 // reports "progress" while it does, then the state returns to "ready".
 //
+// cdnIntegrity ({file: "sha384-<base64>"} of the CDN's core files, pinned by the build: the option, else the page's
+// #mmlab-config) goes to the cdn runtime's worker, which checks every core file against it before it starts Python
+// (py_worker.js, "integrity"); a file that differs is a load failure naming the file, so `auto` falls back to bundled.
+//
 // Events (EventTarget): "progress" {detail: {stage, during}}, "state" {detail: {state, info, error}}.
 
 export const RUNTIMES = ["auto", "cdn", "bundled"];
@@ -48,8 +52,9 @@ function pageConfig() {
 
 export class PythonRuntime extends EventTarget {
   constructor({ runtime, cdnURL, bundledURL, coreURL, workerURL, versions = {}, runTimeLimitMs = 20000, probeTimeoutMs = 3000,
-    loadTimeLimitMs = 120000, pymunk = pageConfig().pymunk || null }) {
+    loadTimeLimitMs = 120000, pymunk = pageConfig().pymunk || null, cdnIntegrity = pageConfig().cdnIntegrity || null }) {
     super();
+    this.cdnIntegrity = cdnIntegrity;
     this.pymunk = pymunk; // {version, wheelURL, prefetch} where the build shipped the wheel (cdn and auto sites)
     this.loadedDuringRun = false;
     this.versions = versions; // {bundled, cdn}: the distribution versions the build pinned
@@ -140,7 +145,8 @@ export class PythonRuntime extends EventTarget {
     const coreURL = new URL(this.urls.core, document.baseURI).href;
     const pymunk = runtime === "cdn" && this.pymunk && this.pymunk.wheelURL
       ? { ...this.pymunk, wheelURL: new URL(this.pymunk.wheelURL, document.baseURI).href } : null;
-    return this.send({ type: "init", runtime, indexURL, coreURL, pymunk }, this.loadTimeLimitMs, "loading");
+    const integrity = runtime === "cdn" ? this.cdnIntegrity : null;
+    return this.send({ type: "init", runtime, indexURL, coreURL, pymunk, integrity }, this.loadTimeLimitMs, "loading");
   }
 
   receive(message) {

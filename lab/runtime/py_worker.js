@@ -5,9 +5,11 @@
 // Pyodide 0.17.1 and the pinned CDN Pyodide 0.29.x.
 //
 // Protocol (every message carries the request id it answers):
-//   main -> worker  {type: "init", id, runtime, indexURL, coreURL, pymunk}
+//   main -> worker  {type: "init", id, runtime, indexURL, coreURL, pymunk, integrity}
 //                                                        pymunk: null, or {version, wheelURL, prefetch} where the
 //                                                        runtime can load it (cdn): see "pymunk" below
+//                                                        integrity: null, or {file: "sha384-<base64>"} of the CDN
+//                                                        core files (cdn): see "integrity" below
 //   worker -> main  {type: "progress", stage, during}    while loading (during: "init", or "run" when a run loads
 //                                                        a package first)
 //                   {type: "ready", id, info}            runtime, Python and NumPy versions, and info.pymunk
@@ -26,6 +28,17 @@
 // (mmlab.worker.missing_packages says which).  When either fails, the failure is recorded in Python
 // (mmlab.worker.package_unavailable) and every run that asks for pymunk runs with the lab engine and
 // says why in its notes: the page keeps working.
+//
+// integrity (the cdn runtime).  The build pins the sha384 of each core file of the CDN's Pyodide (pyodide.js,
+// pyodide.asm.js, pyodide.asm.wasm, python_stdlib.zip, pyodide-lock.json) from the npm package of the same
+// release (lab/build/build.mjs, CDN_CORE_FILES).  The worker fetches each from the CDN, hashes it
+// (crypto.subtle) and refuses the runtime, naming the file, when one differs: a "load" error, after which `auto`
+// falls back to the bundled runtime as it does when the CDN fails.  Then Pyodide starts from the checked bytes
+// only: pyodide.js and pyodide.asm.js are run from blob: URLs (the loader skips fetching pyodide.asm.js once its
+// _createPyodideModule is defined), the lock file is passed as lockFileContents and the standard library as a
+// blob: stdLibURL (loadPyodide's options), and the loader's one request for pyodide.asm.wasm is answered from
+// memory.  The packages (NumPy, cffi) still come from the CDN: the loader checks each against the sha256 the
+// (checked) lock file lists.
 
 /* global importScripts, loadPyodide */
 "use strict";
@@ -141,7 +154,73 @@ function ensurePymunk(during) {
   return pymunkState;
 }
 
-async function init({ id, runtime, indexURL, coreURL, pymunk = null }) {
+const HASHES = { sha256: "SHA-256", sha384: "SHA-384", sha512: "SHA-512" };
+
+function base64(buffer) {
+  let text = "";
+  const bytes = new Uint8Array(buffer);
+  for (let i = 0; i < bytes.length; i += 0x8000) text += String.fromCharCode.apply(null, bytes.subarray(i, i + 0x8000));
+  return btoa(text);
+}
+
+/** `file` from `indexURL`, its bytes checked against `pinned` ("sha384-<base64>"); rejects naming the file when they differ. */
+async function fetchChecked(indexURL, file, pinned) {
+  const [algorithm, expected] = [pinned.slice(0, pinned.indexOf("-")), pinned.slice(pinned.indexOf("-") + 1)];
+  if (!HASHES[algorithm]) throw new Error(`the pin of ${file} is not sha256-, sha384- or sha512-<base64>: ${pinned}`);
+  if (!self.crypto || !self.crypto.subtle) {
+    throw new Error("this page is not a secure context (https, or http on localhost), so the browser cannot check the " +
+      `CDN's files (${file} first) against the hashes the site pins; the CDN runtime is not used unchecked`);
+  }
+  const url = indexURL + file;
+  const reply = await fetch(url);
+  if (!reply.ok) throw new Error(`cannot fetch ${url}: HTTP ${reply.status}`);
+  const bytes = await reply.arrayBuffer();
+  const found = base64(await crypto.subtle.digest(HASHES[algorithm], bytes));
+  if (found !== expected) {
+    throw new Error(`integrity check failed for ${file}: the copy at ${url} is not the pinned release's (its ${algorithm} is ` +
+      `${found}, the site expects ${expected}); the runtime was not started from it`);
+  }
+  return bytes;
+}
+
+/**
+ * Fetch and check every core file (side by side), run pyodide.js and pyodide.asm.js from their checked bytes, and
+ * return loadPyodide's options that make it use the other checked files.
+ */
+async function checkedCore(indexURL, integrity) {
+  const files = Object.keys(integrity);
+  const needed = ["pyodide.js", "pyodide.asm.js", "pyodide.asm.wasm", "python_stdlib.zip", "pyodide-lock.json"];
+  const missing = needed.filter((file) => !files.includes(file));
+  if (missing.length) throw new Error(`the page pins no hash for ${missing.join(", ")}: rebuild the site`);
+  const bytes = Object.fromEntries(await Promise.all(needed.map(async (file) => [file, await fetchChecked(indexURL, file, integrity[file])])));
+  const blobURL = (file, type) => URL.createObjectURL(new Blob([bytes[file]], { type }));
+  const scripts = [blobURL("pyodide.js", "text/javascript"), blobURL("pyodide.asm.js", "text/javascript")];
+  try {
+    importScripts(...scripts);
+  } finally {
+    scripts.forEach((url) => URL.revokeObjectURL(url));
+  }
+  // the loader's one request for the WebAssembly (it has no option for it) is answered with the checked bytes
+  const wasmURL = indexURL + "pyodide.asm.wasm";
+  const networkFetch = self.fetch;
+  self.fetch = (input, init) => {
+    const url = typeof input === "string" ? input : input && input.url;
+    if (url !== wasmURL || !bytes["pyodide.asm.wasm"]) return networkFetch.call(self, input, init);
+    const body = bytes["pyodide.asm.wasm"];
+    bytes["pyodide.asm.wasm"] = null;
+    return Promise.resolve(new Response(body, { status: 200, headers: { "Content-Type": "application/wasm" } }));
+  };
+  const stdLibURL = blobURL("python_stdlib.zip", "application/zip");
+  return {
+    options: { lockFileContents: new TextDecoder().decode(bytes["pyodide-lock.json"]), packageBaseUrl: indexURL, stdLibURL },
+    release: () => {
+      URL.revokeObjectURL(stdLibURL);
+      self.fetch = networkFetch;
+    },
+  };
+}
+
+async function init({ id, runtime, indexURL, coreURL, pymunk = null, integrity = null }) {
   if (pyodide) {
     post({ type: "error", id, error: { kind: "state", message: "the runtime is already loaded" } });
     return;
@@ -150,10 +229,16 @@ async function init({ id, runtime, indexURL, coreURL, pymunk = null }) {
   try {
     indexBase = indexURL;
     pymunkSpec = pymunk && pymunk.wheelURL ? pymunk : null;
-    progressInit(`Downloading the Python runtime (${runtime === "cdn" ? "Pyodide CDN" : "bundled Pyodide"})`);
-    importScripts(indexURL + "pyodide.js");
+    progressInit(`Downloading the Python runtime (${runtime === "cdn" ? "Pyodide CDN" : "bundled Pyodide"})` +
+      (integrity ? " and checking its files against the hashes the site pins" : ""));
+    const core = integrity ? await checkedCore(indexURL, integrity) : null;
+    if (!core) importScripts(indexURL + "pyodide.js");
     progressInit("Starting Python (compiling WebAssembly)");
-    pyodide = await loadPyodide({ indexURL });
+    try {
+      pyodide = await loadPyodide({ indexURL, ...(core ? core.options : {}) });
+    } finally {
+      if (core) core.release();
+    }
     // on a page whose baked runs pymunk drew, its packages come in the same load as NumPy's (fetched side by side)
     const prefetch = Boolean(pymunkSpec && pymunkSpec.prefetch);
     progressInit(prefetch ? `Loading NumPy and pymunk ${pymunkSpec.version} (cffi from the Pyodide CDN, the pymunk wheel from this site)`

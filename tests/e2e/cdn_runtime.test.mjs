@@ -31,14 +31,17 @@ const TYPES = { ".js": "text/javascript", ".wasm": "application/wasm", ".json": 
 
 const shared = siteAndBrowser();
 
-async function mirrorCdn(page) {
+/** Serve the npm core files in place of the CDN; `tamper`: the name of a file served with one byte changed. */
+async function mirrorCdn(page, { tamper = null } = {}) {
   const served = [];
   await page.context().route(`${config.cdnURL}**`, (route) => {
     const name = new URL(route.request().url()).pathname.split("/").pop();
     const file = path.join(MIRROR, name);
     if (!fs.existsSync(file)) return route.fulfill({ status: 404, body: `${name} is not in the npm core package` });
     served.push(name);
-    return route.fulfill({ status: 200, body: fs.readFileSync(file), contentType: TYPES[path.extname(name)] || "application/octet-stream",
+    const body = fs.readFileSync(file);
+    if (name === tamper) body[body.length >> 1] ^= 0x01; // one bit of one byte, in the middle of the file
+    return route.fulfill({ status: 200, body, contentType: TYPES[path.extname(name)] || "application/octet-stream",
       headers: { "Access-Control-Allow-Origin": "*" } });
   });
   return served;
@@ -71,6 +74,51 @@ test("auto falls back to the bundled runtime when the CDN runtime fails to load"
   await page.goto(`${shared.site.url}${CHAPTER}#${WIDGET_STEP}`);
   await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
   assert.equal(await page.locator("#runtime-status").getAttribute("data-runtime"), "bundled");
+  await page.context().close();
+});
+
+// ---- integrity of the CDN's core files ------------------------------------------------------------------
+
+test("the page pins the sha384 of each CDN core file, from the npm copy of the pinned release", () => {
+  assert.deepEqual(Object.keys(config.cdnIntegrity).sort(),
+    ["pyodide-lock.json", "pyodide.asm.js", "pyodide.asm.wasm", "pyodide.js", "python_stdlib.zip"]);
+  for (const [file, pin] of Object.entries(config.cdnIntegrity)) {
+    assert.equal(pin, `sha384-${createHash("sha384").update(fs.readFileSync(path.join(MIRROR, file))).digest("base64")}`, file);
+  }
+});
+
+const REFUSED = /integrity check failed for pyodide\.asm\.js: the copy at https:\/\/cdn\.jsdelivr\.net\/pyodide\/v0\.29\.5\/full\/pyodide\.asm\.js is not the pinned release's \(its sha384 is [A-Za-z0-9+/=]+, the site expects [A-Za-z0-9+/=]+\)/;
+
+test("runtime=cdn refuses a CDN whose pyodide.asm.js differs by one byte, naming the file", async () => {
+  const page = await newPage(shared.browser);
+  const served = await mirrorCdn(page, { tamper: "pyodide.asm.js" });
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=cdn#${WIDGET_STEP}`);
+  await page.waitForSelector("#runtime-status[data-state='failed']", { timeout: RUNTIME_TIMEOUT });
+  assert.ok(served.includes("pyodide.asm.js"), `files served: ${served}`);
+  const text = await page.locator("#runtime-status").textContent();
+  assert.match(text, REFUSED);
+  assert.doesNotMatch(text, /NumPy/, "Python was never started from the tampered file");
+  assert.equal(await page.locator(`#widget-${WIDGET}`).getAttribute("data-origin"), "baked");
+  await page.context().close();
+});
+
+test("auto falls back to the bundled runtime when a CDN core file fails its check", async () => {
+  const page = await newPage(shared.browser);
+  await mirrorCdn(page, { tamper: "pyodide.asm.js" });
+  const stages = [];
+  await page.exposeBinding("mmlabStage", (_, stage) => stages.push(stage));
+  await page.addInitScript(() => {
+    const watch = setInterval(() => {
+      if (!window.mmlabRuntime) return;
+      clearInterval(watch);
+      window.mmlabRuntime.addEventListener("progress", (event) => window.mmlabStage(event.detail.stage));
+    }, 5);
+  });
+  await page.goto(`${shared.site.url}${CHAPTER}#${WIDGET_STEP}`);
+  await page.waitForSelector("#runtime-status[data-state='ready']", { timeout: RUNTIME_TIMEOUT });
+  assert.equal(await page.locator("#runtime-status").getAttribute("data-runtime"), "bundled");
+  const fallback = stages.find((s) => s.startsWith("The CDN runtime did not load"));
+  assert.ok(fallback && REFUSED.test(fallback) && /falling back to the bundled runtime$/.test(fallback), stages.join("\n"));
   await page.context().close();
 });
 
