@@ -126,3 +126,19 @@ export function isPlainObject(value) {
 export function ownField(object, name) {
   return Object.prototype.hasOwnProperty.call(object, name) ? object[name] : undefined;
 }
+
+/**
+ * Offer a file to the student as a download named `name`: a Blob, or a URL the page made (a canvas's data: URL).
+ * The link is clicked at once and removed; a Blob's object URL is revoked a second later (after the browser took it).
+ */
+export function download(what, name) {
+  const url = typeof what === "string" ? what : URL.createObjectURL(what);
+  const link = document.createElement("a");
+  link.href = url;
+  link.download = name;
+  link.hidden = true;
+  document.body.appendChild(link);
+  link.click();
+  link.remove();
+  if (typeof what !== "string") setTimeout(() => URL.revokeObjectURL(url), 1000);
+}

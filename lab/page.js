@@ -2,6 +2,7 @@
 
 import { ChapterSteps } from "./chapter/steps.js";
 import "./chapter/file_notice.js"; // from disk (file://) it says why nothing loads, and how to serve the site
+import "./chapter/live_reload.js"; // served by npm start: reload after a good build, a failed build's error shown
 import { escapeHtml } from "./dom.js";
 import { chooseRuntime, PythonRuntime } from "./runtime/client.js";
 import { RuntimeStatus } from "./views/runtime_status.js";

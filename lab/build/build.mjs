@@ -6,20 +6,29 @@
 // A bundled-only site has no use for it (Pyodide 0.17.1 has no cffi) and neither copies nor names it.
 //
 //   node lab/build/build.mjs [--out build] [--runtime auto|cdn|bundled] [--python PATH]
+//                            [--pages DIR] [--scenarios DIR] [--exercises DIR] [--cache DIR]
+//
+// What it computes under CPython (bakes, results and claims tables, figures, quotes, the exercises' data) is kept in
+// a cache (--cache, default .cache/build; lab/build/cache.mjs) and recomputed only when its inputs change
+// (lab/build/incremental.mjs); --pages, --scenarios and --exercises build another course's folders (a test's).
 //
 // The output works from any static host (no server logic, no absolute URLs).
 
-import { spawnSync } from "node:child_process";
 import { createHash } from "node:crypto";
 import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
-import { createRenderer, PageError, renderInline, renderStatement, renderStep, splitFrontMatter, splitSteps } from "./markdown.mjs";
+import { createRenderer, PageError, renderInline, renderStatement, renderStep, shiftHeadings, splitFrontMatter, splitSteps } from "./markdown.mjs";
 import { escapeHtml } from "../dom.js";
-import { chapterPage, indexPage } from "./templates.mjs";
+import { chapterPage, indexPage, sitePolicyFor } from "./templates.mjs";
+import { POLICY_FILE } from "./csp.mjs";
+import { searchableHtml, searchDocuments } from "./search_index.mjs";
 import { OptionError, parseOptions } from "./options.mjs";
 import { collectVendorModules, moduleFiles, writeVendorModules } from "./vendor_modules.mjs";
+import { BuildCache, linkOrCopy, statsText } from "./cache.mjs";
+import { bakeCached, claimsCached, exercisesCached, figureNamesCached, figuresCached, packCoreCached, quotesCached, resultsCached,
+  schemaCached } from "./incremental.mjs";
 import { PYMUNK, PYMUNK_WHEEL } from "../../scripts/setup.mjs";
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
@@ -30,17 +39,24 @@ export const CDN_URL = `https://cdn.jsdelivr.net/pyodide/v${PYODIDE_CDN}/full/`;
 // The files of the offline distribution the lab uses: the runtime and NumPy, nothing else.
 const PYODIDE_FILES = ["pyodide.js", "pyodide.asm.js", "pyodide.asm.wasm", "pyodide.asm.data", "packages.json", "numpy.js", "numpy.data"];
 const BROWSER_DIRS = ["page.js", "dom.js", "chapter", "runtime", "views", "widgets"];
+// The pinned CDN Pyodide's core files, which the worker fetches from the CDN and checks, each against the sha384 of
+// the npm package's copy (node_modules/pyodide, the same release), before it loads any (lab/runtime/py_worker.js).
+export const CDN_CORE_FILES = ["pyodide.js", "pyodide.asm.js", "pyodide.asm.wasm", "python_stdlib.zip", "pyodide-lock.json"];
 
 /** The builder's options (lab/build/options.mjs); also the ones npm run build takes. */
 export const BUILD_OPTIONS = {
   out: { type: "string", default: "build", value: "DIR" },
   runtime: { type: "string", default: "auto", choices: RUNTIMES },
   python: { type: "string", default: path.join(ROOT, ".venv", "bin", "python"), value: "PATH" },
+  pages: { type: "string", default: "pages", value: "DIR" },
+  scenarios: { type: "string", default: "scenarios", value: "DIR" },
+  exercises: { type: "string", default: "exercises", value: "DIR" },
+  cache: { type: "string", default: path.join(".cache", "build"), value: "DIR" },
 };
 
 function parseArgs(argv) {
   const options = parseOptions(argv, BUILD_OPTIONS);
-  options.out = path.resolve(ROOT, options.out);
+  for (const name of ["out", "pages", "scenarios", "exercises", "cache"]) options[name] = path.resolve(ROOT, options[name]);
   return options;
 }
 
@@ -52,14 +68,6 @@ function copy(from, to) {
 function need(file, hint) {
   if (!fs.existsSync(file)) throw new Error(`missing ${path.relative(ROOT, file)}: ${hint}`);
   return file;
-}
-
-function python(options, args, what) {
-  const result = spawnSync(options.python, ["-m", "mmlab", ...args], { cwd: ROOT, encoding: "utf8" });
-  if (result.error) throw new Error(`${what}: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
-  if (result.stderr.trim()) process.stderr.write(result.stderr);
-  if (result.status !== 0) throw new Error(`${what}: mmlab ${args[0]} failed (exit ${result.status})`);
-  return result.stdout;
 }
 
 function hashOf(...buffers) {
@@ -85,6 +93,27 @@ function copyPymunkWheel(out, runtime) {
   return { version: PYMUNK.version, wheelURL: url, bytes: fs.statSync(wheel).size, prefetch: false };
 }
 
+/** The page config's `cdnIntegrity`: {file: "sha384-<base64>"} of each CDN core file, from the pinned npm release. */
+function cdnCoreIntegrity() {
+  const dir = path.join(ROOT, "node_modules", "pyodide");
+  const pkg = JSON.parse(fs.readFileSync(need(path.join(dir, "package.json"), "run npm install (pyodide)"), "utf8"));
+  if (pkg.version !== PYODIDE_CDN) {
+    throw new Error(`node_modules/pyodide is ${pkg.version} but the cdn runtime is pinned to ${PYODIDE_CDN}: run npm install`);
+  }
+  return Object.fromEntries(CDN_CORE_FILES.map((file) => {
+    const bytes = fs.readFileSync(need(path.join(dir, file), "run npm install (pyodide)"));
+    return [file, `sha384-${createHash("sha384").update(bytes).digest("base64")}`];
+  }));
+}
+
+/** The search index (lab/build/search_index.mjs) into data/; returns the page config's `search` entry. */
+function writeSearchIndex(out, chapters) {
+  const text = JSON.stringify(searchDocuments(chapters));
+  const file = path.join(out, "data", "search-index.json");
+  fs.writeFileSync(file, text);
+  return { indexURL: `data/search-index.json?v=${hashOf(text)}`, bytes: Buffer.byteLength(text) };
+}
+
 /** Whether pymunk drew a baked payload, or its comparison (mmlab.worker's `engine` record: the packages its engines import). */
 function drawnByPymunk(file) {
   const payload = JSON.parse(fs.readFileSync(file, "utf8"));
@@ -108,40 +137,63 @@ function copyAssets(out) {
   copy(meshcat, path.join(assets, "vendor", "meshcat", "main.min.js"));
   const pyodide = path.join(ROOT, "node_modules", "@pyodide", "pyodide", "dist");
   for (const file of PYODIDE_FILES) {
-    copy(need(path.join(pyodide, file), "run npm install (@pyodide/pyodide)"), path.join(out, "pyodide", PYODIDE_BUNDLED, file));
+    linkOrCopy(need(path.join(pyodide, file), "run npm install (@pyodide/pyodide)"), path.join(out, "pyodide", PYODIDE_BUNDLED, file));
   }
   return { importMap, packages: vendored.packages };
 }
 
 function packCore(options, out) {
   const zip = path.join(out, "py", "mmlab.zip");
-  fs.mkdirSync(path.dirname(zip), { recursive: true });
-  const result = spawnSync(options.python, [path.join(ROOT, "lab", "build", "pack_core.py"), path.join(ROOT, "py_core", "mmlab"), zip],
-    { encoding: "utf8" });
-  if (result.error) throw new Error(`packing py_core for the browser: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
-  if (result.status !== 0) throw new Error(`packing py_core for the browser failed: ${result.stderr}`);
+  packCoreCached(options, options.cacheStore, zip);
   return `py/mmlab.zip?v=${hashOf(fs.readFileSync(zip))}`;
 }
 
 /** A scenario widget's request to `mmlab bake-batch` (its scenario file checked here), added to `requests`; returns the payload's URL. */
-function bakeRequest(out, page, widget, requests) {
+function bakeRequest(options, page, widget, requests, md) {
   const where = `${page.file}:${widget.line}: widget "${widget.id}"`;
-  const scenario = path.join("scenarios", widget.scenario);
-  if (!fs.existsSync(path.join(ROOT, scenario))) throw new Error(`${where}: no scenario file ${scenario}`);
+  const scenario = path.relative(ROOT, path.join(options.scenarios, widget.scenario));
+  if (!fs.existsSync(path.resolve(ROOT, scenario))) throw new Error(`${where}: no scenario file ${scenario}`);
   const name = `${page.slug}--${widget.id}.json`;
-  requests.push({ label: `${where} from ${scenario}`, scenario, out: path.join(out, "data", name),
-    controls: widget.controls || [], views: widget.views || [] });
+  requests.push({ label: `${where} from ${scenario}`, scenario, out: path.join(options.out, "data", name),
+    controls: widget.controls || [], views: widget.views || [], ...(widget.ranges ? { ranges: widget.ranges } : {}),
+    ...controlLabels(md, widget.controls || [], where) });
   return `data/${name}`;
 }
 
-/** Bake every scenario widget in one Python process (`mmlab bake-batch`, which prints a line per widget). */
-function bakeAll(options, requests) {
-  const result = spawnSync(options.python, ["-m", "mmlab", "bake-batch", "-"],
-    { cwd: ROOT, input: JSON.stringify(requests), stdio: ["pipe", "inherit", "inherit"] });
-  if (result.error) throw new Error(`baking the widgets: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
-  if (result.status !== 0) {
-    throw new Error(`baking the widgets: mmlab bake-batch failed (${result.status === null ? result.signal : `exit ${result.status}`}) at the widget named above`);
+let labelTex = null; // dotted field path -> the TeX labels it has in the scenario kinds (scenario.schema.json)
+
+/**
+ * The typeset labels of a widget's controls, for its bake request: `labels_html` = {tex: html} for each TeX label
+ * ("$K_{s,v}$", "$q_1$ waist"; a schema field's `tex`, exported as `x-label-tex`) that a control's path has in any
+ * kind, rendered here with KaTeX as chapter math is; the bake puts each into its control's spec as `label_html`, so
+ * the page needs no KaTeX script. The plain `label` stays the input's accessible name.
+ */
+function controlLabels(md, controls, where) {
+  if (labelTex === null) {
+    labelTex = new Map();
+    const schema = JSON.parse(fs.readFileSync(path.join(ROOT, "scenarios", "scenario.schema.json"), "utf8"));
+    const walk = (node, prefix) => {
+      for (const [name, child] of Object.entries(node.properties || {})) {
+        const dotted = prefix ? `${prefix}.${name}` : name;
+        if (child["x-label-tex"]) labelTex.set(dotted, new Set([...(labelTex.get(dotted) || []), child["x-label-tex"]]));
+        else if (!("x-unit" in child)) walk(child, dotted);
+      }
+    };
+    for (const kind of schema.oneOf) walk(kind, "");
   }
+  const html = {};
+  for (const control of controls) {
+    for (const tex of labelTex.get(control) || []) html[tex] = renderInline(md, tex, `${where}: the label of ${control}`, 0);
+  }
+  return Object.keys(html).length ? { labels_html: html } : {};
+}
+
+/**
+ * Bake every scenario widget not in the cache in one Python process (`mmlab bake-batch`, which prints a line per
+ * widget); returns how many were baked.
+ */
+function bakeAll(options, requests) {
+  return bakeCached(options, options.cacheStore, requests);
 }
 
 /** A figure widget's HTML: the SVG the core draws (figures/NAME.svg), numbered, with its caption and alt text. */
@@ -154,21 +206,18 @@ function figureHtml(md, chapter, widget, number) {
 /** Draw every figure the pages show, in one Python process (`mmlab figures NAME ... --out build/figures`). */
 function drawFigures(options, figures) {
   const names = [...new Set(figures.map((f) => f.figure))].sort();
-  if (!names.length) return;
-  python(options, ["figures", ...names, "--out", path.join(options.out, "figures")], "figures");
+  if (!names.length) return 0;
+  return figuresCached(options, options.cacheStore, names, path.join(options.out, "figures")); // how many were drawn
 }
 
 /** Measure a results widget's table under CPython (mmlab results) and render it as static HTML. */
 function resultsTable(options, out, page, widget) {
   const where = `${page.file}:${widget.line}: widget "${widget.id}"`;
   for (const run of widget.runs) {
-    if (!fs.existsSync(path.join(ROOT, "scenarios", run.scenario))) throw new Error(`${where}: no scenario file scenarios/${run.scenario}`);
+    if (!fs.existsSync(path.join(options.scenarios, run.scenario))) throw new Error(`${where}: no scenario file scenarios/${run.scenario}`);
   }
-  const spec = path.join(out, "data", `${page.slug}--${widget.id}.spec.json`);
   const result = path.join(out, "data", `${page.slug}--${widget.id}.json`);
-  fs.writeFileSync(spec, JSON.stringify({ runs: widget.runs, metrics: widget.metrics }));
-  python(options, ["results", spec, "--out", result], where);
-  fs.rmSync(spec);
+  resultsCached(options, options.cacheStore, options.scenarios, { runs: widget.runs, metrics: widget.metrics }, result, where);
   const table = JSON.parse(fs.readFileSync(result, "utf8"));
   const head = table.columns.map(([key, label, unit]) =>
     `<th scope="col" data-metric="${escapeHtml(key)}">${escapeHtml(label)}${unit ? ` [${escapeHtml(unit)}]` : ""}</th>`).join("");
@@ -189,7 +238,7 @@ const VERDICT_CLASS = { reproduced: "reproduced", partly: "partly", "not reprodu
 /** Measure the thesis's claims under CPython (`mmlab claims`, which runs their scenarios); run once for the site. */
 function measureClaims(options, out, where) {
   const file = path.join(out, "data", "claims.json");
-  python(options, ["claims", "--out", file], where);
+  claimsCached(options, options.cacheStore, options.scenarios, file, where);
   const { claims } = JSON.parse(fs.readFileSync(file, "utf8"));
   for (const claim of claims) {
     if (!Object.prototype.hasOwnProperty.call(VERDICT_CLASS, claim.verdict)) {
@@ -217,12 +266,8 @@ function claimsTable(claims, widget) {
 }
 
 /** The exercise folders as the pages need them: `mmlab exercises --json`, run once. */
-function readExercises(options, out) {
-  const file = path.join(out, "data", "exercises.all.json");
-  python(options, ["exercises", "--json", file], "exercises (exercises/*)");
-  const exercises = JSON.parse(fs.readFileSync(file, "utf8"));
-  fs.rmSync(file);
-  return exercises;
+function readExercises(options) {
+  return exercisesCached(options, options.cacheStore, options.exercises);
 }
 
 /** An exercise widget: its data file (starter, version, checks) and its HTML with the statement rendered. */
@@ -243,8 +288,10 @@ function exerciseWidget(md, out, exercise, written) {
 function exerciseHtml(widget, exercise, { payload, statementHtml }) {
   const points = exercise.checks.reduce((sum, c) => sum + c.points, 0);
   const title = `Exercise: ${exercise.title}`;
-  // a step headed with the exercise's title is the exercise: its heading is not repeated
+  // a step headed with the exercise's title is the exercise: its heading is not repeated, and the statement's
+  // headings (h4 under the widget's h3) come one level up, under the step's h2 (no level skipped)
   const heading = (widget.stepTitle || "").toLowerCase() === title.toLowerCase() ? "" : `<h3>${escapeHtml(title)}</h3>`;
+  if (!heading) statementHtml = shiftHeadings(statementHtml, -1);
   return `<div class="exercise-widget" data-widget="exercise" data-exercise="${escapeHtml(exercise.name)}" data-payload="${payload}" ` +
     `id="widget-${widget.id}">
   <header class="exercise-head">${heading}
@@ -268,17 +315,7 @@ function quoteScenarioValues(options, sources) {
     for (const m of source.matchAll(QUOTE)) found.push({ file, line: source.slice(0, m.index).split("\n").length, ref: m[1] });
   }
   if (!found.length) return sources;
-  const request = path.join(options.out, "quotes.json");
-  fs.writeFileSync(request, JSON.stringify(found.map((q) => q.ref)));
-  const result = spawnSync(options.python, ["-m", "mmlab", "quote", request], { cwd: ROOT, encoding: "utf8" });
-  fs.rmSync(request);
-  if (result.error) throw new Error(`quotes: cannot run ${options.python} (${result.error.message}); run npm start or npm run build, which set up .venv`);
-  let texts;
-  try {
-    texts = JSON.parse(result.stdout);
-  } catch {
-    throw new Error(`quotes: mmlab quote failed (exit ${result.status}): ${result.stderr.trim()}`);
-  }
+  const texts = quotesCached(options, options.cacheStore, options.scenarios, found); // only those not in the cache run
   texts.forEach((t, k) => {
     if (t.error) throw new PageError(found[k].file, found[k].line, t.error);
   });
@@ -287,14 +324,14 @@ function quoteScenarioValues(options, sources) {
 }
 
 function readChapters(md, options) {
-  const dir = path.join(ROOT, "pages");
+  const dir = options.pages;
   const files = fs.readdirSync(dir).filter((f) => f.endsWith(".md")).sort();
   const sources = quoteScenarioValues(options, new Map(files.map((name) => {
-    const file = path.join("pages", name);
-    return [file, fs.readFileSync(path.join(ROOT, file), "utf8")];
+    const file = path.relative(ROOT, path.join(dir, name)); // pages/NAME.md for the lab's own
+    return [file, fs.readFileSync(path.resolve(ROOT, file), "utf8")];
   })));
   const chapters = files.map((name) => {
-    const file = path.join("pages", name);
+    const file = path.relative(ROOT, path.join(dir, name));
     const source = sources.get(file);
     const { front, body, bodyLine } = splitFrontMatter(source, file);
     const slug = front.slug || name.replace(/^\d+[-_]/, "").replace(/\.md$/, "");
@@ -323,13 +360,18 @@ export function build(argv = []) {
   const staging = `${site}.staging-${process.pid}`;
   fs.rmSync(staging, { recursive: true, force: true });
   options.out = staging;
+  // what CPython computed for earlier builds, reused where its inputs are unchanged (lab/build/cache.mjs)
+  const cache = new BuildCache({ dir: options.cache, python: options.python, root: ROOT });
+  options.cacheStore = cache;
   try {
     const result = buildInto(options, site);
     swapIn(staging, site);
     options.out = site;
-    return { ...result, options };
+    cache.finish();
+    return { ...result, options, cache: cache.stats, coreChanged: Boolean(cache.coreChanged) };
   } catch (error) {
     fs.rmSync(staging, { recursive: true, force: true });
+    cache.abandon();
     throw error;
   }
 }
@@ -354,15 +396,20 @@ function buildInto(options, site) {
   const pymunk = copyPymunkWheel(options.out, options.runtime);
   if (pymunk) log(`pymunk ${pymunk.version} wheel copied to ${pymunk.wheelURL} (${pymunk.bytes} bytes) for the cdn runtime`);
   const coreURL = packCore(options, options.out);
-  python(options, ["schema", "--out", path.join(options.out, "data", "scenario.schema.json")], "scenario schema");
+  if (options.cacheStore.coreChanged) {
+    log("py_core/mmlab (or the Python, NumPy, PyYAML or pymunk version) changed since the last build: every bake, table " +
+      "and figure is computed again");
+  }
+  schemaCached(options, options.cacheStore, path.join(options.out, "data", "scenario.schema.json"));
   const config = {
     runtime: options.runtime, cdnURL: CDN_URL, bundledURL: `pyodide/${PYODIDE_BUNDLED}/`, coreURL,
     workerURL: "assets/lab/runtime/py_worker.js", runTimeLimitMs: 20000,
     pyodide: { bundled: PYODIDE_BUNDLED, cdn: PYODIDE_CDN },
     ...(pymunk ? { pymunk } : {}),
+    ...(options.runtime === "bundled" ? {} : { cdnIntegrity: cdnCoreIntegrity() }),
   };
-  const exercises = readExercises(options, options.out);
-  const figureNames = python(options, ["figures", "--list"], "figures").split("\n").filter(Boolean);
+  const exercises = readExercises(options);
+  const figureNames = figureNamesCached(options, options.cacheStore);
   const md = createRenderer({ exercises, figures: figureNames });
   const figures = []; // every figure widget, drawn at once after the pages (mmlab figures)
   const chapters = readChapters(md, options);
@@ -376,7 +423,7 @@ function buildInto(options, site) {
       const first = widgets.length;
       const html = renderStep(md, step, chapter.file, widgets, anchors);
       for (const widget of widgets.slice(first)) widget.stepTitle = step.title;
-      return { ...step, html, titleHtml: renderInline(md, step.title, chapter.file, step.line) };
+      return { ...step, html, searchHtml: html, titleHtml: renderInline(md, step.title, chapter.file, step.line) };
     });
     for (const anchor of anchors) {
       const step = chapter.steps.find((s) => s.id === anchor.id || `${s.id}-title` === anchor.id);
@@ -412,10 +459,11 @@ function buildInto(options, site) {
         log(`${measured ? "measured" : "reused"} ${chapter.file} claims "${widget.id}": ${claims.length} claims (${Date.now() - t0} ms)`);
         continue;
       }
-      widget.payload = bakeRequest(options.out, chapter, widget, bakes);
+      widget.payload = bakeRequest(options, chapter, widget, bakes, md);
       chapter.bakedFiles = [...(chapter.bakedFiles || []), bakes[bakes.length - 1].out];
     }
     for (const step of chapter.htmlSteps) {
+      step.searchHtml = searchableHtml(step.searchHtml, widgets, (w) => (w.caption ? renderInline(md, w.caption, chapter.file, w.line) : ""));
       step.html = step.html.replace(/@@WIDGET(\d+)@@/g, (_, k) => {
         const w = widgets[Number(k)];
         if (w.type === "figure") return w.html;
@@ -429,11 +477,15 @@ function buildInto(options, site) {
     chapter.hasMeshcat = widgets.some((w) => w.type === "scenario");
     chapter.index = index;
   });
-  drawFigures(options, figures);
-  log(`drew ${new Set(figures.map((f) => f.figure)).size} figure(s) in one Python process`);
+  const figuresStarted = Date.now();
+  const drawn = drawFigures(options, figures);
+  log(`drew ${drawn} of ${new Set(figures.map((f) => f.figure)).size} figure(s) in one Python process, the others from the cache ` +
+    `(${Date.now() - figuresStarted} ms)`);
   const bakeStarted = Date.now();
-  bakeAll(options, bakes);
-  log(`baked ${bakes.length} widgets in one Python process (${Date.now() - bakeStarted} ms)`);
+  const baked = bakeAll(options, bakes);
+  log(`baked ${baked} of ${bakes.length} widgets in one Python process, the others from the cache (${Date.now() - bakeStarted} ms)`);
+  config.search = writeSearchIndex(options.out, chapters);
+  log(`search index: ${chapters.reduce((n, c) => n + c.htmlSteps.length, 0)} steps, ${config.search.bytes} bytes (data/search-index.json)`);
   // the pages are written once the bakes are: a page whose baked runs pymunk drew loads pymunk with NumPy (prefetch)
   for (const chapter of chapters) {
     const prefetch = Boolean(pymunk) && (chapter.bakedFiles || []).some(drawnByPymunk);
@@ -442,7 +494,9 @@ function buildInto(options, site) {
     fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), chapterPage({ chapter, index: chapter.index, chapters, config: pageConfig, importMap }));
   }
   fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config, importMap }));
+  fs.writeFileSync(path.join(options.out, POLICY_FILE), `${sitePolicyFor(importMap)}\n`); // the pages' policy, for a host's header
   log(`${chapters.length} chapter(s) and the index written in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+  log(`computed under CPython: ${statsText(options.cacheStore.stats)}; the rest reused from ${path.relative(ROOT, options.cache) || options.cache}`);
   return { chapters };
 }
 

@@ -11,7 +11,19 @@
 //   scenario: base_circle.yaml
 //   views: [3d, metrics, errors, path]        (optional: the scenario kind's views, in order)
 //   controls: [controller.gains.K1, reference.radius]
+//   ranges:                                    (a teaching range per number control: its slider's span)
+//     controller.gains.K1: [0.5, 10]           # [low, high], or [low, high, step]
+//     reference.radius: [0.5, 3]
 //   ```
+//
+// `ranges` gives each number control the span its slider covers for the lesson. Python checks it when the site is
+// built (mmlab.worker.control_specs, from the bake): both ends allowed by the field's schema (exclusive bounds
+// respected, whole numbers for an integer field), low < high, the scenario's value inside, the ends on the step's
+// grid; the step is the third number, else the schema's, else about a hundredth of the span (1, 2 or 5 times a
+// power of ten). A mistake stops the build, naming the page, the widget and the control, and what is allowed. The
+// number box still takes any value the schema allows; the page's own check and its "allowed" text are the schema's.
+// Every number control of a chapter has one (tests/core/test_control_ranges.py); a YAML comment says why where the
+// span is not obvious.
 //
 // A heading below the step level (### and lower) may end with an explicit anchor, which becomes its
 // id, so that other pages can link to one item of a step (`[text](sources.html#surface-reading)`):
@@ -51,8 +63,11 @@
 //   ```
 
 import katex from "katex";
+import renderA11yString from "katex/contrib/render-a11y-string";
 import * as yaml from "js-yaml";
 import MarkdownIt from "markdown-it";
+
+import { escapeHtml } from "../dom.js";
 
 export class PageError extends Error {
   constructor(file, line, message) {
@@ -61,7 +76,7 @@ export class PageError extends Error {
 }
 
 const WIDGET_KEYS = { type: "string", id: "string", scenario: "string", views: "array", controls: "array", caption: "string",
-  runs: "array", metrics: "array", exercise: "string", figure: "string", alt: "string" };
+  runs: "array", metrics: "array", exercise: "string", figure: "string", alt: "string", ranges: "object" };
 // scenario: one live simulation; results: a table measured by the build over several runs (static);
 // exercise: a statement, an editor and the exercise's public checks run in the page
 // figure: a drawing made by the lab's Python at build time (mmlab figures), numbered, with a caption and alt text
@@ -284,6 +299,10 @@ export function createRenderer({ exercises = null, figures = null } = {}) {
         throw new PageError(env.file, line, "a figure's alt text says what the figure shows, for a reader who cannot see it (20 characters at least)");
       }
     }
+    if (spec.ranges !== undefined && (spec.type !== "scenario" || spec.ranges === null)) {
+      throw new PageError(env.file, line, spec.type !== "scenario" ? `a ${spec.type} widget takes no "ranges"; they are the sliders' spans of a scenario widget's controls`
+        : `"ranges" must be a mapping of control paths to [low, high]`);
+    }
     if (spec.type === "results") {
       spec.runs.forEach((run, i) => {
         if (!run || typeof run.label !== "string" || typeof run.scenario !== "string") {
@@ -304,7 +323,7 @@ export function createRenderer({ exercises = null, figures = null } = {}) {
  */
 export function renderStep(md, step, file, widgets, anchors = []) {
   const { text, math } = extractMath(step.markdown, file, step.bodyLine);
-  let html = md.render(text, { file, firstLine: step.bodyLine, widgets, anchors });
+  let html = nameHeaderMath(md.render(text, { file, firstLine: step.bodyLine, widgets, anchors }), math);
   html = html.replace(/<p>@@MATH(\d+)@@<\/p>/g, (_, k) => `<div class="math-display">${math[Number(k)]}</div>`);
   html = html.replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
   return html;
@@ -313,6 +332,35 @@ export function renderStep(md, step, file, widgets, anchors = []) {
 export function renderInline(md, text, file, line) {
   const { text: plain, math } = extractMath(text, file, line);
   return md.renderInline(plain).replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
+}
+
+/**
+ * Every heading of `html` `by` levels lower (negative: higher), kept within h1..h6.
+ *
+ *     shiftHeadings('<h2 id="a">A</h2>', 1)  // '<h3 id="a">A</h3>'
+ */
+export function shiftHeadings(html, by) {
+  return html.replace(/<(\/?)h([1-6])\b/g, (_, slash, level) => `<${slash}h${Math.min(Math.max(Number(level) + by, 1), 6)}`);
+}
+
+// A table header cell that holds only math has no name for a screen reader: a <math> element is embedded content, so
+// the accessible-name computation (and axe's empty-table-header rule) takes no text from inside it.  Each formula in
+// such a cell gets an aria-label with KaTeX's spoken form of its TeX ("alpha, start subscript, i, end subscript").
+const MATH_ONLY_HEADER = /(<th\b[^>]*>)((?:\s*@@MATH\d+@@)+\s*)(<\/th>)/g;
+const TEX_ANNOTATION = /<annotation encoding="application\/x-tex">([\s\S]*?)<\/annotation>/;
+const HTML_ENTITIES = { "&amp;": "&", "&lt;": "<", "&gt;": ">", "&quot;": '"', "&#x27;": "'", "&#39;": "'" };
+
+/** KaTeX's spoken form of a rendered formula's TeX (read from its MathML annotation), TeX's backslashes dropped. */
+export function spokenMath(rendered) {
+  const tex = TEX_ANNOTATION.exec(rendered)[1].replace(/&(?:amp|lt|gt|quot|#x27|#39);/g, (e) => HTML_ENTITIES[e]);
+  return renderA11yString(tex).replace(/\\/g, "");
+}
+
+function nameHeaderMath(html, math) {
+  return html.replace(MATH_ONLY_HEADER, (_, open, inner, close) => open + inner.replace(/@@MATH(\d+)@@/g, (__, k) => {
+    const rendered = math[Number(k)];
+    return rendered.replace("<math", `<math aria-label="${escapeHtml(spokenMath(rendered))}"`);
+  }) + close);
 }
 
 /**
@@ -331,7 +379,7 @@ export function renderStatement(md, markdown, file) {
   const { text, math } = extractMath(markdown, file, firstLine);
   let html = md.render(text, { file, firstLine, widgets });
   if (widgets.length) throw new PageError(file, widgets[0].line, "an exercise statement cannot hold widget blocks; put them in the chapter");
-  html = html.replace(/<(\/?)h([1-6])\b/g, (_, slash, level) => `<${slash}h${Math.min(Number(level) + 2, 6)}`);
+  html = shiftHeadings(nameHeaderMath(html, math), 2);
   html = html.replace(/<p>@@MATH(\d+)@@<\/p>/g, (_, k) => `<div class="math-display">${math[Number(k)]}</div>`);
   return html.replace(/@@MATH(\d+)@@/g, (_, k) => math[Number(k)]);
 }

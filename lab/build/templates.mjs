@@ -1,18 +1,29 @@
 // HTML templates of the site: the index and a chapter page.  Every URL is relative.
 
 import { escapeHtml } from "../dom.js";
+import { contentSecurityPolicy } from "./csp.mjs";
 
 // The import map sends the npm packages' names to their files (lab/build/vendor_modules.mjs); it must
 // come before the first module script.  "</" is escaped so no text in it can end the script element.
-function importMapScript(importMap) {
-  return importMap ? `<script type="importmap">${JSON.stringify(importMap).replace(/<\//g, "<\\/")}</script>\n` : "";
+function importMapText(importMap) {
+  return importMap ? JSON.stringify(importMap).replace(/<\//g, "<\\/") : "";
 }
 
-function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap }) {
+function importMapScript(importMap) {
+  return importMap ? `<script type="importmap">${importMapText(importMap)}</script>\n` : "";
+}
+
+/** The site's Content-Security-Policy (lab/build/csp.mjs): the import map is the one inline script that runs. */
+export function sitePolicyFor(importMap) {
+  return contentSecurityPolicy(importMap ? [importMapText(importMap)] : []);
+}
+
+function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap, modules = [] }) {
   return `<!doctype html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
+<meta http-equiv="Content-Security-Policy" content="${escapeHtml(sitePolicyFor(importMap))}">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>${escapeHtml(title)} · Mobile Manipulator Lab</title>
 <link rel="stylesheet" href="assets/vendor/katex/katex.min.css">
@@ -22,12 +33,22 @@ function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap
 <script type="application/json" id="mmlab-config">${JSON.stringify(config)}</script>
 ${importMapScript(importMap)}${withMeshcat ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script src="assets/lab/chapter/file_notice.js"></script>
 <script type="module" src="assets/lab/page.js"></script>
-</head>`;
+<script type="module" src="assets/lab/chapter/search.js"></script>
+${modules.map((m) => `<script type="module" src="${m}"></script>\n`).join("")}</head>`;
 }
 
 function siteHeader(withWidgets) {
   return `<header class="site">
   <a class="home" href="index.html">Mobile Manipulator Lab</a>
+  <div class="site-search" role="search" aria-label="Search the chapters" hidden>
+    <label for="site-search-box">Search</label>
+    <input id="site-search-box" type="search" autocomplete="off" spellcheck="false" aria-describedby="site-search-status"
+      aria-controls="site-search-results" placeholder="a word from the chapters">
+    <div class="search-panel" hidden>
+      <p id="site-search-status" class="search-status" aria-live="polite"></p>
+      <ol id="site-search-results" class="search-results" aria-label="Search results" hidden></ol>
+    </div>
+  </div>
   ${withWidgets ? '<span id="runtime-status" class="runtime-status" data-state="idle" aria-live="polite"></span>' : ""}
 </header>`;
 }
@@ -35,19 +56,25 @@ function siteHeader(withWidgets) {
 // A table in a step (a Markdown table, an exercise statement's, the measured results and claims) scrolls sideways
 // inside its own box when it is wider than the column: a region a keyboard can focus (tabindex) and a screen
 // reader names after the heading it comes under.  The results and claims widgets are already such a box; a bare
-// table gets one around it.
+// table gets one around it.  The name is "Table under <heading>" ("Table 2 under ..." for the next one), so no two
+// regions of a page share a name, nor a table region its step's (axe's landmark-unique).
 const TABLE_OR_HEADING = /<h[2-6] id="([^"]+)"|(<div class="(?:results|claims)-table"[^>]*)>(<table>[\s\S]*?<\/table>)|<table>[\s\S]*?<\/table>/g;
 
 export function scrollableTables(html, headingId) {
   let under = headingId;
+  let count = 0; // tables under the current heading
   return html.replace(TABLE_OR_HEADING, (match, heading, widgetDiv, widgetTable) => {
     if (heading) {
       under = heading;
+      count = 0;
       return match;
     }
-    const region = `role="region" tabindex="0" aria-labelledby="${under}"`;
-    if (widgetDiv) return `${widgetDiv} ${region}>${widgetTable}`;
-    return `<div class="table-scroll" ${region}>${match}</div>`;
+    count += 1;
+    const label = `${under}-table-${count}`;
+    const region = `role="region" tabindex="0" aria-labelledby="${label} ${under}"`;
+    const name = `<span id="${label}" hidden>Table${count > 1 ? ` ${count}` : ""} under</span>`;
+    if (widgetDiv) return `${widgetDiv} ${region}>${name}${widgetTable}`;
+    return `<div class="table-scroll" ${region}>${name}${match}</div>`;
   });
 }
 
@@ -60,13 +87,14 @@ export function chapterPage({ chapter, index, chapters, config, importMap }) {
     <section class="step" id="${s.id}" data-step="${s.number}" aria-labelledby="${s.id}-title">
       <h2 id="${s.id}-title"><a class="anchor" href="#${s.id}" title="Link to this step">${s.number}.</a> ${s.titleHtml}</h2>
       ${scrollableTables(s.html, `${s.id}-title`)}
-      <nav class="step-nav">
+      <nav class="step-nav" aria-label="Step ${s.number}: previous and next">
         ${i > 0 ? `<a class="prev" href="#${steps[i - 1].id}" rel="prev">← ${steps[i - 1].number}. ${steps[i - 1].titleHtml}</a>` : "<span></span>"}
         ${i < steps.length - 1 ? `<a class="next" href="#${steps[i + 1].id}" rel="next">${steps[i + 1].number}. ${steps[i + 1].titleHtml} →</a>` : (next ? `<a class="next" href="${next.slug}.html">Next chapter: ${next.titleHtml} →</a>` : "<span></span>")}
       </nav>
     </section>`).join("\n");
   return `${head({ title: chapter.front.title, config, withWidgets: chapter.hasWidgets, withMeshcat: chapter.hasMeshcat, importMap })}
 <body>
+<a class="skip-link" href="#${steps[0].id}">Skip to the chapter</a>
 ${siteHeader(chapter.hasWidgets)}
 <main>
   <article class="chapter" data-chapter="${chapter.slug}" data-version="${chapter.version}">
@@ -101,8 +129,10 @@ export function indexPage({ chapters, config, importMap }) {
       <a href="${c.slug}.html"><span class="chapter-number">Chapter ${i + 1}</span> ${c.titleHtml}</a>
       ${c.summaryHtml ? `<p>${c.summaryHtml}</p>` : ""}
       <p class="meta">${c.steps.length} steps</p>
+      <p class="chapter-progress" data-chapter="${c.slug}" data-version="${c.version}" data-steps="${escapeHtml(JSON.stringify(c.steps.map((s) => s.id)))}" hidden>
+        <progress max="${c.steps.length}" value="0" aria-label="Chapter ${i + 1}: steps visited"></progress> <span class="progress-text"></span></p>
     </li>`).join("\n");
-  return `${head({ title: "Chapters", config, withWidgets: false, importMap })}
+  return `${head({ title: "Chapters", config, withWidgets: false, importMap, modules: ["assets/lab/chapter/index_progress.js"] })}
 <body>
 ${siteHeader(false)}
 <main class="index">

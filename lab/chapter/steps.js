@@ -4,9 +4,13 @@
 // remembered per chapter and content version.  Without JavaScript every step shows, in order.
 // The visited steps are stored as a JSON list of step ids; a stored value that is not one (edited by
 // hand, left by another version, cut short) is dropped and removed, never fatal: ids that are not
-// this chapter's steps are ignored.
+// this chapter's steps are ignored.  "Show all steps" is kept per chapter (a stored `true`; anything else is
+// dropped).  The hash may carry widgets' changed controls after the step (lab/chapter/hash.js): only its first
+// part names the step; a hash that names a widget and no step opens on the widget's step.
 
 import { pageStorage, readStored } from "../dom.js";
+import { parseHash } from "./hash.js";
+import { focusableWhileScrolling } from "./scroll_regions.js";
 
 // the longest stored list [characters]: this chapter's step ids as JSON, with room to spare
 const STORED_IDS_MARGIN = 1000;
@@ -20,14 +24,31 @@ export class ChapterSteps {
     this.bar = article.querySelector(".step-progress progress");
     this.showAll = article.querySelector(".show-all");
     this.storageKey = `mmlab:visited:${article.dataset.chapter}:${article.dataset.version}`;
+    this.showAllKey = `mmlab:show-all:${article.dataset.chapter}`;
     this.storage = pageStorage();
     this.visited = new Set(this.load());
     article.classList.add("stepwise");
     window.addEventListener("hashchange", () => this.go(this.fromHash()));
     document.addEventListener("keydown", (event) => this.onKey(event));
+    // the skip link (the page's first Tab stop) takes the focus to the step on show; its fragment, step 1, is
+    // for a page without JavaScript, where every step shows
+    const skip = document.querySelector("a.skip-link");
+    if (skip) {
+      skip.addEventListener("click", (event) => {
+        event.preventDefault();
+        this.focusStep();
+      });
+    }
+    // a wide display equation is a box a keyboard can scroll (Tab to it, then the arrow keys, which are its own)
+    focusableWhileScrolling(article);
     if (this.showAll) {
+      if (this.loadShowAll()) {
+        this.showAll.checked = true;
+        article.classList.remove("stepwise");
+      }
       this.showAll.addEventListener("change", () => {
         article.classList.toggle("stepwise", !this.showAll.checked);
+        this.saveShowAll(this.showAll.checked);
         this.announce();
       });
     }
@@ -53,11 +74,30 @@ export class ChapterSteps {
     }
   }
 
+  /** Whether "show all steps" was kept for this chapter; a stored value other than `true` is removed. */
+  loadShowAll() {
+    const { value, problem } = readStored(this.storage, this.showAllKey, (v) => (v === true ? true : null), { maxChars: 10 });
+    if (problem) console.warn(`mmlab: ${problem}`);
+    return value === true;
+  }
+
+  saveShowAll(on) {
+    try {
+      if (on) this.storage.setItem(this.showAllKey, "true");
+      else this.storage.removeItem(this.showAllKey);
+    } catch (error) {
+      // storage may be full or disabled; the choice holds for this visit
+    }
+  }
+
   fromHash() {
-    const hash = decodeURIComponent(location.hash.slice(1));
+    const { step: hash, widgets } = parseHash(location.hash);
     const byNumber = /^step-(\d+)$/.exec(hash);
     if (byNumber) return Math.min(Math.max(Number(byNumber[1]) - 1, 0), this.steps.length - 1);
-    const index = this.steps.findIndex((s) => s.id === hash || s.querySelector(`[id="${CSS.escape(hash)}"]`));
+    const inside = (s, id) => id && s.querySelector(`[id="${CSS.escape(id)}"]`);
+    let index = hash ? this.steps.findIndex((s) => s.id === hash || inside(s, hash)) : -1;
+    // a link to a widget's changed controls with no step: the widget's own step
+    if (index < 0 && !hash) index = this.steps.findIndex((s) => [...widgets.keys()].some((id) => inside(s, `widget-${id}`)));
     return index >= 0 ? index : 0;
   }
 
@@ -78,11 +118,26 @@ export class ChapterSteps {
     else if (scroll && this.article.classList.contains("stepwise")) this.article.scrollIntoView({ block: "start" });
   }
 
-  /** The element inside step `index` that the hash names (an anchored item), or null for the step itself. */
+  /**
+   * The element inside step `index` that the hash names (an anchored item, or the first widget whose controls it
+   * sets), or null for the step itself.
+   */
   innerTarget(index) {
-    const hash = decodeURIComponent(location.hash.slice(1));
-    if (!hash || /^step-\d+$/.test(hash)) return null;
-    return this.steps[index].querySelector(`[id="${CSS.escape(hash)}"]`);
+    const { step: hash, widgets } = parseHash(location.hash);
+    const ids = [...widgets.keys()].map((id) => `widget-${id}`);
+    if (hash && !/^step-\d+$/.test(hash) && hash !== this.steps[index].id) ids.unshift(hash);
+    for (const id of ids) {
+      const target = this.steps[index].querySelector(`[id="${CSS.escape(id)}"]`);
+      if (target) return target;
+    }
+    return null;
+  }
+
+  /** Move the keyboard focus to the start of the step on show (the section; Tab then goes on into it). */
+  focusStep() {
+    const step = this.steps[this.index];
+    step.tabIndex = -1; // focusable by script, not a Tab stop
+    step.focus();
   }
 
   announce() {

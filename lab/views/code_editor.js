@@ -57,7 +57,10 @@ export class CodeEditor {
           syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
           python(),
           keymap.of([indentWithTab, ...defaultKeymap, ...historyKeymap]),
-          EditorView.contentAttributes.of({ "aria-label": label, spellcheck: "false", autocapitalize: "off", autocorrect: "off" }),
+          // tabindex 0 says what the browser already does (a contenteditable is in the Tab order) in the attribute axe's
+          // scrollable-region-focusable rule reads: the editor's scrolling box holds a focusable element
+          EditorView.contentAttributes.of({ "aria-label": label, spellcheck: "false", autocapitalize: "off", autocorrect: "off",
+            tabindex: "0" }),
           EditorView.updateListener.of((update) => {
             if (update.docChanged) this.onChange(this.text);
           }),

@@ -8,12 +8,15 @@
 
 import { escapeHtml } from "../dom.js";
 import { MeshcatView } from "../views/meshcat_view.js";
+import { fileNamePart, ViewMenu } from "../views/view_menu.js";
 import { MasterArmView } from "../views/master_view.js";
 import { LinePlot, PathPlot } from "../views/plots.js";
 import { Playback } from "../views/playback.js";
 import { MatrixView, ValuesView } from "../views/tables.js";
 import { frameAt, TopdownView } from "../views/topdown_view.js";
 import { ControlPanel } from "./control_panel.js";
+import { WidgetTools } from "./widget_exports.js";
+import { WidgetState } from "./widget_state.js";
 
 const PROGRESS_AFTER_MS = 500; // a re-run shows its progress bar once it has taken this long
 
@@ -46,6 +49,7 @@ export class ScenarioWidget {
     this.show(baked, { origin: "baked", aimCamera: true });
     this.root.dataset.state = "baked";
     performance.mark("mmlab:baked-shown");
+    this.state.restore(); // the stored or linked controls (then one live re-run, as a change would)
   }
 
   build(baked) {
@@ -85,7 +89,19 @@ export class ScenarioWidget {
     controls.className = "controls-host";
     // the controls sit in the main column: under the 3D view, or (without one) beside the plots they change
     main.appendChild(controls);
-    this.controls = new ControlPanel(controls, baked.controls, { onChange: (overrides) => this.schedule(overrides) });
+    this.controls = new ControlPanel(controls, baked.controls, { onChange: (overrides) => {
+      this.schedule(overrides);
+      this.state.changed(overrides);
+      this.tools.controlsChanged();
+    } });
+    // kept across reloads, carried by a link, exported (lab/widgets/widget_state.js, widget_exports.js)
+    const toolsHost = document.createElement("div");
+    toolsHost.className = "tools-host";
+    this.root.appendChild(toolsHost);
+    this.state = new WidgetState(this, { onNote: (text) => this.tools.say(text) });
+    this.tools = new WidgetTools(this, this.state, toolsHost);
+    const resetControls = controls.querySelector(".reset-controls");
+    if (resetControls) resetControls.addEventListener("click", () => this.state.cleared());
     this.stopButton = this.root.querySelector(".stop-run");
     this.stopButton.addEventListener("click", () => {
       this.pending = null;
@@ -98,16 +114,27 @@ export class ScenarioWidget {
       const host = document.createElement("div");
       host.className = "meshcat-host";
       figure.appendChild(host);
-      const view = new MeshcatView(host);
-      const caption = document.createElement("figcaption");
-      caption.innerHTML = `${escapeHtml(spec.caption || "")} <button type="button" class="reset-view">Reset view</button>`;
-      figure.appendChild(caption);
-      caption.querySelector(".reset-view").addEventListener("click", () => view.aimCamera());
+      const name = `3D view: ${baked.scenario.title}`;
+      const view = new MeshcatView(host, { name });
+      // the figure's name, its live frame description and its caption (view_menu.js, meshcat_view.js)
+      const stem = `${(this.root.id || "widget").replace(/^widget-/, "")}-${figure.dataset.view}`;
+      figure.setAttribute("aria-label", name);
+      view.description.id = `view3d-${stem}-description`;
+      const menu = new ViewMenu(figure, view, { name: fileNamePart(stem),
+        onFrameTime: () => this.current.meshcat.frames.t[view.index], follows: baked.meshcat.describe.payload ? "payload" : "robot" });
+      figure.appendChild(menu.root);
       if (baked.meshcat.frames.t.length > 1) {
         this.playback = new Playback(figure, { onFrame: (i, t) => this.onFrame(i, t), label: baked.meshcat.frames.label,
           unit: baked.meshcat.frames.unit });
       }
+      figure.appendChild(view.description);
+      const caption = document.createElement("figcaption");
+      caption.id = `view3d-${stem}-caption`;
+      caption.textContent = spec.caption || "";
+      figure.appendChild(caption);
+      figure.setAttribute("aria-describedby", `${caption.id} ${view.description.id}`);
       this.meshcat = view;
+      this.viewMenu = menu;
       return view;
     }
     if (spec.type === "topdown") {
@@ -129,8 +156,9 @@ export class ScenarioWidget {
       }
       return view;
     }
-    if (spec.type === "line") return new LinePlot(figure, spec);
-    if (spec.type === "path") return new PathPlot(figure, spec);
+    // a plot reads the status of the payload on show: a run that stopped early is drawn up to where it stopped
+    if (spec.type === "line") return new LinePlot(figure, spec, { status: () => this.current && this.current.status });
+    if (spec.type === "path") return new PathPlot(figure, spec, { status: () => this.current && this.current.status });
     if (spec.type === "matrix") return new MatrixView(figure);
     if (spec.type === "values") return new ValuesView(figure);
     throw new Error(`unknown view type ${spec.type}`);
@@ -196,7 +224,7 @@ export class ScenarioWidget {
     const playing = Boolean(this.playback && this.playback.playing);
     if (this.meshcat) {
       const times = this.current.meshcat.frames.t;
-      this.meshcat.setFrame(times === this.playback?.times ? index : frameAt(times, t));
+      this.meshcat.setFrame(times === this.playback?.times ? index : frameAt(times, t), { playing });
     }
     for (const name of this.current.view_order) {
       const view = this.views[name], spec = this.current.views[name];
@@ -270,8 +298,21 @@ export class ScenarioWidget {
     }
     const payload = response.payload;
     if (payload.status.diverged) {
-      this.setNotice(`This run diverged at t = ${payload.status.diverged_at.toFixed(2)} s: ${payload.status.reason}. ` +
-        "Showing the last good result.");
+      // the plots draw the diverged run up to where it diverged (its series end there); the 3D view and the
+      // tables keep the last good result.  A plot whose view the diverged run does not have as such stays.
+      const at = payload.status.diverged_at;
+      let drawn = 0;
+      for (const name of this.current.view_order) {
+        const view = this.views[name], spec = payload.views[name];
+        if (!spec || spec.type !== this.viewTypes[name] || !(view instanceof LinePlot || view instanceof PathPlot)) continue;
+        const keys = spec.type === "line" ? [spec.x, ...view.series.map((s) => s.key)] : view.paths.flatMap((p) => [p.x, p.y]);
+        if (!keys.every((key) => Array.isArray(payload.series[key]))) continue;
+        view.update(payload.series, spec, { divergedAt: at });
+        drawn++;
+      }
+      this.setNotice(`This run diverged at t = ${at.toFixed(2)} s: ${payload.status.reason}. ` +
+        "Showing the last good result." +
+        (drawn ? ` The plots draw the diverged run up to t = ${at.toFixed(2)} s, where a line marks it.` : ""));
       this.root.dataset.diverged = "true";
       this.setStatus(this.shownStatus);
       return;

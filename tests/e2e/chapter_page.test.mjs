@@ -67,7 +67,11 @@ test("the baked run shows before Python loads; a control change re-runs it live"
   await widget.locator("[data-metric='tracking_error_final']").waitFor();
   assert.equal(await widget.getAttribute("data-origin"), "baked");
   assert.notEqual(await page.locator("#runtime-status").getAttribute("data-state"), "ready");
+  // Python starts loading once every widget of the page has shown its baked run (lab/page.js); the WebAssembly is
+  // held, so it says it is loading and the baked run stays on show meanwhile
+  await page.waitForFunction(() => document.getElementById("runtime-status").dataset.state === "loading");
   assert.match(await page.locator("#runtime-status").textContent(), /loading/);
+  assert.equal(await widget.getAttribute("data-origin"), "baked");
   // the metrics shown are the baked payload's
   const bakedFinal = await metricText(widget, "tracking_error_final");
   assert.equal(Number(bakedFinal), Number(Number(baked.metrics.tracking_error_final).toExponential(3)));

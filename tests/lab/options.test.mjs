@@ -56,10 +56,10 @@ test("integerOption takes whole numbers in range only", () => {
 
 // every script with options: [file, what its message starts with, the options it lists]
 const SCRIPTS = [
-  ["lab/build/build.mjs", "build failed: ", "--out DIR, --runtime auto|cdn|bundled, --python PATH"],
+  ["lab/build/build.mjs", "build failed: ", "--out DIR, --runtime auto|cdn|bundled, --python PATH, --pages DIR, --scenarios DIR, --exercises DIR, --cache DIR"],
   ["lab/build/serve.mjs", "serve: ", "--dir DIR, --host HOST, --port PORT"],
-  ["scripts/start.mjs", "npm start failed: ", "--port N, --host HOST, --runtime auto|cdn|bundled"],
-  ["scripts/test.mjs", "npm test: ", "--only core|e2e, --serial"],
+  ["scripts/start.mjs", "npm start failed: ", "--port N, --host HOST, --runtime auto|cdn|bundled, --no-watch"],
+  ["scripts/test.mjs", "npm test: ", "--only core|e2e, --jobs N, --serial"],
   ["scripts/setup.mjs", "setup failed: ", "--browser, --sandbox"],
   ["bench/page_timing.mjs", "page_timing: ", "--runs N"],
   ["bench/exercise_timing.mjs", "exercise_timing: ", "--runs N, --repeats N, --only NAME"],
