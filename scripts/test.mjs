@@ -2,9 +2,9 @@
 //
 //   npm test [-- --only core|e2e] [-- --jobs N] [-- --serial]
 //
-// The tests run as jobs on a pool of N workers (default: one more than the machine's cores, 3 on the CI's two; a
-// measured run on two workers kept the two cores busy only 47 % of its wall time, as many tests wait on timers, time
-// limits and the browser, so a third worker fills those waits):
+// The tests run as jobs on a pool of N workers (default 2, one per core of the CI's two-core machine; a third
+// worker, tried on a clean clone, gained nothing (22 min 55 s against about 22 min) and slowed a live run in the page
+// past its 20 s time limit: the jobs are CPU-bound):
 //   - the site build into build/ (as npm start does), which every browser test needs;
 //   - the Python core tests (tests/core) in shards of a few files each, one pytest per shard;
 //   - each browser test file (tests/lab: node-only unit tests of the page modules; tests/e2e: end-to-end tests in
@@ -20,7 +20,6 @@
 
 import { spawn, spawnSync } from "node:child_process";
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
 
 import { integerOption, OptionError, parseOptions } from "../lab/build/options.mjs";
@@ -32,7 +31,7 @@ let only, serial, jobs;
 try {
   ({ only, serial, jobs } = parseOptions(process.argv.slice(2), {
     only: { type: "string", choices: ["core", "e2e"] },
-    jobs: { type: "string", default: String(os.availableParallelism() + 1), value: "N" },
+    jobs: { type: "string", default: "2", value: "N" },
     serial: { type: "boolean" } }));
   jobs = integerOption("jobs", jobs, 1, 16);
 } catch (error) {

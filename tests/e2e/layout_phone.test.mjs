@@ -105,17 +105,25 @@ function layoutProblems() {
   return problems;
 }
 
-for (const viewport of PHONES) {
-  for (const file of PAGES) {
-    test(`${file} at ${viewport.width} x ${viewport.height}: no sideways scroll, widgets fit, no overlaps, inputs reachable`, async () => {
-      const page = await openChapter(file, viewport);
+// Each chapter is loaded once, at the first phone size (its widgets mount at that width), then narrowed to the
+// second (its views follow through their ResizeObservers, as on a phone turned or a window narrowed): both sizes
+// are checked for the cost of one page load.
+for (const file of PAGES) {
+  const sizes = PHONES.map((v) => `${v.width} x ${v.height}`).join(" and ");
+  test(`${file} at ${sizes}: no sideways scroll, widgets fit, no overlaps, inputs reachable`, async () => {
+    const page = await openChapter(file, PHONES[0]);
+    for (const [k, viewport] of PHONES.entries()) {
+      if (k > 0) {
+        await page.setViewportSize(viewport);
+        await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+      }
       const problems = await page.evaluate(layoutProblems);
       const broken = await page.locator("[data-widget][data-state='broken']").count();
-      await page.context().close();
       assert.equal(broken, 0, "every widget mounted");
       assert.deepEqual(problems, [], `${file} at ${viewport.width} px:\n${problems.slice(0, 25).join("\n")}`);
-    });
-  }
+    }
+    await page.context().close();
+  });
 }
 
 /** Mean grey level of a one-pixel-wide column of a PNG screenshot, `x` from its left edge. */
