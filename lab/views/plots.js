@@ -165,6 +165,16 @@ class PlotFigure {
 }
 
 /**
+ * Where the run on show diverged: `opts.divergedAt` when the widget says (a diverged live run drawn), else the
+ * status of the payload on show (a baked run that stopped early), else null.
+ */
+function divergedTime(opts, status) {
+  if (opts.divergedAt !== undefined) return opts.divergedAt;
+  const shown = status ? status() : null;
+  return shown && shown.diverged ? shown.diverged_at : null;
+}
+
+/**
  * A line plot over one series: time (with a marker that follows playback) or a swept variable.
  * spec: {title, caption?, x, x_label, x_unit, series: [{key, label, unit, axis: "left"|"right", reference_for?,
  * dash?: [on, off] px}], marker, log}.
@@ -268,12 +278,7 @@ export class LinePlot extends PlotFigure {
     if (typeof spec.marker === "number") this.markerValue = spec.marker;
     if (spec.title !== this.spec.title || spec.caption !== this.spec.caption) this.setText(spec);
     this.spec = { ...spec, series: this.series };
-    let divergedAt = opts.divergedAt;
-    if (divergedAt === undefined) {
-      const status = this.status ? this.status() : null;
-      divergedAt = status && status.diverged ? status.diverged_at : null;
-    }
-    this.setDiverged(divergedAt);
+    this.setDiverged(divergedTime(opts, this.status));
     this.data = { x: payloadSeries[spec.x], ys: this.series.map((s) => payloadSeries[s.key]) };
     this.plot.setData([this.data.x, ...this.data.ys]);
     this.describe();
@@ -418,12 +423,7 @@ export class PathPlot extends PlotFigure {
   update(payloadSeries, spec = this.spec, opts = {}) {
     if (spec.title !== this.spec.title || spec.caption !== this.spec.caption) this.setText(spec);
     this.spec = { ...spec, paths: this.paths };
-    let divergedAt = opts.divergedAt;
-    if (divergedAt === undefined) {
-      const status = this.status ? this.status() : null;
-      divergedAt = status && status.diverged ? status.diverged_at : null;
-    }
-    this.setDiverged(divergedAt);
+    this.setDiverged(divergedTime(opts, this.status));
     this.data = payloadSeries;
     const box = { x: [Infinity, -Infinity], y: [Infinity, -Infinity] };
     for (const p of this.paths) {
