@@ -40,6 +40,17 @@ try {
   process.exit(2);
 }
 
+/** The machine's busy and total CPU seconds since boot (Linux /proc/stat), or null where there is none. */
+function cpuSeconds() {
+  try {
+    const [user, nice, system, idle, iowait, irq, softirq, steal] = fs.readFileSync("/proc/stat", "utf8").split("\n")[0].trim().split(/\s+/).slice(1).map(Number);
+    const busy = user + nice + system + irq + softirq + steal;
+    return { busy: busy / 100, total: (busy + idle + iowait) / 100 };
+  } catch {
+    return null;
+  }
+}
+
 const seconds = (started) => ((Date.now() - started) / 1000).toFixed(1);
 const verdict = (name, status, started) => `== ${name}: ${status === 0 ? "passed" : `FAILED (exit ${status})`} in ${seconds(started)} s`;
 
@@ -128,6 +139,7 @@ let built = only === "core" ? null : false; // false: not yet; true: done; "fail
 const running = new Map();
 const finished = [];
 const started = Date.now();
+const cpuAtStart = cpuSeconds();
 
 function nextJob() {
   let best = -1;
@@ -216,6 +228,12 @@ if (only !== "core") {
   console.log(`browser tests: ${count(/^ℹ pass (\d+)$/gm, "browser")} passed, ${count(/^ℹ fail (\d+)$/gm, "browser")} failed, ` +
     `in ${finished.filter((r) => r.job.kind === "browser").length} files (${browserSeconds.toFixed(0)} s of work)`);
 }
+const cpuAtEnd = cpuSeconds();
+if (cpuAtStart && cpuAtEnd) {
+  // how busy the machine's cores were: below 100 % the pool left a core idle (jobs waiting on a timer, or the build)
+  const busy = cpuAtEnd.busy - cpuAtStart.busy, total = cpuAtEnd.total - cpuAtStart.total;
+  console.log(`cpu: ${busy.toFixed(0)} s busy of ${total.toFixed(0)} s on the machine's cores (${(100 * busy / total).toFixed(0)} %)`);
+}
 const slowest = finished.filter((r) => !r.skipped).sort((a, b) => b.seconds - a.seconds).slice(0, 8);
 console.log(`slowest jobs: ${slowest.map((r) => `${r.job.name} ${r.seconds.toFixed(0)} s`).join("; ")}`);
 // the seconds each file took: a browser test file's job time; a core file's, the sum of its tests' times in the
@@ -235,6 +253,14 @@ for (const r of finished) {
 const run = { date: new Date().toISOString(), workers: jobs, wall_seconds: Number(seconds(started)), only: only || "all" };
 fs.writeFileSync(path.join(logs, "durations.json"), `${JSON.stringify({ measured: run, seconds: { ...measured, ...took } }, null, 1)}\n`);
 const failedJobs = finished.filter((r) => !r.ok);
+for (const r of failedJobs.filter((f) => !f.skipped)) {
+  // why it failed, repeated here at the end where a CI page's tail shows it: node's list of failing tests with
+  // their errors, or pytest's short summary; else the log's last lines
+  const lines = r.output.split("\n");
+  const from = lines.findLastIndex((line) => /^✖ failing tests:|=+ short test summary info =+/.test(line));
+  const reason = (from >= 0 ? lines.slice(from) : lines.slice(-40)).slice(0, 60);
+  console.log(`\n---- why ${r.job.name} failed ----\n${reason.join("\n")}`);
+}
 for (const r of failedJobs) console.log(`${r.skipped ? "NOT RUN (the site build failed)" : "FAILED"}: ${r.job.name} (${logName(r.job)})`);
 console.log(`npm test: ${finished.length - failedJobs.length} of ${finished.length} jobs passed in ${seconds(started)} s`);
 process.exit(failedJobs.length ? 1 : 0);
