@@ -7,7 +7,7 @@ import fs from "node:fs";
 import path from "node:path";
 import { test } from "node:test";
 
-import { BAKED, CHAPTER, metricText, newPage, openReadyChapter, pixelStats, RUNTIME_TIMEOUT, setControl, SITE, siteAndBrowser, WIDGET, WIDGET_STEP } from "./helpers.mjs";
+import { BAKED, CHAPTER, metricText, newPage, openReadyChapter, pixelStatsOnceDrawn, RUNTIME_TIMEOUT, setControl, SITE, siteAndBrowser, WIDGET, WIDGET_STEP } from "./helpers.mjs";
 
 const shared = siteAndBrowser();
 const baked = JSON.parse(fs.readFileSync(path.join(SITE, "data", BAKED), "utf8"));
@@ -67,7 +67,7 @@ test("the baked run shows before Python loads; a control change re-runs it live"
   await widget.locator("[data-metric='tracking_error_final']").waitFor();
   assert.equal(await widget.getAttribute("data-origin"), "baked");
   assert.notEqual(await page.locator("#runtime-status").getAttribute("data-state"), "ready");
-  // Python starts loading once every widget of the page has shown its baked run (lab/page.js); the WebAssembly is
+  // Python starts loading once a widget of the page has shown its baked run (lab/page.js); the WebAssembly is
   // held, so it says it is loading and the baked run stays on show meanwhile
   await page.waitForFunction(() => document.getElementById("runtime-status").dataset.state === "loading");
   assert.match(await page.locator("#runtime-status").textContent(), /loading/);
@@ -76,10 +76,9 @@ test("the baked run shows before Python loads; a control change re-runs it live"
   const bakedFinal = await metricText(widget, "tracking_error_final");
   assert.equal(Number(bakedFinal), Number(Number(baked.metrics.tracking_error_final).toExponential(3)));
   // the error plot and the 3D view have drawn something
-  await page.waitForTimeout(300);
-  const plot = await pixelStats(widget.locator("[data-view='errors'] canvas").first());
+  const plot = await pixelStatsOnceDrawn(widget.locator("[data-view='errors'] canvas").first(), (s) => s.colours > 5);
   assert.ok(plot.colours > 5, `error plot looks blank: ${JSON.stringify(plot)}`);
-  const view = await pixelStats(widget.locator(".meshcat-host canvas"));
+  const view = await pixelStatsOnceDrawn(widget.locator(".meshcat-host canvas"), (s) => s.colours > 50 && s.spread > 5);
   assert.ok(view.colours > 50 && view.spread > 5, `3D view looks blank: ${JSON.stringify(view)}`);
   // controls carry unit, range and provenance from the schema and the scenario
   const k1 = widget.locator(".control[data-path='controller.gains.K1']");

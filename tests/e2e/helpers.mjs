@@ -68,6 +68,20 @@ export async function pixelStats(locator) {
   return { colours: colours.size, spread: Math.sqrt(Math.max(sumSq / n - mean * mean, 0)) };
 }
 
+/**
+ * The pixel statistics of `locator` once `drawn(stats)` holds, polled every 100 ms: a view draws on a later
+ * animation frame, and on a loaded machine that can be seconds after the page shows.  Past `timeout` ms the last
+ * statistics are returned, for the caller's assertion to name.
+ */
+export async function pixelStatsOnceDrawn(locator, drawn, timeout = 15000) {
+  const deadline = Date.now() + timeout;
+  for (;;) {
+    const stats = await pixelStats(locator);
+    if (drawn(stats) || Date.now() > deadline) return stats;
+    await new Promise((resolve) => setTimeout(resolve, 100));
+  }
+}
+
 /** A scenario file as the build sends it to the worker (read, variants resolved, by the core's own reader). */
 export function rawScenario(file) {
   const result = spawnSync(PYTHON, ["-c",
@@ -154,9 +168,9 @@ export async function bakedThenLive(shared, c) {
   if (await widget.getAttribute("data-origin") !== "baked") throw new Error("the widget did not show its baked run first");
   if (await page.locator("#runtime-status").getAttribute("data-state") === "ready") throw new Error("Python was ready too soon");
   if (c.threeD !== false) {
-    await page.waitForTimeout(300);
-    const view = await pixelStats(widget.locator(".meshcat-host canvas"));
-    if (!(view.colours > 50 && view.spread > 5)) throw new Error(`3D view looks blank: ${JSON.stringify(view)}`);
+    const looksDrawn = (stats) => stats.colours > 50 && stats.spread > 5;
+    const view = await pixelStatsOnceDrawn(widget.locator(".meshcat-host canvas"), looksDrawn);
+    if (!looksDrawn(view)) throw new Error(`3D view looks blank: ${JSON.stringify(view)}`);
   }
   const baked = await metricText(widget, c.metric);
   release();
