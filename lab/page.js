@@ -1,7 +1,6 @@
 // Entry point of every page: step navigation, the Python runtime, and the widgets.
 
 import { ChapterSteps } from "./chapter/steps.js";
-import "./chapter/file_notice.js"; // from disk (file://) it says why nothing loads, and how to serve the site
 import "./chapter/live_reload.js"; // served by npm start: reload after a good build, a failed build's error shown
 import { escapeHtml } from "./dom.js";
 import { chooseRuntime, PythonRuntime } from "./runtime/client.js";
@@ -49,9 +48,14 @@ if (hosts.length) {
   runtime.addEventListener("state", (event) => {
     if (event.detail.state === "ready") performance.mark("mmlab:runtime-ready");
   });
-  // Python loads once the baked runs are on show (an exercise's editor need not wait for it, nor it for the editor)
+  // Python loads once the first baked run is on show: the reader has something to look at, and the other widgets
+  // mount while the worker downloads and compiles on its own thread (an exercise's editor need not wait for it,
+  // nor it for the editor)
   const baked = mounted.filter((_, i) => hosts[i].dataset.widget === "scenario");
-  Promise.all(baked).then(() => runtime.start()).catch(() => {
+  (baked.length ? Promise.race(baked) : Promise.resolve()).then(() => {
+    performance.mark("mmlab:runtime-start");
+    return runtime.start();
+  }).catch(() => {
     // the status line says that no runtime loaded; the baked runs stay
   });
 }

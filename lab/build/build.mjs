@@ -21,6 +21,7 @@ import { fileURLToPath } from "node:url";
 
 import { createRenderer, PageError, renderInline, renderStatement, renderStep, shiftHeadings, splitFrontMatter, splitSteps } from "./markdown.mjs";
 import { escapeHtml } from "../dom.js";
+import { moduleGraph } from "./preload.mjs";
 import { chapterPage, indexPage, sitePolicyFor } from "./templates.mjs";
 import { POLICY_FILE } from "./csp.mjs";
 import { searchableHtml, searchDocuments } from "./search_index.mjs";
@@ -486,14 +487,20 @@ function buildInto(options, site) {
   log(`baked ${baked} of ${bakes.length} widgets in one Python process, the others from the cache (${Date.now() - bakeStarted} ms)`);
   config.search = writeSearchIndex(options.out, chapters);
   log(`search index: ${chapters.reduce((n, c) => n + c.htmlSteps.length, 0)} steps, ${config.search.bytes} bytes (data/search-index.json)`);
+  // each page's modules, preloaded (lab/build/preload.mjs): page.js's and search.js's graph, and the exercise
+  // widget's (which page.js imports at once where a page has an exercise) on a page with an exercise
+  const pageModules = moduleGraph(options.out, ["assets/lab/page.js", "assets/lab/chapter/search.js"], importMap);
+  const editorModules = moduleGraph(options.out, ["assets/lab/widgets/exercise_widget.js"], importMap).filter((m) => !pageModules.includes(m));
+  const modules = (withEditor) => (withEditor ? [...pageModules, ...editorModules] : pageModules);
   // the pages are written once the bakes are: a page whose baked runs pymunk drew loads pymunk with NumPy (prefetch)
   for (const chapter of chapters) {
     const prefetch = Boolean(pymunk) && (chapter.bakedFiles || []).some(drawnByPymunk);
     const pageConfig = prefetch ? { ...config, pymunk: { ...pymunk, prefetch } } : config;
     if (prefetch) log(`${chapter.file}: its baked runs were drawn by pymunk; the cdn runtime loads pymunk with NumPy`);
-    fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), chapterPage({ chapter, index: chapter.index, chapters, config: pageConfig, importMap }));
+    fs.writeFileSync(path.join(options.out, `${chapter.slug}.html`), chapterPage({ chapter, index: chapter.index, chapters, config: pageConfig, importMap, modules }));
   }
-  fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config, importMap }));
+  fs.writeFileSync(path.join(options.out, "index.html"), indexPage({ chapters, config, importMap,
+    modules: moduleGraph(options.out, ["assets/lab/page.js", "assets/lab/chapter/search.js", "assets/lab/chapter/index_progress.js"], importMap) }));
   fs.writeFileSync(path.join(options.out, POLICY_FILE), `${sitePolicyFor(importMap)}\n`); // the pages' policy, for a host's header
   log(`${chapters.length} chapter(s) and the index written in ${((Date.now() - started) / 1000).toFixed(1)} s`);
   log(`computed under CPython: ${statsText(options.cacheStore.stats)}; the rest reused from ${path.relative(ROOT, options.cache) || options.cache}`);

@@ -2,6 +2,7 @@
 
 import { escapeHtml } from "../dom.js";
 import { contentSecurityPolicy } from "./csp.mjs";
+import { payloadsOf, preloadLinks } from "./preload.mjs";
 
 // The import map sends the npm packages' names to their files (lab/build/vendor_modules.mjs); it must
 // come before the first module script.  "</" is escaped so no text in it can end the script element.
@@ -18,7 +19,13 @@ export function sitePolicyFor(importMap) {
   return contentSecurityPolicy(importMap ? [importMapText(importMap)] : []);
 }
 
-function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap, modules = [] }) {
+/**
+ * The page's <head>.  `preload` (lab/build/preload.mjs): {modules, payloads} to hint after the import map (a module
+ * preload before it would be resolved without it); the modules the head's own script tags load are not repeated.
+ */
+function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap, modules = [], preload = {}, withSteps = false }) {
+  const scripts = ["assets/lab/page.js", "assets/lab/chapter/search.js", ...modules];
+  const hints = preloadLinks({ modules: (preload.modules || []).filter((m) => !scripts.includes(m)), payloads: preload.payloads });
   return `<!doctype html>
 <html lang="en">
 <head>
@@ -31,10 +38,8 @@ function head({ title, config, withWidgets, withMeshcat = withWidgets, importMap
 <link rel="stylesheet" href="assets/static/lab.css">
 <link rel="icon" href="assets/static/favicon.svg" type="image/svg+xml">
 <script type="application/json" id="mmlab-config">${JSON.stringify(config)}</script>
-${importMapScript(importMap)}${withMeshcat ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script src="assets/lab/chapter/file_notice.js"></script>
-<script type="module" src="assets/lab/page.js"></script>
-<script type="module" src="assets/lab/chapter/search.js"></script>
-${modules.map((m) => `<script type="module" src="${m}"></script>\n`).join("")}</head>`;
+${importMapScript(importMap)}${hints ? `${hints}\n` : ""}${withMeshcat ? '<script defer src="assets/vendor/meshcat/main.min.js"></script>\n' : ""}<script src="assets/lab/chapter/file_notice.js"></script>
+${withSteps ? '<script src="assets/lab/chapter/parse_steps.js"></script>\n' : ""}${scripts.map((m) => `<script type="module" src="${m}"></script>\n`).join("")}</head>`;
 }
 
 function siteHeader(withWidgets) {
@@ -78,7 +83,8 @@ export function scrollableTables(html, headingId) {
   });
 }
 
-export function chapterPage({ chapter, index, chapters, config, importMap }) {
+/** A chapter's page; `modules(withEditor)` the module graph to preload (with the exercise widget's when it has one). */
+export function chapterPage({ chapter, index, chapters, config, importMap, modules = () => [] }) {
   const steps = chapter.htmlSteps;
   const previous = chapters[index - 1];
   const next = chapters[index + 1];
@@ -92,7 +98,10 @@ export function chapterPage({ chapter, index, chapters, config, importMap }) {
         ${i < steps.length - 1 ? `<a class="next" href="#${steps[i + 1].id}" rel="next">${steps[i + 1].number}. ${steps[i + 1].titleHtml} →</a>` : (next ? `<a class="next" href="${next.slug}.html">Next chapter: ${next.titleHtml} →</a>` : "<span></span>")}
       </nav>
     </section>`).join("\n");
-  return `${head({ title: chapter.front.title, config, withWidgets: chapter.hasWidgets, withMeshcat: chapter.hasMeshcat, importMap })}
+  const payloads = payloadsOf(steps.map((s) => s.html).join("\n"));
+  const withEditor = steps.some((s) => s.html.includes('data-widget="exercise"'));
+  const preload = { modules: modules(withEditor), payloads };
+  return `${head({ title: chapter.front.title, config, withWidgets: chapter.hasWidgets, withMeshcat: chapter.hasMeshcat, importMap, preload, withSteps: true })}
 <body>
 <a class="skip-link" href="#${steps[0].id}">Skip to the chapter</a>
 ${siteHeader(chapter.hasWidgets)}
@@ -123,7 +132,7 @@ ${siteHeader(chapter.hasWidgets)}
 `;
 }
 
-export function indexPage({ chapters, config, importMap }) {
+export function indexPage({ chapters, config, importMap, modules = [] }) {
   const items = chapters.map((c, i) => `
     <li>
       <a href="${c.slug}.html"><span class="chapter-number">Chapter ${i + 1}</span> ${c.titleHtml}</a>
@@ -132,7 +141,7 @@ export function indexPage({ chapters, config, importMap }) {
       <p class="chapter-progress" data-chapter="${c.slug}" data-version="${c.version}" data-steps="${escapeHtml(JSON.stringify(c.steps.map((s) => s.id)))}" hidden>
         <progress max="${c.steps.length}" value="0" aria-label="Chapter ${i + 1}: steps visited"></progress> <span class="progress-text"></span></p>
     </li>`).join("\n");
-  return `${head({ title: "Chapters", config, withWidgets: false, importMap, modules: ["assets/lab/chapter/index_progress.js"] })}
+  return `${head({ title: "Chapters", config, withWidgets: false, importMap, modules: ["assets/lab/chapter/index_progress.js"], preload: { modules } })}
 <body>
 ${siteHeader(false)}
 <main class="index">

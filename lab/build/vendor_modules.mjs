@@ -26,6 +26,11 @@ export function importsOf(source) {
   return [...new Set(found)];
 }
 
+/** The module specifiers a module's source imports statically (the ones a browser fetches before it runs it). */
+export function staticImportsOf(source) {
+  return [...new Set([...source.matchAll(STATIC_IMPORT)].map((match) => match[2] || match[4]))];
+}
+
 export function isBare(specifier) {
   return !/^(\.{0,2}\/|[a-z][a-z0-9+.-]*:)/i.test(specifier);
 }

@@ -2,7 +2,7 @@
 // editor or Python: browsers refuse module scripts, fetch and workers to file:// pages (Chromium
 // blocks lab/page.js itself).  This script says so in place of each "Loading…" and in the runtime
 // status line, with the command that serves the site.  It has no imports or exports, so it runs
-// both as a classic script (which browsers do run from disk) and as a module page.js imports.
+// as the classic script every page loads in its <head> (browsers do run those from disk).
 // The reading itself (text, math, step navigation where modules run) stays as it is.
 
 (function fileNotice() {
