@@ -51,6 +51,22 @@ function cpuSeconds() {
   }
 }
 
+/**
+ * The CPU seconds of this process's children that have been waited for (Linux /proc/self/stat cutime + cstime), or
+ * null.  A job's process counts its own waited-for children (Chromium's processes, the sandboxes), so the rise from
+ * one job's exit to the next is that job's CPU time.
+ */
+function reapedCpuSeconds() {
+  try {
+    const stat = fs.readFileSync("/proc/self/stat", "utf8");
+    const fields = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
+    return (Number(fields[13]) + Number(fields[14])) / 100;
+  } catch {
+    return null;
+  }
+}
+let reapedBefore = reapedCpuSeconds();
+
 const seconds = (started) => ((Date.now() - started) / 1000).toFixed(1);
 const verdict = (name, status, started) => `== ${name}: ${status === 0 ? "passed" : `FAILED (exit ${status})`} in ${seconds(started)} s`;
 
@@ -158,11 +174,17 @@ function runJob(job) {
     const out = fs.openSync(log, "a");
     const child = spawn(job.command, job.args, { cwd: ROOT, stdio: ["ignore", out, out], env: { ...process.env, ...job.env } });
     running.set(job.name, child);
+    let cpu = null;
+    child.on("exit", () => {
+      const reaped = reapedCpuSeconds();
+      if (reaped !== null && reapedBefore !== null) cpu = reaped - reapedBefore;
+      reapedBefore = reaped;
+    });
     const end = (status) => {
       fs.closeSync(out);
       running.delete(job.name);
       fs.appendFileSync(log, `${verdict(job.name, status, jobStarted)}\n`);
-      const result = { job, ok: status === 0, seconds: (Date.now() - jobStarted) / 1000, output: fs.readFileSync(log, "utf8") };
+      const result = { job, ok: status === 0, seconds: (Date.now() - jobStarted) / 1000, cpu, output: fs.readFileSync(log, "utf8") };
       process.stdout.write(`\n${result.output}`);
       resolve(result);
     };
@@ -235,7 +257,10 @@ if (cpuAtStart && cpuAtEnd) {
   console.log(`cpu: ${busy.toFixed(0)} s busy of ${total.toFixed(0)} s on the machine's cores (${(100 * busy / total).toFixed(0)} %)`);
 }
 const slowest = finished.filter((r) => !r.skipped).sort((a, b) => b.seconds - a.seconds).slice(0, 8);
-console.log(`slowest jobs: ${slowest.map((r) => `${r.job.name} ${r.seconds.toFixed(0)} s`).join("; ")}`);
+const cpuText = (r) => (r.cpu === null || r.cpu === undefined ? "" : ` (cpu ${r.cpu.toFixed(0)} s)`);
+console.log(`slowest jobs: ${slowest.map((r) => `${r.job.name} ${r.seconds.toFixed(0)} s${cpuText(r)}`).join("; ")}`);
+const hungriest = finished.filter((r) => !r.skipped && typeof r.cpu === "number").sort((a, b) => b.cpu - a.cpu).slice(0, 8);
+if (hungriest.length) console.log(`most cpu: ${hungriest.map((r) => `${r.job.name} ${r.cpu.toFixed(0)} s`).join("; ")}`);
 // the seconds each file took: a browser test file's job time; a core file's, the sum of its tests' times in the
 // shard's JUnit report (setup, call and teardown)
 const took = {};
@@ -251,7 +276,10 @@ for (const r of finished) {
   for (const [file, s] of Object.entries(perFile)) took[file] = Number(s.toFixed(1));
 }
 const run = { date: new Date().toISOString(), workers: jobs, wall_seconds: Number(seconds(started)), only: only || "all" };
-fs.writeFileSync(path.join(logs, "durations.json"), `${JSON.stringify({ measured: run, seconds: { ...measured, ...took } }, null, 1)}\n`);
+// each job's CPU seconds beside (a browser job is one file; a core shard names its files)
+const cpu = Object.fromEntries(finished.filter((r) => !r.skipped && typeof r.cpu === "number")
+  .map((r) => [r.job.kind === "browser" ? r.job.files[0] : r.job.name, Number(r.cpu.toFixed(1))]));
+fs.writeFileSync(path.join(logs, "durations.json"), `${JSON.stringify({ measured: run, seconds: { ...measured, ...took }, cpu_seconds: cpu }, null, 1)}\n`);
 const failedJobs = finished.filter((r) => !r.ok);
 for (const r of failedJobs.filter((f) => !f.skipped)) {
   // why it failed, repeated here at the end where a CI page's tail shows it: node's list of failing tests with
