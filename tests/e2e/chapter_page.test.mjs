@@ -15,7 +15,7 @@ const FIRST = "base-kinematics.html"; // the first chapter, for the tests about 
 const SELECTOR = `#widget-${WIDGET}`;
 
 test("the index lists the chapters with links that work", async () => {
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(shared.site.url);
   const link = page.locator(`ol.chapters a[href="${FIRST}"]`);
   assert.match(await link.textContent(), /The tracked base: kinematics and the nonholonomic constraint/);
@@ -26,7 +26,7 @@ test("the index lists the chapters with links that work", async () => {
 });
 
 test("a chapter reads step by step: deep links, previous/next, progress", async () => {
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(`${shared.site.url}${FIRST}?runtime=bundled#the-nonholonomic-constraint`);
   const current = page.locator("section.step.current");
   assert.equal(await current.getAttribute("id"), "the-nonholonomic-constraint");

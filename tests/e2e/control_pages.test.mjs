@@ -53,7 +53,7 @@ for (const c of CASES) test(c.name, () => bakedThenLive(shared, c));
 
 test("the results page shows the measured tables and the thesis runs' widgets", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(`${shared.site.url}results.html?runtime=bundled#the-measured-errors-the-base`);
   const rows = page.locator("#widget-base_table tbody tr");
   assert.ok(await rows.count() >= 10);
@@ -71,7 +71,7 @@ test("the results page shows the measured tables and the thesis runs' widgets", 
 
 test("the results page ends with every claim, C1-C22, its verdict and what the build measured", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(`${shared.site.url}results.html?runtime=bundled#every-claim-and-the-lab-s-verdict`);
   const rows = page.locator("#every-claim-and-the-lab-s-verdict #widget-claims_table tbody tr");
   assert.equal(await rows.count(), 22);

@@ -12,9 +12,9 @@ const shared = siteAndBrowser();
 const WIDGETS = exerciseWidgets();
 const TRACK = WIDGETS.find((w) => w.exercise === "track_rates");
 
-async function openExercisePage(widget, { ready = true, page = null } = {}) {
+async function openExercisePage(widget, { ready = true, page = null, python = true } = {}) {
   await shared.start();
-  page = page || await newPage(shared.browser);
+  page = page || await newPage(shared.browser, { python });
   await page.goto(`${shared.site.url}${widget.page}?runtime=bundled#${widget.step}`);
   const root = page.locator(`#widget-${widget.id}`);
   await page.waitForSelector(`#widget-${widget.id}[data-state]`, { timeout: 30000 });
@@ -138,7 +138,8 @@ async function endlessLoop() {
 }
 
 async function savedWork() {
-  const { page, root } = await openExercisePage(TRACK, { ready: false });
+  // no Check here: Python is held back (its page reloads five times)
+  const { page, root } = await openExercisePage(TRACK, { ready: false, python: false });
   const data = await exerciseData(root);
   const key = `mmlab:exercise:${TRACK.exercise}`;
   const stored = () => page.evaluate((k) => localStorage.getItem(k), key);
@@ -218,7 +219,7 @@ async function savedWork() {
 }
 
 async function keyboard() {
-  const { page, root } = await openExercisePage(TRACK, { ready: false });
+  const { page, root } = await openExercisePage(TRACK, { ready: false, python: false });
   assert.ok(await root.locator(".cm-gutters .cm-lineNumbers").count() === 1, "no line numbers");
   // Python highlighting: the keywords are styled differently from the names
   const colours = await root.locator(".cm-line").first().evaluate(() => {

@@ -27,7 +27,7 @@ test("every figure of the site is numbered, captioned, has alt text, and its SVG
 });
 
 test("a chapter's figure renders in the browser", async () => {
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(`${shared.site.url}base-kinematics.html?runtime=bundled#the-robot-and-its-pose`);
   const image = page.locator("#figure-base-from-above img");
   await image.scrollIntoViewIfNeeded();

@@ -41,9 +41,14 @@ export function launchBrowser() {
   });
 }
 
-/** A new page that records console errors and uncaught exceptions in `page.problems`. */
-export async function newPage(browser) {
+/**
+ * A new page that records console errors and uncaught exceptions in `page.problems`.  With `python: false` Python's
+ * WebAssembly (either runtime's) is held until the context closes, so a test of what a page shows without Python
+ * does not pay for a runtime it never uses (up to about 6 CPU-s a load, when the page stays open while it boots).
+ */
+export async function newPage(browser, { python = true } = {}) {
   const context = await browser.newContext({ viewport: { width: 1300, height: 1000 } });
+  if (!python) await context.route("**/pyodide.asm.wasm", () => new Promise(() => {})); // held until the context closes
   const page = await context.newPage();
   page.problems = [];
   page.on("console", (message) => {

@@ -18,7 +18,7 @@ function stepIds(html) {
 
 test("chapter 7: the loop figure is Figure 7.1, drawn by the build, and renders", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(`${shared.site.url}mm-control.html?runtime=bundled#the-whole-loop`);
   const image = page.locator("#figure-mm-control-loop img");
   await image.scrollIntoViewIfNeeded();

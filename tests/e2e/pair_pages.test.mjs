@@ -25,7 +25,7 @@ const FIGURES = [
 
 test("chapters 9 and 10: the figures are numbered, drawn by the build, and render", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   for (const [file, step, id, number] of FIGURES) {
     await page.goto(`${shared.site.url}${file}?runtime=bundled#${step}`);
     const image = page.locator(`#figure-${id} img`);
@@ -44,7 +44,7 @@ test("chapters 9 and 10: the figures are numbered, drawn by the build, and rende
 
 test("chapter 9: the closed chain's KKT system and the wrist frame are typeset", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   for (const step of ["the-closed-chain-s-dynamics", "what-a-wrist-sensor-measures", "counting-the-closed-chain-s-freedoms"]) {
     await page.goto(`${shared.site.url}closed-chain.html?runtime=bundled#${step}`);
     const current = page.locator("section.step.current");

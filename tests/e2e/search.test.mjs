@@ -33,7 +33,7 @@ function rareWord(file) {
 
 test("the search loads on first focus, finds a step by a word of its text, and is keyboard usable", async () => {
   const { word, step } = rareWord("base-kinematics.html");
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   const fetched = [];
   page.on("request", (request) => fetched.push(new URL(request.url()).pathname));
   await page.goto(shared.site.url);
@@ -65,7 +65,7 @@ test("the search loads on first focus, finds a step by a word of its text, and i
 });
 
 test("a word that is nowhere says no results; Escape closes the results", async () => {
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(`${shared.site.url}arm.html`); // (a chapter: its runtime's CDN probe fails offline, below)
   const box = page.getByLabel("Search", { exact: true });
   await box.fill("qxzvwkjplm");

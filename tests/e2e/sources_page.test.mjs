@@ -29,7 +29,7 @@ test("every link to an item of sources.html resolves to an id of the sources cha
 });
 
 test("a link to an item of the sources chapter opens its step and scrolls to the item", async () => {
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   await page.goto(`${shared.site.url}sliding-cmac.html?runtime=bundled#the-surface`);
   await page.locator('section.step.current a[href="sources.html#surface-reading"]').click();
   await page.waitForURL("**/sources.html#surface-reading");

@@ -36,7 +36,7 @@ async function canvasPixels(locator) {
 
 test("chapter 11: the figures are numbered, drawn by the build, and render", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   for (const [step, id, number] of [["the-grasp-map", "team-grasp-map", "11.1"], ["the-communication-graph", "team-graph", "11.2"]]) {
     await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${step}`);
     const image = page.locator(`#figure-${id} img`);
@@ -55,7 +55,7 @@ test("chapter 11: the figures are numbered, drawn by the build, and render", asy
 
 test("chapter 11: the grasp map, operational space and consensus derivations are typeset", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   for (const step of ["the-weighted-pseudo-inverse", "each-robot-s-own-loop-operational-space", "delayed-velocity-consensus"]) {
     await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${step}`);
     const current = page.locator("section.step.current");

@@ -35,7 +35,7 @@ async function canvasPixels(locator) {
 
 test("chapter 12: the figures are numbered, drawn by the build, and render", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   for (const [step, id, number] of [["one-operator-one-master-a-team-far-away", "teleoperation-architecture", "12.1"],
     ["why-delay-breaks-force-feedback", "teleoperation-delay-boundary", "12.2"],
     ["estimating-the-environment-least-squares-with-forgetting-and-bounds", "teleoperation-rls-excitation", "12.3"]]) {
@@ -58,7 +58,7 @@ test("chapter 12: the figures are numbered, drawn by the build, and render", asy
 
 test("chapter 12: the master's law, the delayed damper and the estimator's law are typeset", async () => {
   await shared.start();
-  const page = await newPage(shared.browser);
+  const page = await newPage(shared.browser, { python: false });
   for (const step of ["the-master-a-target-model-and-an-adaptive-robust-law", "why-delay-breaks-force-feedback",
     "sending-the-environment-instead-of-its-force", "estimating-the-environment-least-squares-with-forgetting-and-bounds"]) {
     await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${step}`);
