@@ -20,10 +20,7 @@ export class VendorError extends Error {}
 
 /** The module specifiers a module's source imports, in order of appearance. */
 export function importsOf(source) {
-  const found = [];
-  for (const match of source.matchAll(STATIC_IMPORT)) found.push(match[2] || match[4]);
-  for (const match of source.matchAll(DYNAMIC_IMPORT)) found.push(match[2]);
-  return [...new Set(found)];
+  return [...new Set([...staticImportsOf(source), ...[...source.matchAll(DYNAMIC_IMPORT)].map((match) => match[2])])];
 }
 
 /** The module specifiers a module's source imports statically (the ones a browser fetches before it runs it). */

@@ -14,27 +14,45 @@ const shared = siteAndBrowser();
 const shownSteps = (page) => page.evaluate(() => [...document.querySelectorAll("section.step")]
   .filter((s) => getComputedStyle(s).display !== "none").map((s) => s.id));
 
-test("while the page parses only the linked step is laid out; then the step navigation takes over", async () => {
-  await shared.start();
-  const page = await newPage(shared.browser);
-  await page.context().route("**/pyodide.asm.wasm", () => new Promise(() => {}));
+/**
+ * A fresh load of CHAPTER at `#fragment` with page.js held back: the steps laid out once the HTML is parsed, before
+ * any module ran; then page.js is let through and the page returned once the parse-time mark is gone.
+ */
+async function parsedThenReleased(fragment) {
+  const page = await newPage(shared.browser, { python: false });
   let release;
   const gate = new Promise((resolve) => { release = resolve; });
   await page.context().route("**/assets/lab/page.js", async (route) => { await gate; await route.continue(); });
-  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${WIDGET_STEP}`, { waitUntil: "commit" });
+  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#${fragment}`, { waitUntil: "commit" });
   await page.waitForFunction(() => document.readyState === "interactive");
-  const total = await page.locator("section.step").count();
-  assert.ok(total > 3, `${CHAPTER} has ${total} steps`);
-  assert.equal(await page.evaluate(() => document.documentElement.className), "steps-pending");
-  assert.deepEqual(await shownSteps(page), [WIDGET_STEP], "parsed, before the modules ran: only the linked step");
+  const marked = await page.evaluate(() => document.documentElement.className);
+  const parsed = await shownSteps(page);
   release();
   await page.waitForFunction(() => !document.documentElement.classList.contains("steps-pending"));
+  return { page, marked, parsed };
+}
+
+test("while the page parses only the linked step is laid out; then the step navigation takes over", async () => {
+  await shared.start();
+  let { page, marked, parsed } = await parsedThenReleased(WIDGET_STEP);
+  const total = await page.locator("section.step").count();
+  assert.ok(total > 3, `${CHAPTER} has ${total} steps`);
+  assert.equal(marked, "steps-pending");
+  assert.deepEqual(parsed, [WIDGET_STEP], "parsed, before the modules ran: only the linked step");
   assert.ok(await page.locator("article.chapter.stepwise").count() === 1);
   assert.deepEqual(await shownSteps(page), [WIDGET_STEP]);
-  // a link to an element inside a step shows that step; no fragment, the first
-  await page.goto(`${shared.site.url}${CHAPTER}?runtime=bundled#widget-kinematic`);
+  assert.deepEqual(page.problems, []);
+  await page.context().close();
+  // a link to an element inside a step shows that step while parsing
+  ({ page, parsed } = await parsedThenReleased("widget-kinematic"));
   const holder = await page.locator("#widget-kinematic").evaluate((el) => el.closest("section.step").id);
-  assert.deepEqual(await shownSteps(page), [holder]);
+  assert.deepEqual(parsed, [holder], "parsed: the step holding the linked element");
+  await page.context().close();
+  // a fragment that is not valid percent-encoding names nothing: the first step while parsing, and the mark still goes
+  ({ page, parsed } = await parsedThenReleased("%E0%A4%A"));
+  const first = await page.locator("section.step").first().getAttribute("id");
+  assert.deepEqual(parsed, [first]);
+  assert.equal((await shownSteps(page)).length, 1, "the step navigation shows one step");
   assert.deepEqual(page.problems, []);
   await page.context().close();
 });
