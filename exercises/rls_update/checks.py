@@ -257,13 +257,23 @@ def _call(case):
 
 
 def _student_step(student, case):
-    """The student's (estimate (3,), covariance (3, 3)) as arrays, or CheckFailed saying what came back."""
-    call = _call(case)
+    """The student's (estimate (3,), covariance (3, 3)) as arrays and the call's text, or CheckFailed saying what came
+    back.  The text is written only when a message needs it (a run makes a thousand calls): the third item is a
+    function of no arguments that returns it."""
     got = student.rls_update(*case)
+    if isinstance(got, (list, tuple)) and len(got) == 2:
+        try:
+            estimate, covariance = np.array(got[0], dtype=float), np.array(got[1], dtype=float)
+        except (TypeError, ValueError):
+            estimate = covariance = None
+        if estimate is not None and estimate.shape == (3,) and covariance.shape == (3, 3):
+            return estimate, covariance, lambda: _call(case)
+    call = _call(case)
     if not isinstance(got, (list, tuple)) or len(got) != 2:
         raise CheckFailed("{} returned {}; expected a pair (estimate, covariance): a list of 3 numbers and a "
                           "3 x 3 list of lists".format(call, short(got, 300)))
-    return (as_array(got[0], (3,), call + ", its estimate"), as_array(got[1], (3, 3), call + ", its covariance"), call)
+    return (as_array(got[0], (3,), call + ", its estimate"), as_array(got[1], (3, 3), call + ", its covariance"),
+            lambda: call)
 
 
 def _judge(student, cases, part, slips):
@@ -273,7 +283,7 @@ def _judge(student, cases, part, slips):
     what = ("estimate", "covariance")[part]
     for index, case in enumerate(cases):
         answer = _student_step(student, case)
-        got, call = answer[part], answer[2]
+        got, call = answer[part], answer[2]()
         want = _lab(case)[part]
         try:
             expect_close(got, want, "{}, its {}".format(call, what), rtol=VALUE_RTOL, atol=VALUE_ATOL)
@@ -424,12 +434,13 @@ def _run(student, true, start, lower, upper, seconds, motion):
         phi, measured = contact_filter.step(v, x, true[0] * v + true[1] * x + true[2], RUN_DT)
         case = (theta, gamma, phi, measured, PAPER["dt"], PAPER["forgetting"], PAPER["nu"], PAPER["cap"], lower, upper)
         got_theta, got_gamma, call = _student_step(student, case)
-        expect(bool(np.all(np.isfinite(got_theta)) and np.all(np.isfinite(got_gamma))),
-               "step {} at t = {:g} s: {} returned a value that is not finite".format(k + 1, k * RUN_DT, call))
+        if not (np.all(np.isfinite(got_theta)) and np.all(np.isfinite(got_gamma))):
+            raise CheckFailed("step {} at t = {:g} s: {} returned a value that is not finite".format(
+                k + 1, k * RUN_DT, call()))
         theta, gamma = got_theta.tolist(), got_gamma.tolist()
-        inside = all(lo <= q <= hi for q, lo, hi in zip(theta, lower, upper))
-        expect(inside, "step {} at t = {:g} s: {} returned the estimate {}, outside the box [{}, {}]; the estimate "
-               "never leaves it".format(k + 1, k * RUN_DT, call, theta, lower, upper))
+        if not all(lo <= q <= hi for q, lo, hi in zip(theta, lower, upper)):
+            raise CheckFailed("step {} at t = {:g} s: {} returned the estimate {}, outside the box [{}, {}]; the "
+                              "estimate never leaves it".format(k + 1, k * RUN_DT, call(), theta, lower, upper))
         history.append(theta)
     return history
 
