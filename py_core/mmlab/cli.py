@@ -22,6 +22,10 @@
       measure a results chapter's table of runs.
   claims --out claims.json
       measure the thesis's claims C1-C22 against the lab's tests, with a verdict each (the results chapter).
+  view SCENARIO.yaml [--port N] [--host H] [--control PATH ...]
+      a live local viewer (viser): the 3D scene, a timeline, a control per field; a change re-runs the scenario.
+  record SCENARIO.yaml [--set path=value ...] --out run.viser
+      the run as a viser recording, which viser's own client plays offline.
 
 Exit codes: 0 success (for grade and grade-all: grading completed, whatever the scores),
 2 a scenario, an exercise (or the command line) is invalid,
@@ -55,6 +59,20 @@ def _parser():
     run.add_argument("--out", help="write the trace (time series, metrics, status) to this JSON file")
     run.add_argument("--save-cmac", metavar="FILE", help="write the CMAC's final configuration and weights "
                                                           "to this .npz file (runs with a CMAC feed-forward)")
+
+    view = commands.add_parser("view", help="a live local viewer of a scenario (viser)")
+    view.add_argument("scenario", help="a scenario YAML file")
+    view.add_argument("--port", type=int, default=8080, help="the port to serve on (default 8080)")
+    view.add_argument("--host", default="127.0.0.1", help="the address to serve on (default 127.0.0.1: this "
+                                                           "machine only)")
+    view.add_argument("--control", dest="controls", action="append", default=[], metavar="PATH",
+                      help="a field to control (repeatable; default: every scalar number field of the file)")
+
+    record = commands.add_parser("record", help="write a scenario's run as a viser recording")
+    record.add_argument("scenario", help="a scenario YAML file")
+    record.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
+                        help="override a field, as for run (repeatable)")
+    record.add_argument("--out", required=True, help="the .viser file to write")
 
     validate = commands.add_parser("validate", help="check scenario files")
     validate.add_argument("files", nargs="+", help="scenario YAML files")
@@ -550,7 +568,25 @@ def cmd_exercises(args):
     return 0
 
 
-COMMANDS = {"run": cmd_run, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
+def cmd_view(args):
+    from .viewer import Viewer
+
+    if not 0 < args.port < 65536:
+        raise ValueError("--port {}: a port is 1 to 65535".format(args.port))
+    viewer = Viewer(args.scenario, host=args.host, port=args.port, controls=args.controls or None,
+                    say=lambda text: print(text, flush=True))
+    viewer.serve_forever()
+    return 0
+
+
+def cmd_record(args):
+    from .viewer import record
+
+    record(args.scenario, args.out, _overrides(args.overrides))
+    return 0
+
+
+COMMANDS = {"run": cmd_run, "view": cmd_view, "record": cmd_record, "validate": cmd_validate, "schema": cmd_schema, "bake": cmd_bake,
             "bake-batch": cmd_bake_batch, "results": cmd_results, "claims": cmd_claims, "figures": cmd_figures,
             "quote": cmd_quote,
             "grade": cmd_grade, "grade-all": cmd_grade_all, "exercises": cmd_exercises}

@@ -11,7 +11,8 @@ MODULES = ["mmlab.kinematics", "mmlab.dynamics", "mmlab.params", "mmlab.model.ba
            "mmlab.control.consensus", "mmlab.control.adaptation", "mmlab.control.team_transport",
            "mmlab.scenarios.graph", "mmlab.model.master_arm", "mmlab.control.teleoperation",
            "mmlab.control.estimation", "mmlab.model.planar_dynamics", "mmlab.sim.pymunk_world",
-           "mmlab.viz.master", "mmlab.figures.teleoperation", "mmlab.viz.quote", "mmlab.viz.results"]
+           "mmlab.viz.master", "mmlab.figures.teleoperation", "mmlab.viz.quote", "mmlab.viz.results",
+           "mmlab.viz.viser_scene"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -8,7 +8,7 @@ from .scene import camera_around, ellipsoid_object, mobile_manipulator_scene
 from .views import curve, line_view, rounded, value_item
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """The arm at one configuration: end effector, Jacobian, manipulability and its ellipsoid, two sweeps."""
     params, m, d = trace.params, trace.metrics, trace.details
     q, jac, w, w_max = d["q"], d["jacobian"], m["manipulability"], m["w_max"]
@@ -48,5 +48,5 @@ def payload(scenario, trace):
                     "line marks the q2 set."),
     }
     return {"series": series, "units": {"sweep": "rad"}, "metrics": m, "status": trace.status,
-            "meshcat": scene_to_meshcat(scene), "views": views,
+            "meshcat": export_scene(scene), "views": views,
             "default_views": ["3d", "manipulability", "jacobian", "sweep_q3", "sweep_q2"]}

@@ -17,7 +17,7 @@ METRIC_LABELS = {
 }
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """A base run under a torque-level controller: the thesis's Figs. 8.2-8.7 and the controller's insides."""
     series, units = trace.flat_columns(SERIES_DECIMALS)
     m = trace.metrics
@@ -101,5 +101,5 @@ def payload(scenario, trace):
                   for i, v in enumerate(m["lap_error_rms"])]
     views["metrics"] = {"type": "values", "title": "Result", "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
-            "meshcat": scene_to_meshcat(base_tracking_scene(robot, trace)),
+            "meshcat": export_scene(base_tracking_scene(robot, trace)),
             "views": views, "default_views": ["3d", "metrics", "errors", "path"]}

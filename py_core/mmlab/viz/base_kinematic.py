@@ -15,11 +15,11 @@ METRIC_LABELS = {
 }
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """The base on its reference: 3D view, the robot-frame errors, the path, the result (or, open loop, the
     drive: :func:`drive_payload`)."""
     if scenario.values["controller"]["type"] == "track_rates":
-        return drive_payload(scenario, trace)
+        return drive_payload(scenario, trace, export_scene)
     series, units = trace.flat_columns(SERIES_DECIMALS)
     m = trace.metrics
     views = {
@@ -39,7 +39,7 @@ def payload(scenario, trace):
             value_item("settle_time", "settles into 1 cm / 0.01 rad at", m["settle_time"], "s")]},
     }
     return {"series": series, "units": units, "metrics": m, "status": trace.status,
-            "meshcat": scene_to_meshcat(base_tracking_scene(scenario.values["robot"], trace)),
+            "meshcat": export_scene(base_tracking_scene(scenario.values["robot"], trace)),
             "views": views, "default_views": ["3d", "metrics", "errors", "path"]}
 
 
@@ -54,7 +54,7 @@ def _radius_item(key, label, value, shape):
     return value_item(key, label, value, "m")
 
 
-def drive_payload(scenario, trace):
+def drive_payload(scenario, trace, export_scene=scene_to_meshcat):
     """An open-loop drive: 3D view, the path, the pose over time, and the measured path beside the prediction."""
     series, units = trace.flat_columns(SERIES_DECIMALS)
     # shown to a nanometre (the fit's rounding, 1e-14 m, would print as noise); trace.metrics keep every digit
@@ -84,5 +84,5 @@ def drive_payload(scenario, trace):
             value_item("heading_final", "final heading θ", m["heading_final"], "rad")]},
     }
     return {"series": series, "units": units, "metrics": trace.metrics, "status": trace.status,
-            "meshcat": scene_to_meshcat(base_drive_scene(scenario.values["robot"], trace)),
+            "meshcat": export_scene(base_drive_scene(scenario.values["robot"], trace)),
             "views": views, "default_views": ["3d", "metrics", "path"]}

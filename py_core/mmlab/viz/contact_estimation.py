@@ -57,7 +57,7 @@ def _number(value):
     return None if value is None else float(value)
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=None):
     """The contact's estimates against the truth, the covariance and its cap, the motion, the prediction error."""
     s, m, d = trace.series, trace.metrics, trace.details
     index = thinned(len(s["t"]))

@@ -8,7 +8,7 @@ from .scene import REFERENCE_COLOR, mobile_manipulator_scene
 from .views import curve, line_view, rounded, significant, value_item
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """The whole robot at q: task Jacobian, its null space, and a motion along it with the end effector still."""
     params, m, d, s = trace.params, trace.metrics, trace.details, trace.series
     spec = scenario.values["null_motion"]
@@ -48,5 +48,5 @@ def payload(scenario, trace):
             value_item("ee_drift_max", "largest end-effector drift", m["ee_drift_max"], "m")]},
     }
     return {"series": series, "units": {"s": unit}, "metrics": m, "status": trace.status,
-            "meshcat": scene_to_meshcat(scene), "views": views,
+            "meshcat": export_scene(scene), "views": views,
             "default_views": ["3d", "values", "task_jacobian", "null_basis", "motion", "drift"]}

@@ -8,7 +8,7 @@ from .scene import EE_PATH_COLOR, PATH_COLOR, frame_indices, mobile_manipulator_
 from .views import SERIES_DECIMALS, TORQUE_LABELS, curve, line_view, path, path_view, rounded, significant, value_item
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """The robot under torques: 3D view, energy balance, the multiplier, joints, torques, the models compared."""
     params = trace.params
     series, units = trace.flat_columns(SERIES_DECIMALS)
@@ -67,4 +67,4 @@ def payload(scenario, trace):
         items.append(value_item("setpoint_error_final", "final setpoint error", m["setpoint_error_final"], "m, rad"))
     views["metrics"] = {"type": "values", "title": "Result", "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status,
-            "meshcat": scene_to_meshcat(scene), "views": views, "default_views": ["3d", "metrics", "energy", "lambda"]}
+            "meshcat": export_scene(scene), "views": views, "default_views": ["3d", "metrics", "energy", "lambda"]}

@@ -20,7 +20,7 @@ METRIC_LABELS = {
 }
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """The end effector following its reference: the thesis's Figs. 8.9-8.19 and the controller's insides."""
     params = trace.params
     series, units = trace.flat_columns(SERIES_DECIMALS)
@@ -109,4 +109,4 @@ def payload(scenario, trace):
             None)]}
     views["metrics"] = {"type": "values", "title": "Result", "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
-            "meshcat": scene_to_meshcat(scene), "views": views, "default_views": ["3d", "metrics", "ee", "top"]}
+            "meshcat": export_scene(scene), "views": views, "default_views": ["3d", "metrics", "ee", "top"]}

@@ -37,7 +37,7 @@ def _padded(array, n):
     return np.concatenate((array, np.repeat(array[-1:], n - len(array), axis=0)))
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """The two robots and the beam: the top-down view, the 3D scene, dF, mu and the speeds, wrenches, torques."""
     s, m, d = trace.series, trace.metrics, trace.details
     params = trace.params
@@ -155,4 +155,4 @@ def payload(scenario, trace):
                              m.get("compare_wrench_max"), "N")]
     views["metrics"] = {"type": "values", "title": "Result ({})".format(name), "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
-            "meshcat": scene_to_meshcat(scene), "views": views, "default_views": ["topdown", "metrics", "dF", "mu"]}
+            "meshcat": export_scene(scene), "views": views, "default_views": ["topdown", "metrics", "dF", "mu"]}

@@ -22,7 +22,12 @@ def kind_module(kind):
 
 
 def payload_builder(kind):
-    """The function ``payload(scenario, trace)`` of the kind's module."""
+    """The function ``payload(scenario, trace, export_scene=scene_to_meshcat)`` of the kind's module.
+
+    ``export_scene`` turns the run's backend-neutral 3D scene (:mod:`mmlab.viz.scene`) into the payload's
+    ``meshcat`` entry: the pages' meshcat commands by default; the local viewer (:mod:`mmlab.viewer`) passes a
+    function that keeps the scene itself.  A kind without a 3D view ignores it (its ``meshcat`` is None).
+    """
     return kind_module(kind).payload
 
 

@@ -44,7 +44,7 @@ def _norms(vectors):
     return np.round(np.linalg.norm(np.asarray(vectors, dtype=float), axis=-1), SERIES_DECIMALS).tolist()
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     """The team and its payload: the top-down view, the 3D scene, forces, internal forces, errors, consensus."""
     s, m, d = trace.series, trace.metrics, trace.details
     params = trace.params
@@ -156,5 +156,5 @@ def payload(scenario, trace):
                              m.get("compare_force_max"), "N")]
     views["metrics"] = {"type": "values", "title": "Result ({})".format(name), "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
-            "meshcat": scene_to_meshcat(scene), "views": views,
+            "meshcat": export_scene(scene), "views": views,
             "default_views": ["topdown", "metrics", "forces", "internal"]}

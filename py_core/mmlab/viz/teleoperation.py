@@ -41,7 +41,7 @@ def _norms(vectors):
     return significant(np.linalg.norm(np.asarray(vectors, dtype=float), axis=-1))
 
 
-def payload(scenario, trace):
+def payload(scenario, trace, export_scene=scene_to_meshcat):
     s, m, d = trace.series, trace.metrics, trace.details
     params = trace.params
     name = ENGINE_LABELS[d["engine"]]
@@ -148,5 +148,5 @@ def payload(scenario, trace):
                       both), m.get("compare_environment_force_max"), "N")]
     views["metrics"] = {"type": "values", "title": "Result ({})".format(name), "items": items}
     return {"series": series, "units": units, "metrics": m, "status": trace.status, "notes": run_notes(m),
-            "meshcat": scene_to_meshcat(scene), "views": views,
+            "meshcat": export_scene(scene), "views": views,
             "default_views": ["topdown", "master", "force_2", "metrics"]}
