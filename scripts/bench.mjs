@@ -15,6 +15,7 @@ const steps = [
   [VENV_PYTHON, [path.join("bench", "pymunk_world.py")]],
   [VENV_PYTHON, [path.join("bench", "pair_transport.py")]],
   [VENV_PYTHON, [path.join("bench", "pair_lab_engine.py")]],
+  [VENV_PYTHON, [path.join("bench", "viewer.py")]],
   [process.execPath, [path.join("bench", "pyodide_runs.mjs")]],
   [process.execPath, [path.join("bench", "page_timing.mjs"), ...process.argv.slice(2)]],
   [process.execPath, [path.join("bench", "exercise_timing.mjs")]],

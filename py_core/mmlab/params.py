@@ -485,3 +485,150 @@ def master_preset(name="master-paper2"):
         return MASTER_PRESETS[name]
     except KeyError:
         raise ValueError("unknown master preset {!r}; known master presets: {}".format(name, ", ".join(MASTER_PRESETS)))
+
+
+# The co-simulation paper's robot (paper 1): a differential-drive base with two driven wheels and a 2-DOF arm whose
+# joint 1 turns about a vertical axis at the coupling point, ``arm_offset`` ahead of the axle midpoint, and whose
+# joint 2 turns about a horizontal axis at the top of link 1 (q2 = 0: link 2 points straight up).  Its values are
+# paper 1's Table 2; two of its interpretations are the lab's (the duplicated label I_r0 read as a wheel's diametral
+# and spin inertias, the friction values read as viscous coefficients).  ``wheeled-paper1-printed`` keeps the table's
+# inertias as printed; ``wheeled-paper1-consistent`` replaces the three that no body of the stated mass and size can
+# have (their radii of gyration, sqrt(I / m): 1.36 m for link 1, 1.62 m for link 2, 0.61 m for the chassis, against
+# links of 0.145 m and 0.206 m and a track of 0.266 m) by those of uniform bodies of the stated masses and lengths.
+
+WHEELED_FIELDS = (
+    # name, unit, lower bound, whether the bound is exclusive, what it is
+    ("wheel_radius", "m", 0.0, True, "radius of the two driven wheels"),
+    ("track_width", "m", 0.0, True, "distance between the two wheels (twice paper 1's a)"),
+    ("arm_offset", "m", 0.0, False, "distance from the axle midpoint forward to the arm's coupling point (l_c)"),
+    ("m_chassis", "kg", 0.0, True, "mass of the chassis (its mass centre at the axle midpoint)"),
+    ("I_chassis", "kg m^2", 0.0, True, "yaw inertia of the chassis about the axle midpoint"),
+    ("m_wheel", "kg", 0.0, True, "mass of each wheel"),
+    ("I_wheel_spin", "kg m^2", 0.0, True, "each wheel's inertia about its axle"),
+    ("I_wheel_diameter", "kg m^2", 0.0, True, "each wheel's inertia about a diameter (it turns with the base's yaw)"),
+    ("l1", "m", 0.0, True, "height of joint 2 above the coupling point (link 1)"),
+    ("l2", "m", 0.0, True, "length of link 2, from joint 2 to the end effector"),
+    ("com1", "m", 0.0, False, "height of link 1's mass centre above the coupling point"),
+    ("com2", "m", 0.0, False, "distance from joint 2 along link 2 to its mass centre"),
+    ("m1", "kg", 0.0, True, "mass of link 1"),
+    ("m2", "kg", 0.0, True, "mass of link 2"),
+    ("I1", "kg m^2", 0.0, True, "link 1's inertia about joint 1's (vertical) axis"),
+    ("I2", "kg m^2", 0.0, True, "link 2's inertia about joint 2's axis"),
+    ("friction_right", "N m s/rad", 0.0, False, "viscous friction at the right wheel"),
+    ("friction_left", "N m s/rad", 0.0, False, "viscous friction at the left wheel"),
+    ("friction_joint1", "N m s/rad", 0.0, False, "viscous friction at arm joint 1"),
+    ("friction_joint2", "N m s/rad", 0.0, False, "viscous friction at arm joint 2"),
+    ("g", "m/s^2", 0.0, False, "gravitational acceleration"),
+)
+WHEELED_FIELD_NAMES = tuple(f[0] for f in WHEELED_FIELDS)
+
+_PAPER1_TABLE = "paper 1 Table 2"
+_PAPER1_FRICTION = "; printed without a unit, read as a viscous coefficient in N m s/rad"
+
+
+def _wheeled_paper1_printed():
+    """Paper 1's Table 2 as printed (decimal commas as points), with the lab's reading of each entry."""
+    stated = [
+        ("wheel_radius", 0.061, "r = 0.061 m"),
+        ("track_width", 0.266, "a = 0.133 m, the distance from each wheel to the axle centre: the track is 2a"),
+        ("arm_offset", 10.94e-3, "l_c = 10.94e-3 m, from the axle centre to the coupling point O_c"),
+        ("m_chassis", 3.8, "m_r = 3.8 kg"),
+        ("I_chassis", 1.411, "I_r1 = 1.411 kg m^2, read as the chassis's yaw inertia"),
+        ("m_wheel", 0.76, "m_ro = 0.76 kg, read as each wheel's mass"),
+        ("I_wheel_spin", 1407.76e-6, "the second I_r0 = 1407.76e-6 kg m^2, read as the spin inertia (1/2 m_ro r^2 "
+                                     "= 1.414e-3 kg m^2 agrees)"),
+        ("I_wheel_diameter", 972.6e-6, "the first I_r0 = 972.6e-6 kg m^2 (the label is printed twice), read as the "
+                                       "inertia about a diameter"),
+        ("l1", 0.145, "l_1 = 0.145 m"), ("l2", 0.206, "l_2 = 0.206 m"),
+        ("com1", 0.0725, "l_c1 = l_1 / 2"), ("com2", 0.103, "l_c2 = l_2 / 2"),
+        ("m1", 27.04e-3, "m_1 = 27.04e-3 kg"), ("m2", 38.23e-3, "m_2 = 38.23e-3 kg"),
+        ("I1", 0.05, "I_z1 = 0.05 kg m^2, read as link 1's inertia about joint 1's axis"),
+        ("I2", 0.1, "I_z2 = 0.1 kg m^2, read as link 2's inertia about joint 2's axis"),
+        ("friction_right", 0.25, "f_d = 0.25 (d: droite, right)" + _PAPER1_FRICTION),
+        ("friction_left", 0.1, "f_g = 0.1 (g: gauche, left)" + _PAPER1_FRICTION),
+        ("friction_joint1", 0.1, "f_1 = 0.1" + _PAPER1_FRICTION),
+        ("friction_joint2", 0.1, "f_2 = 0.1" + _PAPER1_FRICTION),
+    ]
+    values, tags = OrderedDict(), {}
+    for name, value, what in stated:
+        values[name], tags[name] = value, {"source": "paper", "ref": "{}: {}".format(_PAPER1_TABLE, what)}
+    values["g"], tags["g"] = 9.81, {"source": "assumed", "why": "paper 1 does not state g; standard gravity"}
+    return OrderedDict((k, values[k]) for k in WHEELED_FIELD_NAMES), tags
+
+
+# The chassis's length, which paper 1 does not give, for the consistent chassis inertia (a box as long as the track
+# is wide, a little longer): assumed.
+CONSISTENT_CHASSIS_LENGTH = 0.3
+CONSISTENT_LINK1_RADIUS = 0.01
+
+
+def _wheeled_paper1_consistent():
+    """Table 2 with the three implausible inertias replaced by those of uniform bodies of the stated sizes."""
+    values, tags = _wheeled_paper1_printed()
+    length, width = CONSISTENT_CHASSIS_LENGTH, values["track_width"]
+    values["I_chassis"] = values["m_chassis"] * (length ** 2 + width ** 2) / 12.0
+    tags["I_chassis"] = {"source": "assumed", "why": "Table 2's 1.411 kg m^2 needs a radius of gyration of 0.61 m; a "
+                                                      "uniform box of the chassis mass, {:g} m long (paper 1 gives no "
+                                                      "length) and as wide as the track, m (L^2 + W^2) / 12".format(
+                                                          length)}
+    values["I1"] = 0.5 * values["m1"] * CONSISTENT_LINK1_RADIUS ** 2
+    tags["I1"] = {"source": "assumed", "why": "Table 2's 0.05 kg m^2 needs a radius of gyration of 1.36 m on a 0.145 m "
+                                               "link; a uniform rod of radius {:g} m (paper 1 gives none) about its "
+                                               "own axis, m r^2 / 2".format(CONSISTENT_LINK1_RADIUS)}
+    values["I2"] = values["m2"] * values["l2"] ** 2 / 3.0
+    tags["I2"] = {"source": "assumed", "why": "Table 2's 0.1 kg m^2 needs a radius of gyration of 1.62 m on a 0.206 m "
+                                               "link; a uniform slender rod of the stated mass and length about its "
+                                               "end, m l^2 / 3"}
+    return values, tags
+
+
+_WheeledTuple = namedtuple("_WheeledTuple", WHEELED_FIELD_NAMES + ("provenance", "name"))
+
+
+class WheeledParams(_WheeledTuple):
+    """Paper 1's wheeled mobile manipulator: one attribute per name in :data:`WHEELED_FIELDS` (SI units), plus
+    ``provenance`` (field -> {"source", "ref" or "why"}) and ``name``.
+
+        >>> p = wheeled_preset("wheeled-paper1-printed")
+        >>> p.wheel_radius, p.track_width, p.arm_offset, p.I2
+        (0.061, 0.266, 0.01094, 0.1)
+        >>> round(wheeled_preset("wheeled-paper1-consistent").I2, 7), p.provenance["I2"]["source"]
+        (0.0005408, 'paper')
+    """
+
+    __slots__ = ()
+
+    def __new__(cls, values, provenance, name="custom"):
+        _check_fields(WHEELED_FIELDS, values, provenance)
+        for com, length in (("com1", "l1"), ("com2", "l2")):
+            if float(values[com]) > float(values[length]):
+                raise ValueError("{}: {!r} m puts the mass centre beyond the link ({} = {!r} m); it must be <= {}"
+                                 .format(com, values[com], length, values[length], length))
+        tags = MappingProxyType({k: MappingProxyType(dict(provenance[k])) for k in WHEELED_FIELD_NAMES})
+        return _WheeledTuple.__new__(cls, *[float(values[k]) for k in WHEELED_FIELD_NAMES], provenance=tags,
+                                     name=name)
+
+    def as_dict(self):
+        """The values as a plain dict (name -> float)."""
+        return OrderedDict((k, getattr(self, k)) for k in WHEELED_FIELD_NAMES)
+
+    def gyration_radii(self):
+        """sqrt(I / m) [m] of link 1, link 2 (about its joint) and the chassis: how far out the mass would have to
+        sit to give the stated inertia (compare with the links' lengths and the track)."""
+        return {"link1": math.sqrt(self.I1 / self.m1), "link2": math.sqrt(self.I2 / self.m2),
+                "chassis": math.sqrt(self.I_chassis / self.m_chassis)}
+
+
+WHEELED_PRESETS = OrderedDict([
+    ("wheeled-paper1-printed", WheeledParams(*_wheeled_paper1_printed(), name="wheeled-paper1-printed")),
+    ("wheeled-paper1-consistent", WheeledParams(*_wheeled_paper1_consistent(), name="wheeled-paper1-consistent")),
+])
+
+
+def wheeled_preset(name="wheeled-paper1-consistent"):
+    """The named wheeled robot's parameters; ValueError listing the known names for an unknown one."""
+    try:
+        return WHEELED_PRESETS[name]
+    except KeyError:
+        raise ValueError("unknown wheeled preset {!r}; known wheeled presets: {}".format(
+            name, ", ".join(WHEELED_PRESETS)))
