@@ -101,7 +101,7 @@ class Viewer(object):
         self.scenario = load_file(path)
         self.paths = list(controls) if controls else default_controls(self.scenario)
         self.specs = control_specs(self.scenario, self.paths)  # an unknown path is refused before the server starts
-        self.lock = threading.Lock()
+        self.lock = threading.RLock()  # runs and frame changes one at a time (a run redraws, then shows a frame)
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.url = "http://{}:{}/".format(host, self.server.get_port())
         if self.server.get_port() != port:  # viser takes the next free port when the one asked for is busy
@@ -166,7 +166,12 @@ class Viewer(object):
         while not self.stopping.is_set():
             if self.wanted.wait(0.2):
                 self.wanted.clear()
-                self.rerun()
+                try:
+                    self.rerun()
+                except Exception as error:  # a bug in a run must not end the runner: the next change runs again
+                    text = "internal error: {}: {}".format(type(error).__name__, error)
+                    self.status.content = "{} (showing the last good run)".format(text)
+                    self.say(text)
 
     # --- runs and the scene
 
@@ -210,18 +215,19 @@ class Viewer(object):
         self.show_frame(min(int(self.timeline.value), count - 1))
 
     def show_frame(self, index):
-        """Put every moving node at its pose in frame ``index``."""
-        scene = self.scene
-        if scene is None or not scene["frames"]["t"]:
-            return
-        index = max(0, min(int(index), len(scene["frames"]["t"]) - 1))
-        with self.server.atomic():  # every node moves in the same frame
-            for node in scene["frames"]["poses"]:
-                handle = self.handles.get(viser_scene.ROOT + "/" + node)
-                if handle is not None:
-                    handle.position, handle.wxyz = viser_scene.node_pose(scene, node, index)
-        self.frame = index
-        self.time_label.content = "t = {:.2f} s".format(float(scene["frames"]["t"][index]))
+        """Put every moving node at its pose in frame ``index`` (past the end: the last frame)."""
+        with self.lock:
+            scene = self.scene
+            if scene is None or not scene["frames"]["t"]:
+                return
+            index = max(0, min(int(index), len(scene["frames"]["t"]) - 1))
+            with self.server.atomic():  # every node moves in the same frame
+                for node in scene["frames"]["poses"]:
+                    handle = self.handles.get(viser_scene.ROOT + "/" + node)
+                    if handle is not None:
+                        handle.position, handle.wxyz = viser_scene.node_pose(scene, node, index)
+            self.frame = index
+            self.time_label.content = "t = {:.2f} s".format(float(scene["frames"]["t"][index]))
 
     def play_step(self, dt):
         """Advance the timeline by ``dt`` seconds of the run while Play is on."""

@@ -124,3 +124,29 @@ def test_a_refused_value_keeps_the_last_good_run_and_names_the_field():
         assert viewer.frame == len(viewer.scene["frames"]["t"]) - 1
     finally:
         viewer.stop()
+
+
+def test_a_bug_in_a_run_is_reported_and_the_next_change_runs_again(monkeypatch):
+    """The runner thread outlives a run that raises: the status says what went wrong, the next change re-runs."""
+    import time
+
+    import mmlab.viewer as viewer_module
+
+    said = []
+    viewer = Viewer("scenarios/base_circle.yaml", port=free_port(), controls=["reference.radius"], say=said.append)
+    real = viewer_module.scenario_scene
+    try:
+        monkeypatch.setattr(viewer_module, "scenario_scene", lambda scenario: (_ for _ in ()).throw(KeyError("boom")))
+        viewer.wanted.set()
+        deadline = time.monotonic() + 30
+        while not any("internal error: KeyError" in line for line in said) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert "internal error: KeyError: 'boom'" in viewer.status.content
+        assert viewer.runner.is_alive() and viewer.runs == 1
+        monkeypatch.setattr(viewer_module, "scenario_scene", real)
+        viewer.wanted.set()
+        while viewer.runs == 1 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert viewer.runs == 2
+    finally:
+        viewer.stop()
