@@ -12,7 +12,8 @@ MODULES = ["mmlab.kinematics", "mmlab.dynamics", "mmlab.params", "mmlab.model.ba
            "mmlab.scenarios.graph", "mmlab.model.master_arm", "mmlab.control.teleoperation",
            "mmlab.control.estimation", "mmlab.model.planar_dynamics", "mmlab.sim.pymunk_world",
            "mmlab.viz.master", "mmlab.figures.teleoperation", "mmlab.viz.quote", "mmlab.viz.results",
-           "mmlab.viz.viser_scene", "mmlab.model.wheeled_arm"]
+           "mmlab.viz.viser_scene", "mmlab.model.wheeled_arm",
+           "mmlab.control.computed_torque"]
 
 
 @pytest.mark.parametrize("name", MODULES)
