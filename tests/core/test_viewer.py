@@ -150,3 +150,30 @@ def test_a_bug_in_a_run_is_reported_and_the_next_change_runs_again(monkeypatch):
         assert viewer.runs == 2
     finally:
         viewer.stop()
+
+
+def test_play_advances_the_timeline_by_the_runs_time_and_stops_at_the_end():
+    import time
+
+    viewer = Viewer("scenarios/base_circle.yaml", port=free_port(), controls=["reference.radius"], say=lambda _: None)
+    times = viewer.scene["frames"]["t"]
+
+    def frame_after(step):
+        before = viewer.frame
+        viewer.play_step(step)
+        deadline = time.monotonic() + 10
+        while viewer.frame == before and time.monotonic() < deadline:
+            time.sleep(0.01)  # the timeline's callback moves the robot
+        return viewer.frame
+
+    try:
+        viewer.play_step(2.0)
+        assert viewer.frame == 0, "Play is off: nothing moves"
+        viewer.playing.value = True
+        index = frame_after(2.0)
+        assert times[index] >= 2.0 > times[index - 1]
+        assert viewer.time_label.content == "t = {:.2f} s".format(times[index])
+        assert frame_after(10 ** 6) == len(times) - 1
+        assert viewer.playing.value is False  # at the end Play turns itself off
+    finally:
+        viewer.stop()
