@@ -10,15 +10,12 @@ assertions (tests/core/test_viewer.py and tests/e2e/viewer.test.mjs test what th
 """
 import os
 import statistics
-import sys
 import tempfile
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
+from mmlab.viewer import Viewer, free_port, record
 
-from mmlab.viewer import Viewer, free_port, record  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 CASES = [  # scenario, the control changed, the values it takes in turn
     ("scenarios/base_circle.yaml", "reference.radius", [1.5, 2.0, 1.0, 2.5, 1.2]),

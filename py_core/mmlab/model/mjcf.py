@@ -17,8 +17,8 @@ JOINTS = ("x", "y", "theta", "q1", "q2", "q3")
 
 
 def _inertial(pos, mass, inertia):
-    return ('<inertial pos="{:.17g} {:.17g} {:.17g}" mass="{:.17g}" diaginertia="{i:.17g} {i:.17g} {i:.17g}"/>'
-            .format(pos[0], pos[1], pos[2], mass, i=inertia))
+    """An isotropic inertial element."""
+    return _inertial_diagonal(pos, mass, (inertia, inertia, inertia))
 
 
 def mobile_manipulator_mjcf(params, timestep=0.001):

@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .wheeled_arm import wheel_rates
+
 FULL = ("x", "y", "theta", "phi_R", "phi_L", "q1", "q2")
 COMPLEX_STEP = 1e-30
 
@@ -160,8 +162,7 @@ def input_matrix(params):
 def friction(nu, params):
     """The reduced viscous friction forces F nu: each wheel's and joint's coefficient times its rate, mapped by E^T."""
     nu = np.asarray(nu, dtype=float)
-    r, half = params.wheel_radius, 0.5 * params.track_width
-    rates = np.array([(nu[0] + half * nu[1]) / r, (nu[0] - half * nu[1]) / r, nu[2], nu[3]])
+    rates = np.r_[wheel_rates(nu[0], nu[1], params), nu[2:4]]
     torques = np.array([params.friction_right, params.friction_left, params.friction_joint1,
                         params.friction_joint2]) * rates
     return input_matrix(params).dot(torques)
